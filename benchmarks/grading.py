@@ -22,7 +22,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 
 from meiosis_lab.grading.grader import Limits, grade_folder  # noqa: E402
 from meiosis_lab.grading.report import totals  # noqa: E402
-from tests.solutions import pristine, submission  # noqa: E402
+from instructor.solutions import pristine, submission  # noqa: E402
 
 GOAL = 300.0  # [s] thirty submissions on 2 cores
 

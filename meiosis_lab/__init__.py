@@ -8,6 +8,7 @@ from .arm import Arm
 from .errors import InputError, JointLimitError, MeiosisError, ModelError, UnreachableError
 from .kinematics import check_joint_limits, fk, fk_frames, ik, ik_batch, ik_nearest, jacobian
 from .model import ArmModel, load_model
+from .orientation import orientation_words, pointing
 from .pose import pose_to_vector, vector_to_pose
 from .rotations import eigen_angle, matrix_to_rpy, rotx, roty, rotz, rpy_to_matrix
 from .singularity import manipulability, singularities
@@ -54,6 +55,8 @@ __all__ = [
     "load_model",
     "manipulability",
     "matrix_to_rpy",
+    "orientation_words",
+    "pointing",
     "pose_to_vector",
     "rotx",
     "roty",

@@ -13,7 +13,7 @@ from meiosis_lab import grading
 from meiosis_lab.grading import CHECKS, verdict_pass
 from meiosis_lab.grading.merge import (SubmissionError, cell_labels, check_cells, merge,
                                        read_submission)
-from tests.solutions import ASSIGNMENTS, answers, pristine, submission
+from instructor.solutions import ASSIGNMENTS, answers, pristine, submission
 
 STEMS = ["rotations", "forward_kinematics", "inverse_kinematics", "jacobian"]
 

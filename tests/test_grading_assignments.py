@@ -1,7 +1,7 @@
 """Every assignment, graded: the reference answers score full points under nbval, a blank scores 0.
 
 ``make test`` also runs the blank assignments themselves under ``--nbval-lax`` (see
-``assignments/conftest.py``); here the grader merges ``tests/solutions/<assignment>.py`` into the
+``assignments/conftest.py``); here the grader merges ``instructor/solutions/<assignment>.py`` into the
 pristine notebook, so nbval compares the stored PASS verdicts with what the checks print.
 """
 
@@ -11,7 +11,7 @@ import pytest
 from meiosis_lab.grading import CHECKS
 from meiosis_lab.grading.grader import Limits, grade_folder
 from meiosis_lab.grading.merge import check_cells
-from tests.solutions import ASSIGNMENTS, pristine, submission
+from instructor.solutions import ASSIGNMENTS, pristine, submission
 
 STEMS = ["rotations", "forward_kinematics", "inverse_kinematics", "jacobian", "equations_of_motion",
          "servo_identification", "writing"]

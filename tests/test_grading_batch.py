@@ -9,7 +9,7 @@ import psutil
 import pytest
 
 from meiosis_lab.cli import main
-from tests.solutions import ASSIGNMENTS, pristine, submission
+from instructor.solutions import ASSIGNMENTS, pristine, submission
 
 FORGE = '''def rotx(angle):
     raise NotImplementedError

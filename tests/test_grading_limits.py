@@ -7,7 +7,7 @@ import psutil
 
 from meiosis_lab.grading import landlock
 from meiosis_lab.grading.grader import Limits, grade_folder
-from tests.solutions import ASSIGNMENTS, HERE as SOLUTIONS, answers, pristine
+from instructor.solutions import ASSIGNMENTS, HERE as SOLUTIONS, answers, pristine
 
 MARKER = "meiosis-stray-helper-7319"
 STUBBORN = f'''import os, subprocess, time

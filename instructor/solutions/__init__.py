@@ -10,7 +10,7 @@ ASSIGNMENTS = HERE.parents[1] / "assignments"
 
 
 def answers(stem: str) -> list:
-    """The answer blocks of ``tests/solutions/<stem>.py``, in the order of the answer cells."""
+    """The answer blocks of ``instructor/solutions/<stem>.py``, in the order of the answer cells."""
     text = (HERE / f"{stem}.py").read_text()
     return [block.strip() + "\n" for block in text.split("# %% answer")[1:]]
 

@@ -1,4 +1,4 @@
-"""Write assignments/*.ipynb from the tasks below (run: python tests/solutions/build_assignments.py).
+"""Write assignments/*.ipynb from the tasks below (run: python instructor/solutions/build_assignments.py).
 
 Each assignment: a title and the rules, a setup cell, then per graded function the task in prose,
 a blank answer cell (tag ``answer``, fixed function name, raises ``NotImplementedError``) and a
