@@ -43,13 +43,67 @@ def cache_dir() -> pathlib.Path:
     return path
 
 
-def source_digest(*relative_paths: str) -> str:
-    """SHA-256 of the named package source files (the code version of a derivation)."""
+def source_digest(*entry_files: str, package: pathlib.Path | None = None) -> str:
+    """SHA-256 of every package source file a derivation can run, found from its imports.
+
+    Starting from ``entry_files`` (paths relative to the package, e.g. ``"kinematics.py"``), the
+    files they import from the package (relative or ``meiosis_lab.`` imports, at the top or inside
+    functions) are followed to the end, so no hand-kept list can forget one: editing any module
+    that feeds code generation changes the key and new code is generated.
+    """
+    root = _PACKAGE if package is None else pathlib.Path(package)
     h = hashlib.sha256()
-    for rel in ("codegen.py",) + relative_paths:
-        h.update(rel.encode())
-        h.update((_PACKAGE / rel).read_bytes())
+    for path in sorted(_import_closure(root, ("codegen.py",) + entry_files)):
+        h.update(path.relative_to(root).as_posix().encode())
+        h.update(path.read_bytes())
     return h.hexdigest()
+
+
+def _import_closure(root: pathlib.Path, entry_files) -> set:
+    """The package files reachable from ``entry_files`` through package-internal imports."""
+    import ast
+
+    seen: set = set()
+    todo = [root / rel for rel in entry_files]
+    while todo:
+        path = todo.pop()
+        if path in seen or not path.exists():
+            continue
+        seen.add(path)
+        here = path.parent.relative_to(root).parts
+        for node in ast.walk(ast.parse(path.read_bytes(), filename=str(path))):
+            for parts in _imported_modules(node, here):
+                for found in _module_files(root, parts):
+                    todo.append(found)
+    return seen
+
+
+def _imported_modules(node, here: tuple):
+    """Module paths (as tuples of names inside the package) that one import node names."""
+    import ast
+
+    if isinstance(node, ast.Import):
+        return [tuple(a.name.split(".")[1:]) for a in node.names if a.name.split(".")[0] == "meiosis_lab"]
+    if not isinstance(node, ast.ImportFrom):
+        return []
+    if node.level:
+        base = here[: len(here) - (node.level - 1)] if node.level > 1 else here
+    elif node.module and node.module.split(".")[0] == "meiosis_lab":
+        base = ()
+        node_module = node.module.split(".")[1:]
+        return [tuple(node_module)] + [tuple(node_module) + (a.name,) for a in node.names]
+    else:
+        return []
+    module = tuple(node.module.split(".")) if node.module else ()
+    return [base + module] + [base + module + (a.name,) for a in node.names]
+
+
+def _module_files(root: pathlib.Path, parts: tuple) -> list:
+    """The file of module ``parts`` (a module file, or a package's ``__init__.py``), if any."""
+    if not parts:
+        return [root / "__init__.py"]
+    base = root.joinpath(*parts)
+    return [p for p in (base.with_suffix(".py"), base / "__init__.py") if p.exists()]
 
 
 def cached_module(name: str, key: str, build):

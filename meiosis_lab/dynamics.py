@@ -26,7 +26,7 @@ from .model import ArmModel, default_model
 
 __all__ = ["Dynamics", "dynamics_for", "equations", "dynamic_numbers"]
 
-_SOURCES = ("dynamics.py", "symbolic/dynamics.py", "symbolic/chain.py", "rotations.py")
+_SOURCES = ("dynamics.py",)  # and every package module it imports (codegen.source_digest)
 _BODIES = ("link1", "link2", "link3", "link4", "link5", "link6")
 _INERTIA = ((0, 0, "Ixx"), (1, 1, "Iyy"), (2, 2, "Izz"), (0, 1, "Ixy"), (0, 2, "Ixz"), (1, 2, "Iyz"))
 _ROUNDOFF = 1e-14  # relative size below which a product of inertia is MuJoCo's round-off

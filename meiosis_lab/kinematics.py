@@ -20,7 +20,7 @@ from .model import ArmModel, default_model
 __all__ = ["fk", "fk_frames", "jacobian", "ik", "ik_nearest", "ik_batch", "check_joint_limits",
            "Kinematics", "kinematics_for"]
 
-_SOURCES = ("kinematics.py", "symbolic/chain.py", "symbolic/inverse.py", "rotations.py")
+_SOURCES = ("kinematics.py",)  # and every package module it imports (codegen.source_digest)
 _TOL = 1e-9  # [rad] solutions within this of a limit count as inside it
 TAU = 2 * math.pi
 

@@ -59,3 +59,32 @@ def test_pruned_emission_skips_failed_guards():
     ns = {}
     exec(prog.emit_pruned("f", [w]), ns)
     assert ns["f"](3.0) == [[6.0]] and ns["f"](-3.0) == [[6.0]]
+
+
+def test_the_cache_key_follows_every_imported_source_file(tmp_path):
+    """Edit a symbolic module in a copy of the package: the key changes and new code is generated."""
+    import shutil
+    import subprocess
+    import sys
+
+    from meiosis_lab.codegen import _PACKAGE, source_digest
+
+    copy = tmp_path / "src" / "meiosis_lab"
+    shutil.copytree(_PACKAGE, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copytree(_PACKAGE.parent / "models", copy.parent / "models")  # as in a checkout
+    cache = tmp_path / "cache"
+    run = [sys.executable, "-c", "import meiosis_lab as ml, numpy as np; ml.fk(np.zeros(6))"]
+    env = {**__import__("os").environ, "PYTHONPATH": str(copy.parent), "MEIOSIS_CACHE_DIR": str(cache)}
+
+    def generate():
+        subprocess.run(run, env=env, check=True, cwd=tmp_path)
+        return {p.name for p in cache.glob("meiosis_kinematics_*.py")}
+
+    before_key = source_digest("kinematics.py", package=copy)
+    first = generate()
+    chain = copy / "symbolic" / "chain.py"
+    chain.write_text(chain.read_text() + "\n# an edit a student makes\n")
+    assert source_digest("kinematics.py", package=copy) != before_key
+    assert source_digest("dynamics.py", package=copy) != source_digest("dynamics.py")
+    second = generate()
+    assert first and second - first, "the edited symbolic module must give newly generated code"
