@@ -62,7 +62,7 @@ def grip_budget(mu_paper: float = 0.25, mu_pad: float = 0.8, load_fraction: floa
     pad = mj.geom(_pad_geom(mj)).size
     pad_length = 2 * float(pad[1])  # the pad's extent along the marker (tool y)
     torque = load_fraction * model.ax12a["stall_torque"]
-    radius = _custom(mj, "gripper_pinion_radius")
+    radius = model.numeric("gripper_pinion_radius")  # [m of finger travel per rad]
     clamp = torque / (2 * radius)
     g = float(np.linalg.norm(mj.opt.gravity))  # [m/s^2] the model's gravity
     return GripBudget(writing_moment=mu_paper * marker_mass * g * lever, lever=lever,
@@ -77,13 +77,6 @@ def _pad_geom(mj):
         if mj.geom_bodyid[g] == body and mj.geom_priority[g] > 0 and mj.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX:
             return g
     raise LookupError("finger_left has no pad geom (a box with contact priority)")
-
-
-def _custom(mj, name):
-    import mujoco
-
-    i = mujoco.mj_name2id(mj, mujoco.mjtObj.mjOBJ_NUMERIC, name)
-    return float(mj.numeric_data[mj.numeric_adr[i]])
 
 
 @functools.lru_cache(maxsize=1)

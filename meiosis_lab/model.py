@@ -69,6 +69,10 @@ class ArmModel:
     qpos_ids: np.ndarray
     dof_ids: np.ndarray
 
+    def numeric(self, name: str, default=None):
+        """The model's ``<custom>`` number ``name``; ``ModelError`` if it has none (see ``custom_number``)."""
+        return custom_number(self.mj_model, name, default)
+
     @functools.cached_property
     def digest(self) -> str:
         """SHA-256 of every number of the compiled model: the key of generated-code caches."""
@@ -135,12 +139,25 @@ def _check_chain(model, body_ids, joint_ids):
             raise ModelError(f"joint{k + 1} has no range; give it the report's limits (4.3.6.a).")
 
 
-def _custom(model, name):
+def custom_number(model, name: str, default=None):
+    """The model's ``<custom><numeric name=...>`` value (a float, or an array if it has several).
+
+    The one checked way to read a ``<custom>`` number: a missing name is a ``ModelError`` (or
+    ``default`` when one is given), never the wrong number.
+
+    Args:
+        model: a compiled ``mujoco.MjModel``.
+        name: the numeric's name, e.g. ``"ax12a_stall_torque"``.
+        default: returned when the model has no such numeric; ``None`` raises instead.
+    """
     import mujoco
 
     index = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_NUMERIC, name)
     if index < 0:
-        raise ModelError(f"the model's <custom> block has no numeric '{name}'.")
+        if default is not None:
+            return default
+        raise ModelError(f"the model's <custom> block has no numeric '{name}' (models/meiosis/"
+                         f"README.md lists the numbers the kit reads).")
     adr, size = model.numeric_adr[index], model.numeric_size[index]
     values = model.numeric_data[adr:adr + size]
     return float(values[0]) if size == 1 else values.copy()
@@ -191,8 +208,8 @@ def load_model(path=None) -> ArmModel:
     return ArmModel(
         mj_model=model, path=path, lengths=lengths,
         limits=model.jnt_range[list(joint_ids)].copy(),
-        reductions=np.array([_custom(model, f"reduction_{j}") for j in JOINTS]),
-        ax12a={name: _custom(model, f"ax12a_{name}") for name in _AX12A},
+        reductions=np.array([custom_number(model, f"reduction_{j}") for j in JOINTS]),
+        ax12a={name: custom_number(model, f"ax12a_{name}") for name in _AX12A},
         marker_tip=marker_tip, gripper_width_range=_gripper_widths(model),
         home=home, joint_ids=joint_ids, qpos_ids=qpos_ids,
         dof_ids=model.jnt_dofadr[list(joint_ids)].copy())

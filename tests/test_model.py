@@ -86,3 +86,15 @@ def test_the_wheel_ships_the_model(tmp_path):
     names = zipfile.ZipFile(next(tmp_path.glob("*.whl"))).namelist()
     assert {"meiosis_lab/models/meiosis/meiosis.xml", "meiosis_lab/models/meiosis/scene.xml"} <= set(names)
     assert pathlib.Path(model_path()).name == "meiosis.xml"
+
+
+def test_one_checked_accessor_reads_custom_numbers(arm):
+    import mujoco
+
+    from meiosis_lab.errors import ModelError
+
+    index = mujoco.mj_name2id(arm.mj_model, mujoco.mjtObj.mjOBJ_NUMERIC, "gripper_pinion_radius")
+    assert arm.numeric("gripper_pinion_radius") == arm.mj_model.numeric_data[arm.mj_model.numeric_adr[index]]
+    with pytest.raises(ModelError, match="no numeric 'gripper_pinion_radiu'"):
+        arm.numeric("gripper_pinion_radiu")  # a typo is an error, never another number
+    assert arm.numeric("not_there", default=1.5) == 1.5

@@ -27,18 +27,7 @@ def gripper_reduction(model) -> float:
 
 def model_numeric(model, name: str, default: float | None = None) -> float:
     """The model's ``<numeric name=...>`` value; ``default`` (or ``ModelError``) if absent."""
-    import mujoco
-
-    from ..errors import ModelError
-
-    mj = model.mj_model
-    index = mujoco.mj_name2id(mj, mujoco.mjtObj.mjOBJ_NUMERIC, name)
-    if index < 0:
-        if default is not None:
-            return default
-        raise ModelError(f"the model's <custom> block has no numeric '{name}'; the servo "
-                         f"conversions need it (models/meiosis/README.md).")
-    return float(mj.numeric_data[mj.numeric_adr[index]])
+    return float(model.numeric(name, default))
 
 
 def servo_spans(model) -> list[tuple[float, float, float, float]]:

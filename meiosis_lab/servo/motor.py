@@ -116,12 +116,12 @@ class ServoParams:
             model: an ``ArmModel`` (default the kit's).
             joint: the joint whose friction is read.
         """
-        from ..model import JOINTS, _custom, default_model
+        from ..model import JOINTS, custom_number, default_model
 
         model = model or default_model()
         mj, ax = model.mj_model, model.ax12a
-        voltage = _custom(mj, "ax12a_voltage")
-        slope = _custom(mj, "ax12a_compliance_slope")
+        voltage = custom_number(mj, "ax12a_voltage")
+        slope = custom_number(mj, "ax12a_compliance_slope")
         n = model.reductions[JOINTS.index(joint)]
         friction = mj.dof_frictionloss[mj.joint(joint).dofadr[0]] / n
         return cls(rotor_inertia=ax["rotor_inertia"], rotor_damping=0.0,
