@@ -32,6 +32,7 @@ import numpy as np
 from .errors import InputError, ModelError
 from .kinematics import check_q, kinematics_for
 from .model import LENGTHS, load_model
+from .chain_table import CHAIN
 from .rotations import axis_angle, check_rotation, rotx, roty, rotz
 
 __all__ = ["PARAMETERS", "ARM", "Calibration", "chain", "calibrate", "validate",
@@ -40,8 +41,8 @@ __all__ = ["PARAMETERS", "ARM", "Calibration", "chain", "calibrate", "validate",
 PARAMETERS = tuple(f"dq{i}" for i in range(1, 7)) + tuple(f"d{n}" for n in LENGTHS) + \
     ("dtip", "base_yaw")
 ARM = PARAMETERS[:13]          # the default: everything but the measuring frame's yaw
-_AXES = (2, 0, 0, 1, 0, 1)     # joint axes z, x, x, y, x, y of the chain (report 5.2)
-_ROT = (rotz, rotx, rotx, roty, rotx, roty)
+_AXES = CHAIN.joint_axes      # joint axes z, x, x, y, x, y of the chain (report 5.2)
+_ROT = tuple((rotx, roty, rotz)[a] for a in _AXES)
 
 
 def _nominal(model):
@@ -54,16 +55,16 @@ def chain(q, lengths, tip):
     the chain ``T1 = Rz(q1) ... T6 = T5 Ry(q6)`` with ``lengths`` (6,) [m] and a tip ``tip`` [m]
     along the tool's y axis, at true angles ``q`` (..., 6) [rad]."""
     q = np.asarray(q, dtype=float)
-    lb, l1, l2, l3, l4, l5 = lengths
+    vectors = [np.array(CHAIN.link_vector(i, float(v)), float) for i, v in enumerate(lengths)]
     T = np.broadcast_to(np.eye(3), q.shape[:-1] + (3, 3))
-    frames, origins, p = [], [], np.zeros(q.shape[:-1] + (3,)) + [0.0, 0.0, lb]
-    links = ([0, 0, l1], [0, l2, 0], [0, l3, 0], [0, l4, 0], [0, 0, 0], [0, 0, 0])
+    frames, origins, p = [], [], np.zeros(q.shape[:-1] + (3,)) + vectors[0]   # r1
+    links = vectors[1:5] + [np.zeros(3), np.zeros(3)]  # joints 5 and 6 sit at the wrist centre
     for i in range(6):
         T = T @ _ROT[i](q[..., i])
         frames.append(T)
         origins.append(p)
-        p = p + T @ np.array(links[i], float)
-    p = p + frames[4] @ np.array([0, l5, 0.0])           # r6 = r5 + T5 [0, l5, 0]
+        p = p + T @ links[i]
+    p = p + frames[4] @ vectors[5]                       # r6 = r5 + T5 [0, l5, 0]
     y6 = frames[5][..., :, 1]
     point = p + tip * y6
     J = np.zeros(q.shape[:-1] + (3, 13))
@@ -237,9 +238,9 @@ def apply_calibration(calibration: Calibration, model=None):
     arm = kinematics_for(model).model
     spec = mujoco.MjSpec.from_file(str(arm.path))
     L0, tip0 = _nominal(model)
-    for name, axis, key in (("link1", 2, "lb"), ("link2", 2, "l1"), ("link3", 1, "l2"),
-                            ("link4", 1, "l3"), ("link5", 1, "l4")):
-        spec.body(name).pos[axis] = calibration.lengths[key]
+    for name, axis, key in zip(CHAIN.length_bodies, CHAIN.link_axes, CHAIN.lengths):
+        if name is not None:  # lb..l4 on link1..link5; l5 moves the gripper (below)
+            spec.body(name).pos[axis] = calibration.lengths[key]
     spec.body("gripper").pos[1] += calibration.lengths["l5"] - L0[5]
     spec.site("marker_tip").pos[1] += calibration.tip - tip0
     folder = pathlib.Path(tempfile.mkdtemp(prefix="meiosis-calibrated-"))

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .rotations import rotation_cs
+
 __all__ = ["hold_marker", "InkRecorder"]
 
 
@@ -28,7 +30,7 @@ def hold_marker(model, data, arm, width: float = 0.018) -> None:
     mujoco.mj_kinematics(model, data)
     tool = data.site("tool")
     R_tool = tool.xmat.reshape(3, 3)
-    R_marker = R_tool @ np.array([[1.0, 0, 0], [0, 0, -1.0], [0, 1.0, 0]])
+    R_marker = R_tool @ rotation_cs(0, 0.0, 1.0)  # Rx(+90 deg), exactly
     grasp_local = model.site_pos[model.site("marker_grasp").id]
     centre = tool.xpos - R_marker @ grasp_local
     quat = np.empty(4)

@@ -16,16 +16,18 @@ import pathlib
 
 import numpy as np
 
+from .chain_table import CHAIN, ChainTable
 from .errors import ModelError
 
 __all__ = ["ArmModel", "load_model", "default_model", "model_path", "JOINTS", "LENGTHS"]
 
-JOINTS = ("joint1", "joint2", "joint3", "joint4", "joint5", "joint6")
-LENGTHS = ("lb", "l1", "l2", "l3", "l4", "l5")
-# The chain of the report (5.2): each joint's axis and the axis of the link vector before it.
-_AXES = ((0, 0, 1), (1, 0, 0), (1, 0, 0), (0, 1, 0), (1, 0, 0), (0, 1, 0))
-_LINK_AXIS = (2, 2, 1, 1, 1, None)  # lb on z, l1 on z, l2, l3, l4 on y; link6 sits at r5
-_BODIES = ("link1", "link2", "link3", "link4", "link5", "link6")
+JOINTS = CHAIN.joints
+LENGTHS = CHAIN.lengths
+# The chain of the report (5.2), from the one table: each joint's axis, and the axis along which
+# each body's position carries a length (link6 sits at the wrist centre r5: no length).
+_AXES = tuple(CHAIN.joint_axis_vector(i) for i in range(6))
+_LINK_AXIS = tuple(a if body else None for a, body in zip(CHAIN.link_axes, CHAIN.length_bodies))
+_BODIES = CHAIN.bodies
 _AX12A = ("gear_ratio", "stall_torque", "no_load_speed", "mass", "resolution",
           "rotor_inertia", "resistance", "torque_constant", "efficiency")
 
@@ -68,6 +70,16 @@ class ArmModel:
     joint_ids: tuple
     qpos_ids: np.ndarray
     dof_ids: np.ndarray
+
+    @property
+    def chain(self) -> ChainTable:
+        """The chain's structure (report 5.2): joint axes, bodies, where each length runs."""
+        return CHAIN
+
+    @property
+    def joint_speed_limit(self) -> np.ndarray:
+        """Each joint's top speed [rad/s], shape (6,): the AX-12A's no-load speed through its reduction."""
+        return self.ax12a["no_load_speed"] / self.reductions
 
     def numeric(self, name: str, default=None):
         """The model's ``<custom>`` number ``name``; ``ModelError`` if it has none (see ``custom_number``)."""

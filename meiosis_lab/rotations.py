@@ -23,6 +23,7 @@ __all__ = [
     "eigen_angle",
     "axis_angle",
     "check_rotation",
+    "rotation_cs",
 ]
 
 
@@ -35,11 +36,24 @@ def _elementary(angle, axis: int):
     if _is_symbolic(angle):
         import sympy
 
-        c, s = sympy.cos(angle), sympy.sin(angle)
-        rows = _entries(c, s, 1, 0, axis)
-        return sympy.Matrix(rows)
+        return rotation_cs(axis, sympy.cos(angle), sympy.sin(angle))
     angle = np.asarray(angle, dtype=float)
-    c, s = np.cos(angle), np.sin(angle)
+    return rotation_cs(axis, np.cos(angle), np.sin(angle))
+
+
+def rotation_cs(axis: int, c, s):
+    """The elementary rotation about ``axis`` (0 = x, 1 = y, 2 = z) from its cosine ``c`` and sine ``s``.
+
+    The one place the three elementary matrices are written: sympy entries give a
+    ``sympy.Matrix`` (the derivations pass shared symbols ``c1``, ``s1``), numbers or arrays give
+    a numpy array of shape ``(..., 3, 3)``.
+    """
+    if _is_symbolic(c) or _is_symbolic(s):
+        import sympy
+
+        return sympy.Matrix(_entries(c, s, 1, 0, axis))
+    c, s = np.asarray(c, dtype=float), np.asarray(s, dtype=float)
+    c, s = np.broadcast_arrays(c, s)
     one, zero = np.ones_like(c), np.zeros_like(c)
     rows = _entries(c, s, one, zero, axis)
     return np.stack([np.stack(row, axis=-1) for row in rows], axis=-2)

@@ -64,7 +64,7 @@ def servo_speed(model: ArmModel | None = None, fraction: float = 1.0) -> np.ndar
     model = model or default_model()
     if not 0 < fraction <= 1:
         raise InputError(f"speed fraction {fraction} must be in (0, 1] of the no-load speed.")
-    return fraction * model.ax12a["no_load_speed"] / model.reductions
+    return fraction * model.joint_speed_limit
 
 
 def _scaling(kind):

@@ -173,7 +173,7 @@ def plan_writing(text: str, origin=None, height: float = 0.025, speed: float = 0
             raise type(exc)(f"{name} of {text!r} cannot be written at ({tip[0] * 1e3:.0f}, "
                             f"{tip[1] * 1e3:.0f}) mm: {exc}") from None
     t = np.arange(len(tips)) * dt
-    check_path(t, q, kin.limits, kin.model.ax12a["no_load_speed"] / kin.model.reductions)
+    check_path(t, q, kin.limits, kin.model.joint_speed_limit)
     return WritingPlan(t=t, q=q, tip=tips, pen_down=down, strokes=strokes)
 
 

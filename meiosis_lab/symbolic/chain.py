@@ -16,14 +16,16 @@ import dataclasses
 
 import sympy
 
-from ..rotations import rotx, roty, rotz
+from ..chain_table import CHAIN
+from ..rotations import rotation_cs, rotx, roty, rotz
 
 __all__ = ["Chain", "chain", "jacobian", "joint_symbols", "length_symbols", "kinematics_program"]
 
 # Joint i turns about this axis of the frame before it, and link i runs along LINKS[i].
-ROTATIONS = (rotz, rotx, rotx, roty, rotx, roty)
-AXES = (2, 0, 0, 1, 0, 1)
-LINKS = ((0, 0, "lb"), (0, 0, "l1"), (0, "l2", 0), (0, "l3", 0), (0, "l4", 0), (0, "l5", 0))
+# (the chain's structure: meiosis_lab.chain_table, read through CHAIN)
+AXES = CHAIN.joint_axes
+ROTATIONS = tuple((rotx, roty, rotz)[a] for a in AXES)
+LINKS = tuple(tuple(CHAIN.link_vector(i, name)) for i, name in enumerate(CHAIN.lengths))
 
 
 def joint_symbols():
@@ -33,8 +35,7 @@ def joint_symbols():
 
 def length_symbols():
     """Link lengths ``l_b, l_1 ... l_5`` [m] as positive sympy symbols, keyed lb, l1, ..."""
-    names = ("lb", "l1", "l2", "l3", "l4", "l5")
-    return dict(zip(names, sympy.symbols("l_b l_1:6", positive=True)))
+    return dict(zip(CHAIN.lengths, sympy.symbols("l_b l_1:6", positive=True)))
 
 
 def _link(k, lengths):
@@ -126,8 +127,5 @@ def kinematics_program(numbers: dict | None = None):
 
 
 def _elementary(axis, c, s):
-    if axis == 0:
-        return sympy.Matrix([[1, 0, 0], [0, c, -s], [0, s, c]])
-    if axis == 1:
-        return sympy.Matrix([[c, 0, s], [0, 1, 0], [-s, 0, c]])
-    return sympy.Matrix([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+    """The elementary rotation about ``axis`` from shared cosine and sine symbols."""
+    return rotation_cs(axis, c, s)

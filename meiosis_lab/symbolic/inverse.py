@@ -25,7 +25,7 @@ import math
 
 import sympy
 
-from ..rotations import rotx, roty, rotz
+from ..rotations import rotation_cs, rotx, roty, rotz
 from .chain import joint_symbols, length_symbols
 
 __all__ = ["InverseKinematics", "inverse_kinematics", "ik_program", "wrist_matrix", "pose_symbols"]
@@ -165,11 +165,11 @@ def _within_pi(expr) -> bool:
 
 
 def _rz(c, s):
-    return sympy.Matrix([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+    return rotation_cs(2, c, s)
 
 
 def _rx(c, s):
-    return sympy.Matrix([[1, 0, 0], [0, c, -s], [0, s, c]])
+    return rotation_cs(0, c, s)
 
 
 TAU = 2 * math.pi
