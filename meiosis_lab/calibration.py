@@ -29,10 +29,11 @@ import tempfile
 
 import numpy as np
 
+from .atomic import write_atomic
+from .chain_table import CHAIN
 from .errors import InputError, ModelError
 from .kinematics import check_q, kinematics_for
 from .model import LENGTHS, load_model
-from .chain_table import CHAIN
 from .rotations import axis_angle, check_rotation, rotx, roty, rotz
 
 __all__ = ["PARAMETERS", "ARM", "Calibration", "chain", "calibrate", "validate",
@@ -254,7 +255,7 @@ def apply_calibration(calibration: Calibration, model=None):
 
 def save(calibration: Calibration, path) -> pathlib.Path:
     """Write ``[offsets]`` (rad, per joint), ``[lengths]`` (m) and ``[fit]`` to a TOML file
-    atomically (temporary file in the same folder, fsync, ``os.replace``)."""
+    atomically (``atomic.write_atomic``)."""
     import tomli_w
 
     path = pathlib.Path(path)
@@ -265,16 +266,7 @@ def save(calibration: Calibration, path) -> pathlib.Path:
            "fit": {"residual_m": calibration.residual, "rank": calibration.rank,
                    "condition": calibration.condition, "std": [float(v) for v in calibration.std],
                    "unidentifiable": list(calibration.unidentifiable)}}
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            tomli_w.dump(doc, f)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        pathlib.Path(tmp).unlink(missing_ok=True)
-        raise
+    write_atomic(path, tomli_w.dumps(doc))
     return path
 
 

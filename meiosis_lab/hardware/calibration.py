@@ -11,14 +11,12 @@ tick, so every joint's range fits the servo's 0..1023 ticks.
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
-import os
 import pathlib
-import tempfile
 
 import tomli_w
 
+from ..atomic import write_atomic
 from ..errors import InputError
 from .control_table import ControlTable
 from .units import ServoJoint
@@ -127,25 +125,7 @@ class Calibration:
 def save_calibration(calibration: Calibration, path) -> pathlib.Path:
     """Write ``calibration`` to ``path`` atomically; returns the path."""
     path = pathlib.Path(path)
-    data = calibration.to_toml().encode()
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
-    with contextlib.suppress(OSError):
-        folder = os.open(path.parent, os.O_RDONLY)
-        try:
-            os.fsync(folder)
-        finally:
-            os.close(folder)
-    return path
+    return write_atomic(path, calibration.to_toml())
 
 
 def load_calibration(path) -> Calibration:
