@@ -275,7 +275,7 @@ def load(path) -> Calibration:
     try:
         import tomllib
     except ImportError:  # Python < 3.11
-        import tomli as tomllib
+        import tomli as tomllib  # type: ignore[no-redef]
     path = pathlib.Path(path)
     try:
         doc = tomllib.loads(path.read_text())

@@ -124,6 +124,8 @@ def cached_module(name: str, key: str, build):
     if module_name in sys.modules:
         return sys.modules[module_name]
     spec = importlib.util.spec_from_file_location(module_name, path)
+    if spec is None or spec.loader is None:
+        raise ImportError(f"cannot load generated code from {path}")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     sys.modules[module_name] = module
@@ -138,9 +140,10 @@ class Program:
 
         self.sympy = sympy
         self.inputs = list(inputs)
-        self.assignments = []  # (symbol, expression)
-        self.branches = []     # sign symbols, each +1 or -1
-        self.guards = []       # conditions that prune the branches below them (math backend)
+        self.assignments: list = []  # (symbol, expression)
+        self.branches: list = []     # sign symbols, each +1 or -1
+        self.guards: list = []       # conditions that prune the branches below them (math backend)
+        self.frame_outputs: list = []  # a second output set (the chain's frames), where one is made
         self._count = itertools.count()
 
     def let(self, expr, name: str = "t"):

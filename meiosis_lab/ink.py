@@ -53,7 +53,9 @@ class InkRecorder:
 
     def __init__(self, model, nib: str = "marker_nib", sheet: str = "sheet"):
         self.nib, self.sheet = model.geom(nib).id, model.geom(sheet).id
-        self.points, self.centres, self.times = [], [], []
+        self.points: list = []   # ink points on the sheet [m]
+        self.centres: list = []  # contact centres [m]
+        self.times: list = []    # [s]
 
     def sample(self, data) -> None:
         """Record the nib's contacts with the sheet in ``data`` (call after each ``mj_step``)."""

@@ -13,6 +13,7 @@ import dataclasses
 import functools
 import hashlib
 import pathlib
+from typing import Any
 
 import numpy as np
 
@@ -58,7 +59,7 @@ class ArmModel:
         home: the ``home`` keyframe's joint angles [rad], shape (6,).
     """
 
-    mj_model: object
+    mj_model: Any
     path: pathlib.Path
     lengths: dict
     limits: np.ndarray

@@ -106,7 +106,8 @@ def run_derived(q0, qd0, torque=None, duration: float = 2.0, dt: float = 0.002,
             a = acc(q, qd, tau_of(k, k * dt, q, qd), dt)
             qd = [qd[i] + dt * a[i] for i in r]
             q = [q[i] + dt * qd[i] for i in r]
-            Q.append(q), QD.append(qd)
+            Q.append(q)
+            QD.append(qd)
     elif integrator == "rk4":
         h2 = dt / 2
         for k in range(n):
@@ -120,7 +121,8 @@ def run_derived(q0, qd0, torque=None, duration: float = 2.0, dt: float = 0.002,
             a4 = acc([q[i] + dt * v3[i] for i in r], v4, tau, 0.0)
             q = [q[i] + dt / 6 * (qd[i] + 2 * v2[i] + 2 * v3[i] + v4[i]) for i in r]
             qd = [qd[i] + dt / 6 * (a1[i] + 2 * a2[i] + 2 * a3[i] + a4[i]) for i in r]
-            Q.append(q), QD.append(qd)
+            Q.append(q)
+            QD.append(qd)
     else:
         raise InputError(f"integrator must be 'semi_implicit' or 'rk4', got {integrator!r}.")
     return Trajectory(np.arange(n + 1) * dt, np.array(Q), np.array(QD))
@@ -174,7 +176,8 @@ def run_mujoco(q0, qd0, torque=None, duration: float = 2.0, dt: float = 0.002,
     for k in range(n):
         d.qfrc_applied[:] = tau_of(k, d.time, d.qpos.tolist(), d.qvel.tolist())
         mj.mj_step(m, d)
-        Q.append(d.qpos.copy()), QD.append(d.qvel.copy())
+        Q.append(d.qpos.copy())
+        QD.append(d.qvel.copy())
     return Trajectory(np.arange(n + 1) * dt, np.array(Q), np.array(QD))
 
 
@@ -192,6 +195,6 @@ def side_by_side(q0, qd0, torque=None, duration: float = 2.0, dt: float = 0.002,
     mj_integrator = {"semi_implicit": "implicitfast", "rk4": "rk4"}.get(integrator)
     if mj_integrator is None:
         raise InputError(f"integrator must be 'semi_implicit' or 'rk4', got {integrator!r}.")
-    common = dict(duration=duration, dt=dt, damping=damping, model=model)
+    common: dict = dict(duration=duration, dt=dt, damping=damping, model=model)
     return (run_derived(q0, qd0, torque, integrator=integrator, coulomb=False, **common),
             run_mujoco(q0, qd0, torque, integrator=mj_integrator, coulomb=False, **common))

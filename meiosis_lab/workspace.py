@@ -310,7 +310,7 @@ def limit_study(resolution: float = 0.01, n_orientations: int = 1000, move: floa
         return shell_of(cross_section(resolution, n_orientations, lim, model,
                                       wrist_tolerance=wrist_tolerance, progress=progress))
 
-    out = {"model": shell(None)}
+    out: dict = {"model": shell(None)}
     for (name, j, side), (how, sign) in ((b, m) for b in _BOUNDS
                                          for m in (("relaxed", 1.0), ("tightened", -1.0))):
         lim = base.copy()

@@ -24,7 +24,7 @@ from .units import ServoJoint
 try:
     import tomllib
 except ModuleNotFoundError:  # Python 3.10
-    import tomli as tomllib
+    import tomli as tomllib  # type: ignore[no-redef]
 
 __all__ = ["ServoCalibration", "Calibration", "save_calibration", "load_calibration",
            "SERVOS", "CENTRE_TICK"]

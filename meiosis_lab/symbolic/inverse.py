@@ -71,7 +71,7 @@ def inverse_kinematics() -> InverseKinematics:
     q_sym = joint_symbols()
     p, R = pose_symbols()
     # Read the formulas back out of the program, substituting its assignments in order.
-    values = {}
+    values: dict = {}
     for symbol, expr in prog.assignments:
         values[symbol] = expr.xreplace(values)
     q = [o.xreplace(values) for o in outputs[:6]]
