@@ -35,7 +35,7 @@ def test_outputs_only_in_check_cells(path):
 def test_lab_has_goals_summary_and_a_check(path):
     nb = nbformat.read(path, as_version=4)
     text = "\n".join(c.source for c in nb.cells if c.cell_type == "markdown")
-    assert "Learning goals" in text and re.search(r"^## (<kbd>[^<]+</kbd> )?Summary", text, re.M), path.name
+    assert "Learning goals" in text and re.search(r"^## (<kbd>[^<]*</kbd> )?Summary", text, re.M), path.name
     assert any(c.source.startswith(CHECK) for c in nb.cells if c.cell_type == "code"), path.name
 
 

@@ -23,8 +23,10 @@ METADATA = {"kernelspec": {"display_name": "Python 3", "language": "python", "na
             "language_info": {"name": "python"}}
 
 
-def notebook(cells):
-    """A notebook of ``cells`` with the kit's kernel metadata, validated."""
+def notebook(cells, name: str):
+    """A notebook of ``cells`` with the kit's kernel metadata and stable cell ids, validated."""
+    for index, cell in enumerate(cells):
+        cell.id = f"{name}-{index:02d}"  # the same ids on every build: no noise in the diffs
     nb = nbf.new_notebook(cells=cells, metadata=METADATA)
     nbformat.validate(nb)
     return nb
@@ -37,6 +39,7 @@ def keep_check_outputs(nb, folder: pathlib.Path):
     NotebookClient(nb, timeout=600, kernel_name="python3",
                    resources={"metadata": {"path": str(folder)}}).execute()
     for count, cell in enumerate(c for c in nb.cells if c.cell_type == "code"):
+        cell.metadata.pop("execution", None)  # nbclient's timings
         keep = cell.source.startswith(CHECK)
         cell.execution_count = count + 1 if keep else None  # nbval compares only cells it ran
         cell.outputs = [nbf.new_output("stream", name="stdout", text="".join(
@@ -44,15 +47,16 @@ def keep_check_outputs(nb, folder: pathlib.Path):
             if keep else []
         if keep and not cell.outputs[0].text:
             raise RuntimeError(f"check cell printed nothing:\n{cell.source}")
+    nb.metadata = METADATA
     return nb
 
 
 def build(name: str) -> None:
     module = importlib.import_module(f".{name}", __package__)
-    lab = notebook(module.LAB)
+    lab = notebook(module.LAB, name[3:])
     keep_check_outputs(lab, ROOT / "notebooks")
     nbformat.write(lab, ROOT / "notebooks" / f"{module.STEM}.ipynb")
-    nbformat.write(notebook(module.KEY.cells), ROOT / "instructor" / "answer_keys" / f"{module.STEM}.ipynb")
+    nbformat.write(notebook(module.KEY.cells, f"key{name[3:]}"), ROOT / "instructor" / "answer_keys" / f"{module.STEM}.ipynb")
     print("wrote", module.STEM)
 
 

@@ -206,8 +206,10 @@ LAB = [
     md("""
         Higher, by 36.5 mm, 339.5 mm forward. Did you say lower because the forearm points
         $60° - 100° = -40°$, below the horizontal? It does, but the elbow is 216.5 mm up and the
-        forearm only drops $280 \sin 40° = 180$ mm from there. Now the check. The kit's `ml.fk(q, tool=...)` gives the point at an offset from
-        the tool point; the wrist centre is $\\ell_5$ = 52.5 mm back along the tool's approach axis
+        forearm only drops $280 \\sin 40° = 180$ mm from there.
+
+        Now the check. The kit's `ml.fk(q, tool=...)` gives the point at an offset from the tool
+        point; the wrist centre is $\\ell_5$ = 52.5 mm back along the tool's approach axis
         (its y axis), so `tool=[0, -l5, 0]` asks for the wrist centre. Try 1000 random shoulder
         and elbow angles inside the limits, with random turntable and wrist angles too (the
         turntable turns the plane, so we measure "forward" along the arm's heading):

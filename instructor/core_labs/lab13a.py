@@ -154,7 +154,8 @@ LAB = [
         plan = ml.writing.plan_writing(INITIALS, height=height, press=0.002)
         result = write_sim.simulate_writing(plan, ml.SimArm(compensation="feedforward", settle=0.2))
         ax = write_sim.plot_ink(result)
-        ax.figure.set_size_inches(8, 3)
+        ax.figure.set_size_inches(8, 3.5)
+        ax.figure.tight_layout()
         plt.show()
         """),
     code("""
