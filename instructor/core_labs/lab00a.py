@@ -213,8 +213,8 @@ LAB = [
         print("tool point [mm]:", (p * 1000).round(1))
         """),
     md("""
-        The tool swung sideways: x changed, the height z did not. The simulated servos stop a
-        fraction of a degree short of the goal, as real servos do.
+        The tool swung sideways around the base: x and y changed, the height z did not. The
+        simulated servos stop less than a degree short of the goal, as real servos do.
 
         You can also ask for a place instead of joint angles. `arm.move_to` takes the
         **pose vector** of lab 00: `[x, y, z, roll, pitch, yaw]`, the tool's position in mm and how
