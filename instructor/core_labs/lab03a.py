@@ -151,12 +151,12 @@ LAB = [
         """),
     code("""
         def direction(x, y):
-            fig, ax = plt.subplots(figsize=(4, 4))
+            fig, ax = plt.subplots(figsize=(4.5, 4.5))
             ax.plot([0, x], [0, y], "o-", color="#2659a0")
             ax.axhline(0, color="0.8"); ax.axvline(0, color="0.8")
             naive = math.degrees(math.atan(y / x)) if x != 0 else float("nan")
             ax.set(xlim=(-1.1, 1.1), ylim=(-1.1, 1.1), aspect="equal",
-                   title=f"atan(y/x) = {naive:.1f} deg, atan2(y, x) = {math.degrees(math.atan2(y, x)):.1f} deg")
+                   title=f"atan(y/x) = {naive:.1f} deg\\natan2(y, x) = {math.degrees(math.atan2(y, x)):.1f} deg")
             plt.show()
 
 
@@ -218,7 +218,7 @@ LAB = [
                     label=f"elbow {elbow}: q2 = {q2:.1f}, q3 = {q3:.1f} deg")
         ax.plot(*target, "x", color="C3", ms=12, mew=3)
         ax.set(aspect="equal", xlabel="forward from the shoulder [mm]", ylabel="up [mm]")
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=8, loc="upper right")
         plt.show()
         """),
     md("""

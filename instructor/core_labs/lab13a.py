@@ -122,8 +122,9 @@ LAB = [
         counts = (8, 32) if QUICK else (8, 16, 32, 64)
         scores = [circle_score(draw_circle(circle_poses(centre_mm, radius_mm, height_mm, k)),
                                centre_mm, radius_mm, height_mm).mean() for k in counts]
-        plt.plot(counts, scores, "o-")
-        plt.xlabel("number of points n"); plt.ylabel("score [mm]")
+        fig, ax = plt.subplots(figsize=(5, 3))
+        ax.plot(counts, scores, "o-")
+        ax.set(xlabel="number of points n", ylabel="score [mm]", ylim=(0, None))
         plt.show()
         """),
     exercise("13a.1", """
