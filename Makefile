@@ -16,7 +16,7 @@ $(STAMP): environment.txt pyproject.toml setup.py
 	touch $(STAMP)
 
 test: $(STAMP)
-	MUJOCO_GL=egl $(BIN)/python -m pytest tests notebooks $(wildcard assignments) --nbval-lax -p no:cacheprovider
+	MUJOCO_GL=egl $(BIN)/python -m pytest tests notebooks $(wildcard assignments) $(wildcard instructor/answer_keys) --nbval-lax -p no:cacheprovider
 
 lab: $(STAMP)
 	MUJOCO_GL=egl $(BIN)/jupyter lab --notebook-dir=notebooks $$([ "$$(id -u)" = 0 ] && echo --allow-root)
