@@ -2,73 +2,88 @@
 
 Library functions take and return SI units (metres, radians, kilograms, seconds, newton-metres);
 the report's pose vector and the gripper width are millimetres and degrees.
+
+The public API is the table ``API`` below: each name and the module it lives in. It alone drives
+``__all__``, ``dir(meiosis_lab)`` and the lazy loading: a name's module is imported on first use,
+so ``import meiosis_lab`` stays fast and ``ml.workspace.dexterous_shell()`` just works. Adding a
+capability to the public API is one line here.
 """
 
-from .arm import Arm
-from .errors import InputError, JointLimitError, MeiosisError, ModelError, UnreachableError
-from .kinematics import check_joint_limits, fk, fk_frames, ik, ik_batch, ik_nearest, jacobian
-from .model import ArmModel, load_model
-from .orientation import orientation_words, pointing
-from .pose import pose_to_vector, vector_to_pose
-from .rotations import eigen_angle, matrix_to_rpy, rotx, roty, rotz, rpy_to_matrix
-from .singularity import manipulability, singularities
+import importlib
 
 __version__ = "0.1.0"
 
-# Submodules of the public API that pull in heavier libraries (scipy, meshcat, ...) load on first
-# use, so ``import meiosis_lab`` stays fast: ``ml.workspace.dexterous_shell()`` just works.
-_LAZY = ("accuracy", "calibration", "grip", "pick_place", "servo", "simulate", "trajectory", "viz",
-         "workspace", "writing")
-_LAZY_NAMES = {"SimArm": (".sim", "SimArm"), "equations": (".dynamics", "equations"),
-               "RealArm": (".hardware", "RealArm")}  # RealArm: the real arm, on dynamixel-sdk
+# name -> (module, attribute); attribute None: the name is the module (a subpackage a lab uses).
+API = {
+    # the arm, its model and its kinematics (report 5.2-5.4)
+    "Arm": (".arm", "Arm"),
+    "SimArm": (".sim", "SimArm"),
+    "RealArm": (".hardware", "RealArm"),  # the real arm, on dynamixel-sdk
+    "ArmModel": (".model", "ArmModel"),
+    "load_model": (".model", "load_model"),
+    "fk": (".kinematics", "fk"),
+    "fk_frames": (".kinematics", "fk_frames"),
+    "jacobian": (".kinematics", "jacobian"),
+    "ik": (".kinematics", "ik"),
+    "ik_nearest": (".kinematics", "ik_nearest"),
+    "ik_batch": (".kinematics", "ik_batch"),
+    "check_joint_limits": (".kinematics", "check_joint_limits"),
+    "manipulability": (".singularity", "manipulability"),
+    "singularities": (".singularity", "singularities"),
+    "equations": (".dynamics", "equations"),
+    # rotations, the pose vector and orientation in words (report 4.4.2.a)
+    "rotx": (".rotations", "rotx"),
+    "roty": (".rotations", "roty"),
+    "rotz": (".rotations", "rotz"),
+    "rpy_to_matrix": (".rotations", "rpy_to_matrix"),
+    "matrix_to_rpy": (".rotations", "matrix_to_rpy"),
+    "eigen_angle": (".rotations", "eigen_angle"),
+    "pose_to_vector": (".pose", "pose_to_vector"),
+    "vector_to_pose": (".pose", "vector_to_pose"),
+    "describe_pose": (".pose", "describe_pose"),
+    "PoseVector": (".pose", "PoseVector"),
+    "orientation_words": (".orientation", "orientation_words"),
+    "pointing": (".orientation", "pointing"),
+    # errors and warnings
+    "MeiosisError": (".errors", "MeiosisError"),
+    "InputError": (".errors", "InputError"),
+    "UnreachableError": (".errors", "UnreachableError"),
+    "JointLimitError": (".errors", "JointLimitError"),
+    "ModelError": (".errors", "ModelError"),
+    "HardwareError": (".errors", "HardwareError"),
+    "MeiosisWarning": (".errors", "MeiosisWarning"),
+    # subpackages and modules the labs use
+    "accuracy": (".accuracy", None),
+    "calibration": (".calibration", None),
+    "dynamics": (".dynamics", None),
+    "grading": (".grading", None),
+    "grip": (".grip", None),
+    "hardware": (".hardware", None),
+    "pick_place": (".pick_place", None),
+    "servo": (".servo", None),
+    "simulate": (".simulate", None),
+    "symbolic": (".symbolic", None),
+    "trajectory": (".trajectory", None),
+    "viz": (".viz", None),
+    "workspace": (".workspace", None),
+    "write_sim": (".write_sim", None),
+    "writing": (".writing", None),
+}
+
+__all__ = sorted(API)
 
 
 def __getattr__(name):
-    import importlib
+    if name not in API:
+        raise AttributeError(f"module 'meiosis_lab' has no attribute {name!r}; the public names "
+                             f"are in meiosis_lab.API")
+    module, attribute = API[name]
+    value = importlib.import_module(module, __name__)
+    if attribute is not None:
+        value = getattr(value, attribute)
+    globals()[name] = value  # the next look-up does not come here
+    return value
 
-    if name in _LAZY:
-        return importlib.import_module(f".{name}", __name__)
-    if name in _LAZY_NAMES:
-        module, attribute = _LAZY_NAMES[name]
-        return getattr(importlib.import_module(module, __name__), attribute)
-    raise AttributeError(f"module 'meiosis_lab' has no attribute {name!r}")
 
-__all__ = [
-    "Arm",
-    "ArmModel",
-    "InputError",
-    "JointLimitError",
-    "MeiosisError",
-    "ModelError",
-    "RealArm",
-    "SimArm",
-    "UnreachableError",
-    "check_joint_limits",
-    "eigen_angle",
-    "equations",
-    "fk",
-    "fk_frames",
-    "ik",
-    "ik_batch",
-    "ik_nearest",
-    "jacobian",
-    "load_model",
-    "manipulability",
-    "matrix_to_rpy",
-    "orientation_words",
-    "pointing",
-    "pose_to_vector",
-    "rotx",
-    "roty",
-    "rotz",
-    "rpy_to_matrix",
-    "singularities",
-    "vector_to_pose",
-    "accuracy",
-    "calibration",
-    "servo",
-    "trajectory",
-    "viz",
-    "workspace",
-    "writing",
-]
+def __dir__():
+    return sorted(set(globals()) | set(API))

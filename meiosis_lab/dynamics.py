@@ -19,6 +19,7 @@ import math
 
 import numpy as np
 
+from .checks import LARGEST, as_array
 from .codegen import cached_module, source_digest
 from .errors import InputError, ModelError
 from .kinematics import check_q
@@ -38,10 +39,11 @@ def _finger_qpos(model: ArmModel, fingers):
     if fingers is None:
         key = mj.key("home").id
         return ids, mj.key_qpos[key][ids].copy()
-    values = np.broadcast_to(np.asarray(fingers, dtype=float), (2,))
-    if not np.isfinite(values).all():
-        raise InputError(f"finger positions must be finite metres, got {fingers!r}.")
-    return ids, values.copy()
+    values = as_array("fingers", fingers, None, "finger joint positions [m] (left, right)")
+    if values.shape not in ((), (1,), (2,)):
+        raise InputError(f"fingers must be one or two finger joint positions [m], got shape "
+                         f"{values.shape}.")
+    return ids, np.broadcast_to(values, (2,)).copy()
 
 
 def dynamic_numbers(model: ArmModel, fingers=None) -> dict:
@@ -134,12 +136,18 @@ class Dynamics:
 
     # -- evaluation ------------------------------------------------------------------------
     def _call(self, name, rows, *arrays):
-        """Run generated function ``name`` on one state (math) or a batch (numpy)."""
-        single = [_one(a) for a in arrays]
+        """Run generated function ``name`` on one state (math) or a batch (numpy); the arrays
+        are q [rad] and, for ``bias``, qd [rad/s]."""
+        single = [_one(a, k) for k, a in enumerate(arrays)]
         if None not in single:
             out = getattr(self.math, name)(*[x for s in single for x in s])
             return np.array(out).reshape(rows) if rows else out[0]
-        arrays = np.broadcast_arrays(*[check_q(a) for a in arrays])
+        arrays = _state(*arrays)
+        try:
+            arrays = np.broadcast_arrays(*arrays)
+        except ValueError:
+            raise InputError(f"q and qd must have shapes that broadcast together; got "
+                             f"{arrays[0].shape} and {arrays[1].shape}.") from None
         shape = arrays[0].shape[:-1]
         res = getattr(self.np, name)(*[x for a in arrays for x in np.moveaxis(a, -1, 0)])
         out = np.empty(shape + (len(res),))
@@ -151,13 +159,13 @@ class Dynamics:
         """Mass matrix H(q) [kg m²], (..., 6, 6), armature included (eq. 2); q [rad]."""
         if type(q) is np.ndarray and q.shape == (6,) and q.dtype == np.float64:
             v = q.tolist()  # the single-configuration fast path
-            if math.isfinite(sum(v)):
+            if _plain(v, angles=True):
                 return np.fromiter(self._mass(*v), float, 36).reshape(6, 6)
         return self._call("mass_matrix", (6, 6), q)
 
     def bias(self, q, qd):
         """d(q, qd) + G(q) [N m], (..., 6) (eq. 3 and G); q [rad], qd [rad/s]."""
-        v, w = _one(q), _one(qd)
+        v, w = _one(q, 0), _one(qd, 1)
         if v is not None and w is not None:
             return np.fromiter(self.math.bias(*v, *w), float, 6)
         return self._call("bias", (6,), q, qd)
@@ -177,7 +185,7 @@ class Dynamics:
 
     def kinetic(self, q, qd):
         """Kinetic energy ½ qdᵀ H qd [J], (...); q [rad], qd [rad/s]."""
-        qd = check_q(qd)
+        qd = _state(q, qd)[1]
         return 0.5 * np.einsum("...i,...ij,...j->...", qd, self.H(q), qd)
 
     def energy(self, q, qd):
@@ -186,12 +194,12 @@ class Dynamics:
 
     def friction(self, qd):
         """Viscous and Coulomb torques ``(B qd, C sgn(qd))`` [N m], each (..., 6) (eq. 1)."""
-        qd = check_q(qd)
+        qd = check_q(qd, "qd", "joint velocities [rad/s]", angles=False)
         return self.damping * qd, self.frictionloss * np.sign(qd)
 
     def inverse(self, q, qd, qdd, friction: bool = True):
         """Inverse dynamics, eq. 1: tau = H qdd + d + G + B qd + C sgn(qd) [N m], (..., 6)."""
-        qdd = check_q(qdd)
+        qdd = check_q(qdd, "qdd", "joint accelerations [rad/s²]", angles=False)
         tau = np.einsum("...ij,...j->...i", self.H(q), qdd) + self.bias(q, qd)
         if friction:
             viscous, coulomb = self.friction(qd)
@@ -207,7 +215,13 @@ class Dynamics:
             h: step [s] of an integrator that treats damping implicitly, solving
                 (H + h B) qdd = tau - d - G - B qd - C sgn(qd) (MuJoCo's implicitfast).
         """
-        q, qd, tau = np.broadcast_arrays(check_q(q), check_q(qd), check_q(tau))
+        tau = check_q(tau, "tau", "joint torques [N m]", angles=False)
+        try:
+            q, qd, tau = np.broadcast_arrays(*_state(q, qd), tau)
+        except ValueError:
+            raise InputError(f"q, qd and tau must have shapes that broadcast together; got "
+                             f"{np.shape(q)}, {np.shape(qd)} and {tau.shape}.") from None
+        h = float(as_array("h", h, (), "an integrator step [s]"))
         rhs = tau - self.bias(q, qd)
         A = self.H(q)
         if friction:
@@ -220,22 +234,29 @@ class Dynamics:
         return np.stack(np.broadcast_arrays(*res), axis=-1)
 
 
-def _one(x):
-    """The six floats of one state, or None for a batch (or anything to check in full)."""
-    if type(x) is np.ndarray:
-        if x.shape != (6,) or x.dtype != np.float64:
-            return None
+def _state(q, qd=None):
+    """``q`` [rad] (and ``qd`` [rad/s]) through the one input check, named for messages."""
+    out = [check_q(q)]
+    if qd is not None:
+        out.append(check_q(qd, "qd", "joint velocities [rad/s]", angles=False))
+    return out
+
+
+def _plain(values: list, angles: bool) -> bool:
+    """True when six floats need no check: finite, not too large, and (angles) too small to be
+    mistaken for degrees (under two turns); anything else goes through ``check_q``."""
+    limit = 4 * math.pi if angles else LARGEST
+    return all(-limit <= v <= limit for v in values)  # NaN fails the comparison too
+
+
+def _one(x, k: int = 0):
+    """The six floats of one state (``k`` = 0: q, 1: qd), or None for a batch."""
+    if type(x) is np.ndarray and x.shape == (6,) and x.dtype == np.float64:
         values = x.tolist()
-    elif isinstance(x, (list, tuple)) and len(x) == 6:
-        try:
-            values = [float(v) for v in x]
-        except (TypeError, ValueError):
-            return None
-    else:
-        return None
-    if not math.isfinite(sum(values)):
-        check_q(values)  # raises the detailed error
-    return values
+        if _plain(values, k == 0):
+            return values
+    values = (_state(x) if k == 0 else _state(np.zeros(6), x)[1])[-1]
+    return values.tolist() if values.shape == (6,) else None
 
 
 @functools.lru_cache(maxsize=4)

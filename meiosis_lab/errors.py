@@ -1,5 +1,8 @@
 """The kit's exceptions: one base class, so ``except MeiosisError`` catches all of them.
 
+Legal input that is probably a slip (degrees typed as radians, millimetres as metres) gets a
+``MeiosisWarning`` instead.
+
 Every message names the offending value, the allowed range and what to do about it.
 """
 
@@ -10,6 +13,7 @@ __all__ = [
     "JointLimitError",
     "ModelError",
     "HardwareError",
+    "MeiosisWarning",
 ]
 
 
@@ -35,3 +39,7 @@ class ModelError(MeiosisError):
 
 class HardwareError(MeiosisError):
     """A servo, the bus or the serial port failed."""
+
+
+class MeiosisWarning(UserWarning):
+    """Legal input that is probably a mistake, such as joint angles typed in degrees."""

@@ -13,9 +13,12 @@ import math
 
 import numpy as np
 
+from .checks import LARGEST, as_array, degrees_hint, millimetres_hint, warn_if_millimetres
+from .checks import warn_if_degrees
 from .codegen import cached_module, source_digest
 from .errors import InputError, JointLimitError, UnreachableError
 from .model import ArmModel, default_model
+from .orientation import orientation_words
 
 __all__ = ["fk", "fk_frames", "jacobian", "ik", "ik_nearest", "ik_batch", "check_joint_limits",
            "Kinematics", "kinematics_for"]
@@ -57,7 +60,7 @@ class Kinematics:
     # -- forward ---------------------------------------------------------------------------
     def fk_jac(self, q):
         """Tool point (..., 3) [m], rotation (..., 3, 3) and Jacobian (..., 6, 6) at ``q`` [rad]."""
-        q = check_q(q)
+        q = check_q(q, limits=self.limits)
         if q.ndim == 1:
             out = np.array(self.math.fk_jac(*q.tolist()))
             return out[:3], out[3:12].reshape(3, 3), out[12:].reshape(6, 6)
@@ -68,7 +71,7 @@ class Kinematics:
 
     def fk(self, q):
         """Tool point (..., 3) [m] and rotation (..., 3, 3) at ``q`` [rad]."""
-        q = check_q(q)
+        q = check_q(q, limits=self.limits)
         if q.ndim == 1:
             out = self.math.fk(*q.tolist())
             return np.array(out[:3]), np.array(out[3:]).reshape(3, 3)
@@ -77,20 +80,20 @@ class Kinematics:
 
     def frames(self, q):
         """Link points r1..r6 (..., 6, 3) [m] and frames T1..T6 (..., 6, 3, 3) at ``q`` [rad]."""
-        q = check_q(q)
+        q = check_q(q, limits=self.limits)
         out = np.stack(np.broadcast_arrays(*self.np.frames(*np.moveaxis(q, -1, 0))), axis=-1)
         shape = q.shape[:-1]
         return out[..., :18].reshape(shape + (6, 3)), out[..., 18:].reshape(shape + (6, 3, 3))
 
     def violations(self, q):
         """How far each joint of ``q`` (..., 6) [rad] is outside its limits [rad] (0 inside)."""
-        q = check_q(q)
+        q = check_q(q, angles=False)
         return np.maximum(self._lo - q, 0.0) + np.maximum(q - self._hi, 0.0)
 
     def check_limits(self, q) -> np.ndarray:
         """``q`` (..., 6) [rad] if every joint is inside its limits, else ``JointLimitError``
         naming the first joint outside, its value and its range (report 4.3.6.a)."""
-        q = check_q(q)
+        q = check_q(q, angles=False)
         over = self.violations(q)
         if over.any():
             index = np.unravel_index(int(np.argmax(over > 0)), over.shape)
@@ -99,13 +102,15 @@ class Kinematics:
             where = f" (configuration {index[:-1]})" if q.ndim > 1 else ""
             raise JointLimitError(
                 f"joint {j + 1}: {np.degrees(value):.2f} deg is outside its limits {lo:.1f} to "
-                f"{hi:.1f} deg (report 4.3.6.a){where}; nothing moved.")
+                f"{hi:.1f} deg (report 4.3.6.a){where}; nothing moved."
+                + _also(degrees_hint(q, self.limits)))
         return q
 
     # -- inverse ---------------------------------------------------------------------------
     def ik_batch(self, p, R):
         """Every branch for many poses: q (..., 8, 6) [rad] and ok (..., 8)."""
         p, R = check_pose(p, R)
+        warn_if_millimetres(p, self._shoulder(), self._reach())
         args = [p[..., i] for i in range(3)] + [R[..., i, j] for i in range(3) for j in range(3)]
         rows = self.np.ik_all(*args)
         shape = p.shape[:-1]
@@ -133,20 +138,30 @@ class Kinematics:
 
     def ik_nearest(self, p, R, q_ref) -> np.ndarray:
         """The solution inside the limits closest to ``q_ref`` [rad] (Euclidean, joint space)."""
-        q_ref = check_q(q_ref)
+        q_ref = check_q(q_ref, "q_ref", limits=self.limits)
         if q_ref.ndim != 1:
-            raise InputError(f"q_ref must have shape (6,), got {q_ref.shape}.")
+            raise InputError(f"q_ref must be joint angles [rad] of shape (6,), got shape "
+                             f"{q_ref.shape}.")
         solutions = self.ik(p, R)
         return solutions[np.argmin(np.sum((solutions - q_ref) ** 2, axis=1))]
 
+    def _shoulder(self) -> np.ndarray:
+        """Joint 2's axis point on the base axis [m], the centre of the arm's reach."""
+        return np.array([0.0, 0.0, self.lengths["lb"] + self.lengths["l1"]])
+
+    def _reach(self) -> float:
+        """Farthest the tool point can be from the shoulder [m]."""
+        return sum(self.lengths[k] for k in ("l2", "l3", "l4", "l5"))
+
     def _explain(self, p, R, rows):
-        """Raise the error that says why no branch is inside the limits."""
+        """Raise the error that says why no branch is inside the limits, where the asked pose
+        points the gripper, and a unit slip if the point looks like millimetres."""
         D = rows[0][6]
+        aim = f" The asked pose has the gripper {orientation_words(R, at=p * 1e3)}."
         l2, L = self.lengths["l2"], self.lengths["l3"] + self.lengths["l4"]
         if abs(D) > 1.0 + _TOL:
             centre = p - self.lengths["l5"] * R[:, 1]
-            shoulder = np.array([0.0, 0.0, self.lengths["lb"] + self.lengths["l1"]])
-            d = float(np.linalg.norm(centre - shoulder))
+            d = float(np.linalg.norm(centre - self._shoulder()))
             near, far = abs(l2 - L), l2 + L
             gap = (d - far) if d > far else (near - d)
             where = "beyond the arm's reach" if d > far else "inside the arm's inner limit"
@@ -154,7 +169,8 @@ class Kinematics:
                 f"the pose is {gap * 1e3:.1f} mm out of reach: its wrist centre is "
                 f"{d * 1e3:.1f} mm from the shoulder, {where} (the wrist centre can be "
                 f"{near * 1e3:.1f} to {far * 1e3:.1f} mm from it). Move the target closer "
-                f"to the arm's working shell.")
+                f"to the arm's working shell." + aim
+                + _also(millimetres_hint(p, self._shoulder(), self._reach())))
         best, worst = None, None
         for row in rows:
             # each angle at the whole-turn shift nearest to its range
@@ -174,7 +190,7 @@ class Kinematics:
             f"q{j + 1} = {math.degrees(q[j]):.2f} deg, outside its limits {lo:.1f} to "
             f"{hi:.1f} deg (report 4.3.6.a), by {math.degrees(over[j]):.2f} deg"
             + (f" (and {n_more} more joint{'s' if n_more > 1 else ''} outside)" if n_more else "")
-            + ". Choose another orientation, or move the target away from the base.")
+            + ". Choose another orientation, or move the target away from the base." + aim)
 
 
 def _clamp(sympy, w, lo, hi):
@@ -196,31 +212,40 @@ def _header(backend: str) -> str:
             "def clip_unit(x):\n    return -1.0 if x < -1.0 else (1.0 if x > 1.0 else x)\n")
 
 
-def check_q(q) -> np.ndarray:
-    """``q`` as a float array (..., 6) [rad], or ``InputError`` naming what is wrong."""
-    q = np.asarray(q, dtype=float)
-    if q.ndim == 0 or q.shape[-1] != 6:
-        raise InputError(f"joint angles must have shape (..., 6) in radians, got shape {q.shape}.")
-    if not np.isfinite(q).all():
-        raise InputError(f"joint angles contain NaN or infinite values: {q[~np.isfinite(q)][:3]}; "
-                         f"give finite angles in radians.")
+def _also(hint: str) -> str:
+    """A unit-slip hint as a closing sentence of an error message ("" for none)."""
+    return f" {hint[0].upper()}{hint[1:]}." if hint else ""
+
+
+def check_q(q, name: str = "q", what: str = "joint angles [rad]", limits=None,
+            angles: bool = True) -> np.ndarray:
+    """``q`` as a finite float array (..., 6) through the one input check (``checks.as_array``).
+
+    Args:
+        q: joint angles [rad] (or, with ``angles=False``, velocities, torques ...), (..., 6).
+        name, what: the argument's name and what it is, for the error message.
+        limits: joint limits (6, 2) [rad], for the degrees warning.
+        angles: warn (``MeiosisWarning``) when the values look like degrees.
+    """
+    q = as_array(name, q, (..., 6), what)
+    if angles:
+        warn_if_degrees(q, limits, name)
     return q
 
 
 def _one_pose(p, R, tol: float = 1e-6) -> list:
     """One pose as 12 floats ``p_x, p_y, p_z, r_11 ... r_33`` after the checks of
     ``check_pose``, in plain Python (a few microseconds, for the single-pose fast path)."""
-    try:
-        flat = (p.tolist() if isinstance(p, np.ndarray) else [float(x) for x in p])
-        flat += (R.ravel().tolist() if isinstance(R, np.ndarray) else
-                 [float(x) for row in R for x in row])
-    except (TypeError, ValueError) as exc:
-        raise InputError(f"ik takes one pose: p (3,) in metres and R (3, 3); got {p!r}, {R!r}."
-                         ) from exc
-    if len(flat) != 12 or not all(map(math.isfinite, flat)):
+    if not (type(p) is np.ndarray and type(R) is np.ndarray and p.dtype == R.dtype == float
+            and p.shape == (3,) and R.shape == (3, 3)):
+        p, R = check_pose(p, R)
+        if p.shape != (3,) or R.shape != (3, 3):
+            raise InputError(f"ik takes one pose (p of shape (3,), R of shape (3, 3)); got p of "
+                             f"shape {p.shape} and R of shape {R.shape}: use ik_batch for many "
+                             f"poses.")
+    flat = p.tolist() + R.ravel().tolist()
+    if not all(-LARGEST <= x <= LARGEST for x in flat):  # NaN fails the comparison too
         check_pose(p, R)  # raises the detailed error
-        raise InputError(f"ik takes one pose (p of shape (3,), R of shape (3, 3)); got p of "
-                         f"shape {np.shape(p)}: use ik_batch for many poses.")
     _, _, _, a0, b0, c0, a1, b1, c1, a2, b2, c2 = flat  # rows of R; columns (a, b, c)
     if (abs(a0 * a0 + a1 * a1 + a2 * a2 - 1.0) > tol or abs(b0 * b0 + b1 * b1 + b2 * b2 - 1.0) > tol
             or abs(c0 * c0 + c1 * c1 + c2 * c2 - 1.0) > tol or abs(a0 * b0 + a1 * b1 + a2 * b2) > tol
@@ -234,11 +259,7 @@ def check_pose(p, R):
     """``p`` (..., 3) [m] and rotation ``R`` (..., 3, 3) as float arrays, or ``InputError``."""
     from .rotations import check_rotation
 
-    p = np.asarray(p, dtype=float)
-    if p.ndim == 0 or p.shape[-1] != 3:
-        raise InputError(f"the tool point p must have shape (..., 3) in metres, got {p.shape}.")
-    if not np.all(np.isfinite(p)):
-        raise InputError("the tool point p contains NaN or infinite values.")
+    p = as_array("the tool point p", p, (..., 3), "a point [m]")
     R = check_rotation(R, "R")
     if R.shape[:-2] != p.shape[:-1]:
         p, R = np.broadcast_to(p, np.broadcast_shapes(p.shape[:-1], R.shape[:-2]) + (3,)), \
@@ -288,11 +309,11 @@ def fk(q, tool=None, model: ArmModel | None = None):
     kin = kinematics_for(model)
     p, R = kin.fk(q)
     if tool is not None:
-        offset = kin.model.marker_tip if isinstance(tool, str) and tool == "marker_tip" else \
-            np.asarray(tool, dtype=float)
-        if offset.shape != (3,) or not np.all(np.isfinite(offset)):
-            raise InputError(f"tool must be None, 'marker_tip' or a finite (3,) offset in "
-                             f"metres, got {tool!r}.")
+        if isinstance(tool, str) and tool != "marker_tip":
+            raise InputError(f"tool must be None, 'marker_tip' or an offset (3,) [m] in the tool "
+                             f"frame; got {tool!r}.")
+        offset = kin.model.marker_tip if isinstance(tool, str) else \
+            as_array("tool", tool, (3,), "None, 'marker_tip' or an offset in the tool frame [m]")
         p = p + R @ offset
     return p, R
 

@@ -56,7 +56,8 @@ def pointing(direction: str, at, jaw: float = 0.0, toward=None) -> np.ndarray:
         toward: the point ``[x, y, z]`` [mm] the gripper points at, for ``direction="toward"``.
 
     Returns:
-        The report's pose vector ``[x, y, z, roll, pitch, yaw]`` [mm, deg], for ``move_to``.
+        The report's pose vector ``[x, y, z, roll, pitch, yaw]`` [mm, deg] (a ``PoseVector``, which
+        prints its direction in words), for ``move_to`` and wherever a pose vector is taken.
     """
     at = _vector3("at", at)
     radial = _radial(at * 1e-3)
@@ -86,7 +87,10 @@ def pointing(direction: str, at, jaw: float = 0.0, toward=None) -> np.ndarray:
     c, s = np.cos(np.radians(jaw)), np.sin(np.radians(jaw))
     x_axis = c * across + s * np.cross(approach, across)
     R = np.column_stack([x_axis, approach, np.cross(x_axis, approach)])
-    return np.concatenate([at, np.degrees(matrix_to_rpy(R)) + 0.0])  # + 0.0: no "-0"
+    from .pose import PoseVector  # pose builds on this module
+
+    vector = np.concatenate([at, np.degrees(matrix_to_rpy(R)) + 0.0])  # + 0.0: no "-0"
+    return vector.view(PoseVector)
 
 
 def _elevation_azimuth(approach, radial):

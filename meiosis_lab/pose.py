@@ -3,35 +3,79 @@
 Position of the tool point in the base frame in millimetres, orientation as fixed-axis
 roll-pitch-yaw in degrees, ``R = Rz(yaw) Ry(pitch) Rx(roll)``. This is the one boundary where
 the kit converts to the units people type; everything behind it is metres and radians.
+
+``pose_to_vector`` gives a ``PoseVector``: a plain numpy array in every calculation, whose printed
+form also says where the gripper points (``describe_pose``), because three angles alone do not.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from .checks import as_array
 from .errors import InputError
+from .orientation import orientation_words
 from .rotations import check_rotation, matrix_to_rpy, rpy_to_matrix
 
-__all__ = ["pose_to_vector", "vector_to_pose"]
+__all__ = ["pose_to_vector", "vector_to_pose", "describe_pose", "PoseVector"]
 
 
-def pose_to_vector(p, R) -> np.ndarray:
+class PoseVector(np.ndarray):
+    """Pose vectors (..., 6) [mm, deg] that print where the gripper points.
+
+    Indexing and numpy's functions work as on any array; the result of arithmetic (``v + 1``,
+    ``np.round(v)``) is a plain ``numpy.ndarray``, since it need not be a pose any more.
+    """
+
+    def __array_wrap__(self, array, context=None, return_scalar=False):
+        array = np.asarray(array).view(np.ndarray)
+        return array[()] if return_scalar else array
+
+    def _words(self) -> str:
+        return describe_pose(self.view(np.ndarray)) if self.shape == (6,) else ""
+
+    def __repr__(self) -> str:
+        plain = repr(self.view(np.ndarray))
+        return f"{plain}  # {self._words()}" if self.shape == (6,) else plain
+
+    def __str__(self) -> str:
+        plain = str(self.view(np.ndarray))
+        return f"{plain} ({self._words()})" if self.shape == (6,) else plain
+
+
+def describe_pose(v) -> str:
+    """Where a pose vector ``[x, y, z (mm), roll, pitch, yaw (deg)]`` puts the tool, in words.
+
+    For example ``describe_pose([0, 300, 100, -90, 0, 0])`` is ``"tool point at (0, 300, 100) mm,
+    pointing straight down at the table, jaws along x"``.
+    """
+    v = as_array("the pose vector", v, (6,), "[x, y, z (mm), roll, pitch, yaw (deg)]")
+    p, R = vector_to_pose(v)
+    x, y, z = (f"{c:.0f}" if abs(c) >= 0.5 else "0" for c in v[:3])
+    return f"tool point at ({x}, {y}, {z}) mm, {orientation_words(R, at=v[:3])}"
+
+
+def pose_to_vector(p, R) -> PoseVector:
     """Tool point ``p`` (..., 3) [m] and rotation ``R`` (..., 3, 3) to pose vectors (..., 6)
-    ``[x, y, z] mm, [roll, pitch, yaw] deg``. At gimbal lock (pitch = +-90 deg) roll is 0."""
-    p = np.asarray(p, dtype=float)
-    if p.ndim == 0 or p.shape[-1] != 3 or not np.isfinite(p).all():
-        raise InputError(f"p must be finite with shape (..., 3) in metres, got shape {p.shape}.")
+    ``[x, y, z] mm, [roll, pitch, yaw] deg``. At gimbal lock (pitch = +-90 deg) roll is 0.
+
+    The result prints where the gripper points (``describe_pose``) and computes as an array.
+    """
+    p = as_array("p", p, (..., 3), "tool points [m]")
     R = check_rotation(R)
-    return np.concatenate([p * 1e3, np.degrees(matrix_to_rpy(R))], axis=-1)
+    try:
+        shape = np.broadcast_shapes(p.shape[:-1], R.shape[:-2])
+    except ValueError:
+        raise InputError(f"p (..., 3) and R (..., 3, 3) must have leading shapes that broadcast "
+                         f"together; got {p.shape} and {R.shape}.") from None
+    rpy = np.degrees(matrix_to_rpy(np.broadcast_to(R, shape + (3, 3))))
+    v = np.concatenate([np.broadcast_to(p, shape + (3,)) * 1e3, rpy], axis=-1)
+    return v.view(PoseVector)
 
 
 def vector_to_pose(v):
     """Pose vectors (..., 6) ``[x, y, z] mm, [roll, pitch, yaw] deg`` to ``(p [m], R)``."""
-    v = np.asarray(v, dtype=float)
-    if v.ndim == 0 or v.shape[-1] != 6:
-        raise InputError(f"a pose vector has six elements [x, y, z (mm), roll, pitch, yaw "
-                         f"(deg)] (report 4.4.2.a); got shape {v.shape}.")
-    if not np.isfinite(v).all():
-        raise InputError(f"the pose vector {v.tolist()} has NaN or infinite elements.")
+    v = as_array("the pose vector", v, (..., 6),
+                 "six elements [x, y, z (mm), roll, pitch, yaw (deg)] (report 4.4.2.a)")
     roll, pitch, yaw = np.radians(np.moveaxis(v[..., 3:], -1, 0))
     return v[..., :3] * 1e-3, rpy_to_matrix(roll, pitch, yaw)

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .checks import as_array
 from .errors import InputError
 
 __all__ = [
@@ -38,7 +39,7 @@ def _elementary(angle, axis: int):
         c, s = sympy.cos(angle), sympy.sin(angle)
         rows = _entries(c, s, 1, 0, axis)
         return sympy.Matrix(rows)
-    angle = np.asarray(angle, dtype=float)
+    angle = as_array("the angle", angle, None, "angles [rad]")
     c, s = np.cos(angle), np.sin(angle)
     one, zero = np.ones_like(c), np.zeros_like(c)
     rows = _entries(c, s, one, zero, axis)
@@ -72,6 +73,14 @@ def rpy_to_matrix(roll, pitch, yaw):
     """Fixed-axis roll-pitch-yaw [rad] to ``R = Rz(yaw) @ Ry(pitch) @ Rx(roll)`` (report 4.4.2.a)."""
     if any(_is_symbolic(a) for a in (roll, pitch, yaw)):
         return rotz(yaw) * roty(pitch) * rotx(roll)
+    roll, pitch, yaw = (as_array(name, a, None, "angles [rad]")
+                        for name, a in (("roll", roll), ("pitch", pitch), ("yaw", yaw)))
+    try:
+        shape = np.broadcast_shapes(roll.shape, pitch.shape, yaw.shape)
+    except ValueError:
+        raise InputError(f"roll, pitch and yaw must have shapes that broadcast together; got "
+                         f"{roll.shape}, {pitch.shape} and {yaw.shape}.") from None
+    roll, pitch, yaw = (np.broadcast_to(a, shape) for a in (roll, pitch, yaw))
     return rotz(yaw) @ roty(pitch) @ rotx(roll)
 
 
@@ -82,7 +91,7 @@ def matrix_to_rpy(R, gimbal_tol: float = 1e-9) -> np.ndarray:
     [-pi/2, pi/2]. At gimbal lock (``|cos(pitch)| < gimbal_tol``) roll and yaw turn about the
     same axis; the convention then sets roll = 0 and puts the whole turn into yaw.
     """
-    R = np.asarray(R, dtype=float)
+    R = check_rotation(R)
     sp = np.clip(-R[..., 2, 0], -1.0, 1.0)
     cp = np.hypot(R[..., 0, 0], R[..., 1, 0])
     pitch = np.arctan2(sp, cp)
@@ -101,7 +110,7 @@ def axis_angle(R) -> tuple[np.ndarray, np.ndarray]:
     with ``v`` the skew part is accurate across the whole range. Near pi the axis is read
     from the symmetric part ``(R + R^T) / 2 = cos(a) I + (1 - cos(a)) u u^T``.
     """
-    R = np.asarray(R, dtype=float)
+    R = check_rotation(R)
     v = 0.5 * np.stack([R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0],
                         R[..., 1, 0] - R[..., 0, 1]], axis=-1)
     sin_a = np.linalg.norm(v, axis=-1)
@@ -132,7 +141,12 @@ def eigen_angle(R_a, R_b) -> np.ndarray:
     The "eigen angle" of the report's accuracy requirements (4.3.3, 4.3.4): the angle of the
     axis-angle form of ``R_a^T R_b``. Shapes (..., 3, 3) broadcast.
     """
-    R_a, R_b = np.asarray(R_a, dtype=float), np.asarray(R_b, dtype=float)
+    R_a, R_b = check_rotation(R_a, "R_a"), check_rotation(R_b, "R_b")
+    try:
+        np.broadcast_shapes(R_a.shape, R_b.shape)
+    except ValueError:
+        raise InputError(f"R_a and R_b must have shapes that broadcast together; got "
+                         f"{R_a.shape} and {R_b.shape}.") from None
     return axis_angle(np.swapaxes(R_a, -1, -2) @ R_b)[1]
 
 
@@ -142,11 +156,7 @@ def check_rotation(R, name: str = "R", tol: float = 1e-6) -> np.ndarray:
     A rotation has orthonormal columns (``R^T R = I``) and ``det R = (c0 x c1) . c2 = +1``, both
     to ``tol``; finite entries only.
     """
-    R = np.asarray(R, dtype=float)
-    if R.ndim < 2 or R.shape[-2:] != (3, 3):
-        raise InputError(f"{name} must have shape (..., 3, 3), got {R.shape}.")
-    if not np.isfinite(R).all():
-        raise InputError(f"{name} has NaN or infinite entries; give a finite rotation matrix.")
+    R = as_array(name, R, (..., 3, 3), "a rotation matrix")
     c = [R[..., :, k] for k in range(3)]
     error = np.zeros(R.shape[:-2])
     for i in range(3):

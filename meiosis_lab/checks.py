@@ -1,0 +1,172 @@
+"""The one input check: every public function turns its arguments into arrays here.
+
+``as_array`` gives back a float array of the expected shape, or raises ``InputError`` naming the
+argument, what it got and what it expects: a string, a ragged nested list, complex numbers,
+booleans, the wrong shape, NaN, infinity, or numbers too large to compute with (beyond
+``LARGEST``; a square of 1e300 already overflows).
+
+It also catches the two unit slips students make, as a ``MeiosisWarning`` where the input is
+legal (``warn_if_degrees``, ``warn_if_millimetres``): joint angles typed in degrees where the
+library takes radians, and a tool point typed in millimetres where it takes metres.
+"""
+
+from __future__ import annotations
+
+import math
+import pathlib
+import sys
+import warnings
+
+import numpy as np
+
+from .errors import InputError, MeiosisWarning
+
+__all__ = ["as_array", "as_number", "LARGEST", "degrees_hint", "millimetres_hint",
+           "warn_if_degrees", "warn_if_millimetres"]
+
+LARGEST = 1e9  # [any unit] largest magnitude accepted: 1e9 m or rad is past any arm, squares stay finite
+_TURNS = 2.0   # joint angles beyond this many turns can only be degrees
+_MM_FACTOR = 20.0  # a tool point this many reaches away, that fits as millimetres, is millimetres
+_PACKAGE = str(pathlib.Path(__file__).resolve().parent)
+
+
+def _describe(value) -> str:
+    """A short description of what was passed, for messages."""
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _shape_words(shape) -> str:
+    return "(" + ", ".join("..." if s is Ellipsis else str(s) for s in shape) + \
+        ("," if len(shape) == 1 else "") + ")"
+
+
+def _shape_ok(actual: tuple, shape: tuple) -> bool:
+    if shape and shape[0] is Ellipsis:
+        tail = shape[1:]
+        return len(actual) >= max(len(tail), 1) and _match(actual[len(actual) - len(tail):], tail)
+    return len(actual) == len(shape) and _match(actual, shape)
+
+
+def _match(actual, shape) -> bool:
+    return all(s is None or a == s for a, s in zip(actual, shape))
+
+
+def as_array(name: str, value, shape: tuple | None = None, expects: str = "numbers",
+             largest: float = LARGEST) -> np.ndarray:
+    """``value`` as a finite float array of ``shape``, or ``InputError`` naming ``name``.
+
+    Args:
+        name: the argument's name as the caller knows it (``"q"``, ``"the tool point p"``).
+        value: what the caller passed: a number, a list, a nested list or an array.
+        shape: the expected shape; ``None`` for any size along an axis, a leading ``...`` for
+            any number of leading (batch) axes, e.g. ``(..., 6)``; ``None`` accepts any shape.
+        expects: what the argument is, with its unit, for the message (``"joint angles [rad]"``).
+        largest: the largest magnitude accepted.
+
+    Returns:
+        A float64 array (a copy only when the input was not already one).
+
+    Raises:
+        InputError: with the argument's name, what it got and what it expects.
+    """
+    want = expects + (f" of shape {_shape_words(shape)}" if shape is not None else "")
+    if isinstance(value, (str, bytes)):
+        raise InputError(f"{name} must be {want}; got the text {_describe(value)}. Type numbers "
+                         f"without quotes.")
+    try:
+        array = np.asarray(value)
+    except (ValueError, TypeError):  # ragged nested lists, objects numpy cannot read
+        raise InputError(f"{name} must be {want}; got {_describe(value)}, which is not a "
+                         f"rectangular block of numbers (rows of unequal length?).") from None
+    kind = array.dtype.kind
+    if kind == "c":
+        raise InputError(f"{name} must be {want}: real numbers; got complex numbers "
+                         f"{_describe(value)}. Take the real part (np.real) if it is meant.")
+    if kind not in "iuf":
+        what = "True/False values" if kind == "b" else f"{_describe(value)} (not numbers)"
+        raise InputError(f"{name} must be {want}; got {what}.")
+    if shape is not None and not _shape_ok(array.shape, tuple(shape)):
+        raise InputError(f"{name} must be {want}; got shape {array.shape}: "
+                         f"{_describe(value)}.")
+    array = array.astype(float, copy=False)
+    if array.size and not np.isfinite(array).all():
+        bad = np.argwhere(~np.isfinite(array))[0]
+        where = f" at index {tuple(int(i) for i in bad)}" if array.ndim else ""
+        raise InputError(f"{name} must be {want}, with no NaN or infinite values; got "
+                         f"{array[tuple(bad)]}{where}. Check the calculation that made it.")
+    if array.size and np.max(np.abs(array)) > largest:
+        raise InputError(f"{name} must be {want} of magnitude at most {largest:g}; got "
+                         f"{np.max(np.abs(array)):g}, too large to compute with.")
+    return array
+
+
+def as_number(name: str, value, expects: str = "a number", low: float = -LARGEST,
+              high: float = LARGEST) -> float:
+    """``value`` as one finite float in [``low``, ``high``], or ``InputError`` naming ``name``."""
+    number = float(as_array(name, value, (), expects))
+    if not low <= number <= high:
+        raise InputError(f"{name} must be {expects} in [{low:g}, {high:g}]; got {number:g}.")
+    return number
+
+
+def _caller_level() -> int:
+    """The ``stacklevel`` of the first frame outside the package, so warnings point at the
+    student's line."""
+    frame, level = sys._getframe(1), 1
+    while frame is not None and frame.f_code.co_filename.startswith(_PACKAGE):
+        frame, level = frame.f_back, level + 1
+    return level
+
+
+def degrees_hint(q: np.ndarray, limits: np.ndarray | None) -> str:
+    """The unit-slip sentence if joint angles ``q`` (..., 6) look like degrees, else ``""``.
+
+    They do when some angle is beyond a few turns, or when some joint is outside its
+    ``limits`` (6, 2) [rad] while every joint would be inside them read as degrees.
+    """
+    if not q.size:
+        return ""
+    beyond = np.max(np.abs(q)) > _TURNS * 2 * math.pi
+    fits = False
+    if limits is not None:
+        lo, hi = limits[:, 0], limits[:, 1]
+        outside = ((q < lo - 1e-9) | (q > hi + 1e-9)).any(-1)
+        as_rad = np.radians(q)
+        fits = bool((outside & ((as_rad >= lo) & (as_rad <= hi)).all(-1)).any())
+    if not (beyond or fits):
+        return ""
+    return ("these look like degrees: use np.radians(...) (the library takes joint angles in "
+            "radians)")
+
+
+def millimetres_hint(p: np.ndarray, centre, reach: float) -> str:
+    """The unit-slip sentence if tool points ``p`` (..., 3) [m] look like millimetres, else "".
+
+    They do when some point is many times farther than ``reach`` [m] from ``centre`` [m] yet
+    within reach read as millimetres.
+    """
+    if not p.size:
+        return ""
+    d = np.linalg.norm(p - np.asarray(centre), axis=-1)
+    d_mm = np.linalg.norm(p * 1e-3 - np.asarray(centre), axis=-1)
+    if not ((d > _MM_FACTOR * reach) & (d_mm <= 2 * reach)).any():
+        return ""
+    return ("these look like millimetres: the library takes metres (the pose vector takes mm); "
+            "divide by 1000")
+
+
+def warn_if_degrees(q: np.ndarray, limits: np.ndarray | None, name: str = "q") -> None:
+    """Warn (``MeiosisWarning``) when joint angles ``q`` [rad] look like degrees."""
+    hint = degrees_hint(q, limits)
+    if hint:
+        warnings.warn(f"{name} = {_describe(q.tolist())}: {hint}.", MeiosisWarning,
+                      stacklevel=_caller_level())
+
+
+def warn_if_millimetres(p: np.ndarray, centre, reach: float, name: str = "p") -> None:
+    """Warn (``MeiosisWarning``) when tool points ``p`` [m] look like millimetres."""
+    hint = millimetres_hint(p, centre, reach)
+    if hint:
+        warnings.warn(f"{name} = {_describe(p.tolist())}: {hint}.", MeiosisWarning,
+                      stacklevel=_caller_level())
