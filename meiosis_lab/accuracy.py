@@ -25,6 +25,7 @@ import itertools
 
 import numpy as np
 
+from .checks import as_array, as_number
 from .errors import InputError
 from .kinematics import check_q, fk, ik_batch, jacobian, kinematics_for
 from .rotations import eigen_angle
@@ -37,6 +38,7 @@ __all__ = ["JOINT_ERROR_BUDGET", "REPEATABILITY_POSITION", "REPEATABILITY_ORIENT
 JOINT_ERROR_BUDGET = np.radians([0.025, 0.025, 0.03, 0.29, 0.29, 0.29])  # [rad] 4.3.4.a-c
 REPEATABILITY_POSITION = (0.1e-3, 1.5e-3)                                   # [m] 4.3.4
 REPEATABILITY_ORIENTATION = np.radians(4.0)                                 # [rad] 4.3.4
+_MAX_SAMPLES = 10**6  # Monte Carlo samples at most: 10^6 take about a second
 _CORNERS = np.array(list(itertools.product((-1.0, 1.0), repeat=6)))       # (64, 6)
 
 
@@ -58,10 +60,12 @@ class ToolError:
 
 
 def _budget(delta):
-    delta = JOINT_ERROR_BUDGET if delta is None else np.asarray(delta, dtype=float)
-    if delta.shape != (6,) or not np.isfinite(delta).all() or (delta < 0).any():
-        raise InputError(f"the joint error budget must be 6 finite non-negative angles in "
-                         f"radians, got {delta!r}.")
+    if delta is None:
+        return JOINT_ERROR_BUDGET
+    delta = as_array("delta", delta, (6,), "the joint error budget [rad]")
+    if (delta < 0).any():
+        raise InputError(f"the joint error budget delta must be 6 non-negative angles [rad], "
+                         f"got {delta.tolist()}.")
     return delta
 
 
@@ -73,7 +77,7 @@ def linear_error(q, delta=None, model=None) -> ToolError:
         delta: joint error bounds [rad], (6,) (default: the report's budget, 4.3.4.a-c).
     """
     delta = _budget(delta)
-    J = jacobian(check_q(q), model)
+    J = jacobian(check_q(q, angles=False), model)
     e = _CORNERS * delta                                           # (64, 6)
     dv = np.einsum("...ij,kj->...ki", J[..., :3, :], e)           # (..., 64, 3)
     dw = np.einsum("...ij,kj->...ki", J[..., 3:, :], e)
@@ -84,7 +88,7 @@ def covariance(q, delta=None, model=None):
     """Tool position and rotation covariances (..., 3, 3) [m^2], [rad^2] for independent joint
     errors uniform on ``[-delta_i, delta_i]``: ``Sigma = J diag(delta^2 / 3) J^T``."""
     delta = _budget(delta)
-    J = jacobian(check_q(q), model)
+    J = jacobian(check_q(q, angles=False), model)
     S = J * (delta**2 / 3.0)
     C = S @ np.swapaxes(J, -1, -2)
     return C[..., :3, :3], C[..., 3:, 3:]
@@ -98,11 +102,12 @@ def monte_carlo(q, delta=None, n: int = 2000, seed: int = 0, model=None, tool=No
         and ``rms`` as ``ToolError``s, and ``linear`` (the corner bound, for comparison).
     """
     delta = _budget(delta)
-    q = check_q(q)
+    q = check_q(q, angles=False)
     if q.shape != (6,):
         raise InputError(f"monte_carlo takes one configuration q of shape (6,), got {q.shape}.")
-    if not isinstance(n, (int, np.integer)) or n < 1:
-        raise InputError(f"n must be a positive number of samples, got {n!r}.")
+    if not isinstance(n, (int, np.integer)) or isinstance(n, bool) or not 1 <= n <= _MAX_SAMPLES:
+        raise InputError(f"n must be a whole number of samples from 1 to {_MAX_SAMPLES}, got "
+                         f"{n!r}.")
     e = np.random.default_rng(seed).uniform(-1.0, 1.0, (n, 6)) * delta
     p0, R0 = fk(q, tool, model)
     p, R = fk(q + e, tool, model)
@@ -120,8 +125,11 @@ def error_map(section, delta=None, n_orientations: int = 32, model=None) -> Tool
     inside the limits of ``n_orientations`` rotations are collected and the largest
     ``linear_error`` among them is kept; unreachable points are NaN.
     """
-    from .workspace import orientations
+    from .workspace import CrossSection, orientations
 
+    if not isinstance(section, CrossSection):
+        raise InputError(f"error_map takes a workspace.CrossSection (from cross_section), got "
+                         f"{type(section).__name__}.")
     delta = _budget(delta)
     L = kinematics_for(model).lengths
     iz, ir = np.nonzero(section.reachable)
@@ -152,13 +160,17 @@ def required_reductions(delta=None, ticks: float = 1.0, model=None) -> np.ndarra
     servo error inside its budget ``delta`` [rad] (default 4.3.4's). One tick is the
     budget's own convention: the wrist's 0.29° is one AX-12A tick at N = 1."""
     delta = _budget(delta)
-    if not ticks > 0:
-        raise InputError(f"ticks must be a positive number of servo ticks, got {ticks!r}.")
+    ticks = as_number("ticks", ticks, "a number of servo ticks", 0.0, 1e6)
+    if ticks == 0:
+        raise InputError("ticks must be a positive number of servo ticks, got 0.")
     return ticks * kinematics_for(model).model.ax12a["resolution"] / delta
 
 
 def meets_repeatability(error: ToolError) -> bool:
     """True when every finite position error is <= 1.5 mm and every eigen angle <= 4° (4.3.4)."""
+    if not isinstance(error, ToolError):
+        raise InputError(f"meets_repeatability takes a ToolError (from linear_error, "
+                         f"monte_carlo or error_map), got {type(error).__name__}.")
     pos = np.asarray(error.position, dtype=float)
     ang = np.asarray(error.orientation, dtype=float)
     return bool(np.nanmax(pos) <= REPEATABILITY_POSITION[1] and

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .checks import as_array, as_number
 from .errors import InputError
 from .rotations import check_rotation, matrix_to_rpy
 
@@ -37,10 +38,7 @@ def _radial(at_m) -> np.ndarray:
 
 
 def _vector3(name: str, value) -> np.ndarray:
-    v = np.asarray(value, dtype=float)
-    if v.shape != (3,) or not np.isfinite(v).all():
-        raise InputError(f"{name} must be three finite numbers [x, y, z] in mm, got {value!r}.")
-    return v
+    return as_array(name, value, (3,), "three finite numbers [x, y, z] [mm]")
 
 
 def pointing(direction: str, at, jaw: float = 0.0, toward=None) -> np.ndarray:
@@ -59,6 +57,9 @@ def pointing(direction: str, at, jaw: float = 0.0, toward=None) -> np.ndarray:
         The report's pose vector ``[x, y, z, roll, pitch, yaw]`` [mm, deg] (a ``PoseVector``, which
         prints its direction in words), for ``move_to`` and wherever a pose vector is taken.
     """
+    if not isinstance(direction, str):
+        raise InputError(f"direction must be one of {', '.join(DIRECTIONS)} (a word in quotes); "
+                         f"got {direction!r}.")
     at = _vector3("at", at)
     radial = _radial(at * 1e-3)
     left = np.cross(_UP, radial)
@@ -77,9 +78,7 @@ def pointing(direction: str, at, jaw: float = 0.0, toward=None) -> np.ndarray:
         approach = approaches[direction]
     else:
         raise InputError(f"direction must be one of {', '.join(DIRECTIONS)}; got {direction!r}.")
-    jaw = float(jaw)
-    if not np.isfinite(jaw):
-        raise InputError(f"jaw must be a finite angle in degrees, got {jaw!r}.")
+    jaw = as_number("jaw", jaw, "a turn of the jaws [deg]")
     across = np.cross(approach, _UP)
     if np.linalg.norm(across) < 1e-9:  # vertical approach: level jaws across the radial line
         across = np.cross(radial, _UP)

@@ -52,7 +52,7 @@ def manipulability(q, model=None) -> np.ndarray:
 
 def singularities(q, model=None) -> Singularity:
     """How far configurations ``q`` (..., 6) [rad] are from each singular set."""
-    q = check_q(q)
+    q = check_q(q, angles=False)
     kin = kinematics_for(model)
     p, R, J = kin.fk_jac(q)
     centre = p - kin.lengths["l5"] * R[..., :, 1]

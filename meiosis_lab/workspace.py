@@ -24,6 +24,7 @@ import time
 
 import numpy as np
 
+from .checks import as_array, as_number
 from .errors import InputError
 from .kinematics import kinematics_for
 
@@ -33,6 +34,7 @@ __all__ = ["orientations", "straight_wrist", "CrossSection", "cross_section", "S
 
 _TOL = 1e-9      # [rad] the same tolerance as ik_batch's limit test
 _BATCH = 32768   # poses per ik_batch call: fast in cache
+_MAX_ORIENTATIONS = 10**6  # rotations per grid at most (72 MB)
 
 
 def _frame(u):
@@ -46,8 +48,9 @@ def _frame(u):
 def orientations(n: int = 1000) -> np.ndarray:
     """``n`` quasi-uniform rotations (n, 3, 3) (the module's Hopf grid) in a fixed shuffled
     order, so that any first chunk covers the sphere."""
-    if not isinstance(n, (int, np.integer)) or n < 1:
-        raise InputError(f"the number of orientations must be a positive integer, got {n!r}.")
+    if not isinstance(n, (int, np.integer)) or isinstance(n, bool) or not 1 <= n <= _MAX_ORIENTATIONS:
+        raise InputError(f"the number of orientations must be a whole number from 1 to "
+                         f"{_MAX_ORIENTATIONS}, got {n!r}.")
     k = np.arange(n)
     z, phi = 1.0 - (2 * k + 1) / n, k * math.pi * (3.0 - math.sqrt(5.0))
     u = np.stack([np.sqrt(1 - z**2) * np.cos(phi), np.sqrt(1 - z**2) * np.sin(phi), z], -1)
@@ -81,6 +84,7 @@ def straight_wrist(points, model=None) -> np.ndarray:
     """Rotations (P, 2, 3, 3) putting the tool at ``points`` (P, 3) [m] (plane x = 0) with a
     straight wrist (q5 = 0), one per elbow: ``e`` at angle ``atan2(z, r) +- acos((l2^2 + d^2 -
     L'^2) / (2 l2 d))``, L' = l3 + l4 + l5, and ``R[:, 1] = (p - e) / L'``; else the identity."""
+    points = as_array("points", points, (None, 3), "tool points [m] in the plane x = 0")
     L = kinematics_for(model).lengths
     l2, ln = L["l2"], L["l3"] + L["l4"] + L["l5"]
     r, h = points[:, 1], points[:, 2] - L["lb"] - L["l1"]
@@ -145,9 +149,8 @@ class CrossSection:
 def _check_limits(limits, model_limits, wrist_tolerance):
     """``limits`` as (6, 2) [rad] or None (the model's), q5's range widened to 0 if asked."""
     if limits is not None:
-        limits = np.asarray(limits, float)
-        if limits.shape != (6, 2) or not np.isfinite(limits).all() or \
-                (limits[:, 0] > limits[:, 1]).any():
+        limits = as_array("limits", limits, (6, 2), "joint limits (lower, upper) [rad]")
+        if (limits[:, 0] > limits[:, 1]).any():
             raise InputError(f"limits must be finite (lower, upper) rows in radians, shape "
                              f"(6, 2); got {limits.tolist()!r}.")
     if wrist_tolerance:
@@ -208,6 +211,8 @@ def cross_section(resolution: float = 0.005, n_orientations: int = 1000, limits=
     kin = kinematics_for(model)
     L, shoulder = kin.lengths, kin.lengths["lb"] + kin.lengths["l1"]
     limits = _check_limits(limits, kin.limits, wrist_tolerance)
+    z_min = as_number("z_min", z_min, "a height above the shoulder [m]")
+    coarse = as_number("coarse", coarse, "a grid spacing [m]", 0.0, 1.0)
     reach = L["l2"] + L["l3"] + L["l4"] + L["l5"]                 # [m] tool reach from the shoulder
     if not -shoulder - 1e-12 <= z_min <= 0.0:
         raise InputError(f"z_min must be in [-(lb + l1), 0] = [{-shoulder:.4f}, 0] m, "
@@ -253,8 +258,15 @@ class Shell:
     resolution: float
 
 
+def _check_section(section) -> None:
+    if not isinstance(section, CrossSection):
+        raise InputError(f"section must be a CrossSection (from cross_section), got "
+                         f"{type(section).__name__}.")
+
+
 def shell_of(section: CrossSection) -> Shell:
     """The shell of a section: the largest gap between the distances of non-dexterous points."""
+    _check_section(section)
     d = section.distance
     bad, good = np.sort(d[~section.dexterous]), np.sort(d[section.dexterous])
     good = good[~np.isin(good, bad)]                   # a tie with a non-dexterous point is out
@@ -305,6 +317,7 @@ def limit_study(resolution: float = 0.01, n_orientations: int = 1000, move: floa
     "none": Shell}`` ("none": no joint limits, reach alone). A limit bounds the inner (outer)
     radius when moving it moves that radius (``bounding_limits``)."""
     base = kinematics_for(model).limits
+    move = as_number("move", move, "a limit move [rad]", 0.0, math.pi)
 
     def shell(lim):
         return shell_of(cross_section(resolution, n_orientations, lim, model,
@@ -354,8 +367,10 @@ def point_cloud(section: CrossSection, which: str = "dexterous", spacing: float 
                 model=None) -> np.ndarray:
     """The region swept about the base axis as points (n, 3) [m], about ``spacing`` [m] apart,
     for ``viz.Viewer().points("workspace", point_cloud(section))``."""
-    if which not in ("dexterous", "reachable"):
+    _check_section(section)
+    if not isinstance(which, str) or which not in ("dexterous", "reachable"):
         raise InputError(f"which must be 'dexterous' or 'reachable', got {which!r}.")
+    spacing = as_number("spacing", spacing, "a point spacing [m]", 1e-3, 1.0)
     L, step = kinematics_for(model).lengths, max(1, int(round(spacing / section.resolution)))
     iz, ir = np.nonzero(getattr(section, which)[::step, ::step])
     r, z = section.r[::step][ir], section.z[::step][iz] + L["lb"] + L["l1"]
