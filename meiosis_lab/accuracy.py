@@ -108,6 +108,9 @@ def monte_carlo(q, delta=None, n: int = 2000, seed: int = 0, model=None, tool=No
     if not isinstance(n, (int, np.integer)) or isinstance(n, bool) or not 1 <= n <= _MAX_SAMPLES:
         raise InputError(f"n must be a whole number of samples from 1 to {_MAX_SAMPLES}, got "
                          f"{n!r}.")
+    if not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0:
+        raise InputError(f"seed must be a whole number >= 0 (the same seed gives the same "
+                         f"samples), got {seed!r}.")
     e = np.random.default_rng(seed).uniform(-1.0, 1.0, (n, 6)) * delta
     p0, R0 = fk(q, tool, model)
     p, R = fk(q + e, tool, model)

@@ -21,7 +21,7 @@ import numpy as np
 
 from .errors import InputError, MeiosisWarning
 
-__all__ = ["as_array", "as_number", "LARGEST", "degrees_hint", "millimetres_hint",
+__all__ = ["as_array", "as_number", "as_flag", "LARGEST", "degrees_hint", "millimetres_hint",
            "warn_if_degrees", "warn_if_millimetres"]
 
 LARGEST = 1e9  # [any unit] largest magnitude accepted: 1e9 m or rad is past any arm, squares stay finite
@@ -108,6 +108,13 @@ def as_number(name: str, value, expects: str = "a number", low: float = -LARGEST
     if not low <= number <= high:
         raise InputError(f"{name} must be {expects} in [{low:g}, {high:g}]; got {number:g}.")
     return number
+
+
+def as_flag(name: str, value) -> bool:
+    """``value`` as True or False, or ``InputError`` naming ``name`` (no arrays, no strings)."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise InputError(f"{name} must be True or False, got {_describe(value)}.")
+    return bool(value)
 
 
 def _caller_level() -> int:

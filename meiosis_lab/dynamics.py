@@ -19,7 +19,7 @@ import math
 
 import numpy as np
 
-from .checks import LARGEST, as_array
+from .checks import LARGEST, as_array, as_flag
 from .codegen import cached_module, source_digest
 from .errors import InputError, ModelError
 from .kinematics import check_q
@@ -200,6 +200,7 @@ class Dynamics:
     def inverse(self, q, qd, qdd, friction: bool = True):
         """Inverse dynamics, eq. 1: tau = H qdd + d + G + B qd + C sgn(qd) [N m], (..., 6)."""
         qdd = check_q(qdd, "qdd", "joint accelerations [rad/s²]", angles=False)
+        friction = as_flag("friction", friction)
         tau = np.einsum("...ij,...j->...i", self.H(q), qdd) + self.bias(q, qd)
         if friction:
             viscous, coulomb = self.friction(qd)
@@ -216,11 +217,13 @@ class Dynamics:
                 (H + h B) qdd = tau - d - G - B qd - C sgn(qd) (MuJoCo's implicitfast).
         """
         tau = check_q(tau, "tau", "joint torques [N m]", angles=False)
+        friction = as_flag("friction", friction)
+        q, qd = _state(q, qd)
         try:
-            q, qd, tau = np.broadcast_arrays(*_state(q, qd), tau)
+            q, qd, tau = np.broadcast_arrays(q, qd, tau)
         except ValueError:
             raise InputError(f"q, qd and tau must have shapes that broadcast together; got "
-                             f"{np.shape(q)}, {np.shape(qd)} and {tau.shape}.") from None
+                             f"{q.shape}, {qd.shape} and {tau.shape}.") from None
         h = float(as_array("h", h, (), "an integrator step [s]"))
         rhs = tau - self.bias(q, qd)
         A = self.H(q)
@@ -255,7 +258,7 @@ def _one(x, k: int = 0):
         values = x.tolist()
         if _plain(values, k == 0):
             return values
-    values = (_state(x) if k == 0 else _state(np.zeros(6), x)[1])[-1]
+    values = _state(x)[0] if k == 0 else _state(np.zeros(6), x)[1]
     return values.tolist() if values.shape == (6,) else None
 
 

@@ -13,8 +13,8 @@ import math
 
 import numpy as np
 
-from .checks import LARGEST, as_array, degrees_hint, millimetres_hint, warn_if_millimetres
-from .checks import warn_if_degrees
+from .checks import (LARGEST, as_array, as_flag, degrees_hint, millimetres_hint, warn_if_degrees,
+                     warn_if_millimetres)
 from .codegen import cached_module, source_digest
 from .errors import InputError, JointLimitError, UnreachableError
 from .model import ArmModel, default_model
@@ -125,6 +125,7 @@ class Kinematics:
 
     def ik(self, p, R, within_limits: bool = True) -> np.ndarray:
         """Closed-form solutions for one pose, shape (k, 6) [rad], in branch order."""
+        within_limits = as_flag("within_limits", within_limits)
         args = _one_pose(p, R)
         if within_limits:
             found = [row[:6] for row in self.math.ik_within(*args) if row[7]]
@@ -262,8 +263,12 @@ def check_pose(p, R):
     p = as_array("the tool point p", p, (..., 3), "a point [m]")
     R = check_rotation(R, "R")
     if R.shape[:-2] != p.shape[:-1]:
-        p, R = np.broadcast_to(p, np.broadcast_shapes(p.shape[:-1], R.shape[:-2]) + (3,)), \
-            np.broadcast_to(R, np.broadcast_shapes(p.shape[:-1], R.shape[:-2]) + (3, 3))
+        try:
+            shape = np.broadcast_shapes(p.shape[:-1], R.shape[:-2])
+        except ValueError:
+            raise InputError(f"p (..., 3) and R (..., 3, 3) must have leading shapes that "
+                             f"broadcast together; got {p.shape} and {R.shape}.") from None
+        p, R = np.broadcast_to(p, shape + (3,)), np.broadcast_to(R, shape + (3, 3))
     return p, R
 
 

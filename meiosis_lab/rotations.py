@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .checks import as_array
+from .checks import as_array, as_number
 from .errors import InputError
 
 __all__ = [
@@ -92,6 +92,7 @@ def matrix_to_rpy(R, gimbal_tol: float = 1e-9) -> np.ndarray:
     same axis; the convention then sets roll = 0 and puts the whole turn into yaw.
     """
     R = check_rotation(R)
+    gimbal_tol = as_number("gimbal_tol", gimbal_tol, "a tolerance on cos(pitch)", 0.0, 1e-3)
     sp = np.clip(-R[..., 2, 0], -1.0, 1.0)
     cp = np.hypot(R[..., 0, 0], R[..., 1, 0])
     pitch = np.arctan2(sp, cp)

@@ -337,6 +337,10 @@ def limit_study(resolution: float = 0.01, n_orientations: int = 1000, move: floa
 def bounding_limits(study: dict, tol: float = 1e-4) -> dict:
     """From ``limit_study``: ``{"inner": [...], "outer": [...]}``, the limits whose move
     shifted that radius by more than ``tol`` [m]."""
+    if not isinstance(study, dict) or not isinstance(study.get("model"), Shell):
+        raise InputError(f"bounding_limits takes the dict limit_study returns, got "
+                         f"{type(study).__name__}.")
+    tol = as_number("tol", tol, "a radius change [m]", 0.0, 1.0)
     ref, keys = study["model"], [k for k in study if isinstance(k, tuple)]
     return {side: sorted({k[0] for k in keys
                           if abs(getattr(study[k], side) - getattr(ref, side)) > tol})
