@@ -25,6 +25,7 @@ class PoseVector(np.ndarray):
 
     Indexing and numpy's functions work as on any array; the result of arithmetic (``v + 1``,
     ``np.round(v)``) is a plain ``numpy.ndarray``, since it need not be a pose any more.
+    ``print(v)`` shows 0.1 mm and 0.1 deg; ``repr(v)`` every digit.
     """
 
     def __array_wrap__(self, array, context=None, return_scalar=False):
@@ -39,7 +40,8 @@ class PoseVector(np.ndarray):
         return f"{plain}  # {self._words()}" if self.shape == (6,) else plain
 
     def __str__(self) -> str:
-        plain = str(self.view(np.ndarray))
+        with np.printoptions(precision=1, suppress=True):  # 0.1 mm and 0.1 deg, for people
+            plain = str(self.view(np.ndarray) + 0.0)  # + 0.0: no "-0."
         return f"{plain} ({self._words()})" if self.shape == (6,) else plain
 
 

@@ -192,7 +192,7 @@ def test_simarm_move_to_takes_a_named_orientation():
         p, R = ml.fk(arm.q)
     words = ml.orientation_words(R, at=p * 1e3)
     assert words.startswith("pointing straight down at the table"), words
-    assert np.linalg.norm(p - [0, 0.3, 0.1]) < 0.02, p
+    assert np.linalg.norm(p - [0, 0.3, 0.1]) < 0.005, p  # measured 2.1 mm
 
 
 @pytest.mark.parametrize("call, message", [
