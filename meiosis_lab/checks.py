@@ -90,15 +90,15 @@ def as_array(name: str, value, shape: tuple | None = None, expects: str = "numbe
         raise InputError(f"{name} must be {want}; got shape {array.shape}: "
                          f"{_describe(value)}.")
     array = array.astype(float, copy=False)
-    if array.size and not np.isfinite(array).all():
+    if not array.size or np.max(np.abs(array)) <= largest:  # NaN fails the comparison too
+        return array
+    if not np.isfinite(array).all():
         bad = np.argwhere(~np.isfinite(array))[0]
         where = f" at index {tuple(int(i) for i in bad)}" if array.ndim else ""
         raise InputError(f"{name} must be {want}, with no NaN or infinite values; got "
                          f"{array[tuple(bad)]}{where}. Check the calculation that made it.")
-    if array.size and np.max(np.abs(array)) > largest:
-        raise InputError(f"{name} must be {want} of magnitude at most {largest:g}; got "
-                         f"{np.max(np.abs(array)):g}, too large to compute with.")
-    return array
+    raise InputError(f"{name} must be {want} of magnitude at most {largest:g}; got "
+                     f"{np.max(np.abs(array)):g}, too large to compute with.")
 
 
 def as_number(name: str, value, expects: str = "a number", low: float = -LARGEST,
@@ -136,11 +136,12 @@ def degrees_hint(q: np.ndarray, limits: np.ndarray | None) -> str:
         return ""
     beyond = np.max(np.abs(q)) > _TURNS * 2 * math.pi
     fits = False
-    if limits is not None:
+    if limits is not None and not beyond:
         lo, hi = limits[:, 0], limits[:, 1]
         outside = ((q < lo - 1e-9) | (q > hi + 1e-9)).any(-1)
-        as_rad = np.radians(q)
-        fits = bool((outside & ((as_rad >= lo) & (as_rad <= hi)).all(-1)).any())
+        if outside.any():
+            as_rad = np.radians(q)
+            fits = bool((outside & ((as_rad >= lo) & (as_rad <= hi)).all(-1)).any())
     if not (beyond or fits):
         return ""
     return ("these look like degrees: use np.radians(...) (the library takes joint angles in "

@@ -25,6 +25,7 @@ __all__ = ["fk", "fk_frames", "jacobian", "ik", "ik_nearest", "ik_batch", "check
 
 _SOURCES = ("kinematics.py", "symbolic/chain.py", "symbolic/inverse.py", "rotations.py")
 _TOL = 1e-9  # [rad] solutions within this of a limit count as inside it
+_TURNS = 4 * math.pi  # [rad] joint angles up to two turns need no degrees check
 TAU = 2 * math.pi
 
 
@@ -228,6 +229,12 @@ def check_q(q, name: str = "q", what: str = "joint angles [rad]", limits=None,
         limits: joint limits (6, 2) [rad], for the degrees warning.
         angles: warn (``MeiosisWarning``) when the values look like degrees.
     """
+    if type(q) is np.ndarray and q.dtype == float and q.shape == (6,):  # one configuration, fast
+        bound = _TURNS if angles else LARGEST
+        if all(-bound <= x <= bound for x in q.tolist()):  # NaN fails the comparison too
+            if not angles or limits is None or (
+                    (limits[:, 0] - 1e-9 <= q) & (q <= limits[:, 1] + 1e-9)).all():
+                return q  # finite, and inside the limits: nothing to warn about
     q = as_array(name, q, (..., 6), what)
     if angles:
         warn_if_degrees(q, limits, name)
