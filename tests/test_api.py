@@ -186,10 +186,13 @@ def test_named_orientations_are_accepted_wherever_a_pose_vector_is():
     np.testing.assert_allclose(ml.vector_to_pose(list(v))[1], R)
 
 
-def test_simarm_move_to_takes_a_named_orientation():
+def test_simarm_takes_a_named_orientation_and_names_a_degrees_slip():
     with ml.SimArm(compensation="offset") as arm:  # gravity offset: the README's arm
         arm.move_to(ml.pointing("down", at=[0, 300, 100]))
         p, R = ml.fk(arm.q)
+        with pytest.raises(ml.JointLimitError, match="look like degrees"), \
+                pytest.warns(ml.MeiosisWarning, match="look like degrees"):
+            arm.move_joints(LAB00_DEGREES)
     words = ml.orientation_words(R, at=p * 1e3)
     assert words.startswith("pointing straight down at the table"), words
     assert np.linalg.norm(p - [0, 0.3, 0.1]) < 0.005, p  # measured 2.1 mm
