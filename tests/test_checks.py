@@ -1,0 +1,57 @@
+"""The one input check, ``meiosis_lab.checks.as_array``: each kind of bad input gets an
+``InputError`` that names the argument, what it got and what it expects."""
+
+import numpy as np
+import pytest
+
+from meiosis_lab import checks
+from meiosis_lab.errors import InputError
+
+
+@pytest.mark.parametrize("value, got", [
+    ("1, 2, 3", "the text '1, 2, 3'"),
+    ([[1, 2, 3], [4, 5]], "not a rectangular block"),
+    ([1 + 2j, 0, 0], "complex numbers"),
+    ([True, False, True], "True/False"),
+    ([1, 2], "shape (2,)"),
+    ([1, np.nan, 3], "nan at index (1,)"),
+    ([1, 2, -np.inf], "-inf at index (2,)"),
+    ([1, 2, 1e300], "too large to compute"),
+    ([None, 1, 2], "not numbers"),
+    ({"x": 1}, "not numbers"),
+])
+def test_bad_input_names_the_argument_what_it_got_and_what_it_expects(value, got):
+    with pytest.raises(InputError) as info:
+        checks.as_array("the tool point p", value, (3,), "a point [m]")
+    message = str(info.value)
+    assert message.startswith("the tool point p must be a point [m] of shape (3,)"), message
+    assert got in message, message
+
+
+@pytest.mark.parametrize("shape, good, bad", [
+    ((..., 6), [(6,), (2, 6), (0, 6), (2, 3, 6)], [(), (5,), (6, 2)]),
+    ((None, 3), [(0, 3), (4, 3)], [(3,), (2, 2, 3)]),
+    ((), [()], [(1,), (3,)]),
+])
+def test_shapes(shape, good, bad):
+    for s in good:
+        assert checks.as_array("x", np.zeros(s), shape).shape == s
+    for s in bad:
+        with pytest.raises(InputError, match="x must be"):
+            checks.as_array("x", np.zeros(s), shape)
+
+
+def test_good_input_comes_back_as_floats_without_a_copy():
+    q = np.arange(6.0)
+    assert checks.as_array("q", q, (..., 6)) is q
+    out = checks.as_array("q", [1, 2, 3], (3,))
+    assert out.dtype == np.float64 and out.tolist() == [1.0, 2.0, 3.0]
+
+
+def test_numbers_and_flags():
+    assert checks.as_number("jaw", 3) == 3.0
+    with pytest.raises(InputError, match=r"ticks must be .* in \[0, 10\]; got 11"):
+        checks.as_number("ticks", 11, "a number of ticks", 0, 10)
+    assert checks.as_flag("friction", np.bool_(False)) is False
+    with pytest.raises(InputError, match="friction must be True or False"):
+        checks.as_flag("friction", "yes")
