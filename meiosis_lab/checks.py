@@ -24,7 +24,7 @@ from .errors import InputError, MeiosisWarning
 __all__ = ["as_array", "as_number", "as_flag", "LARGEST", "degrees_hint", "millimetres_hint",
            "warn_if_degrees", "warn_if_millimetres"]
 
-LARGEST = 1e9  # [any unit] largest magnitude accepted: 1e9 m or rad is past any arm, squares stay finite
+LARGEST = 1e9  # [any unit] largest magnitude accepted: far past any arm; its square stays finite
 _TURNS = 2.0   # joint angles beyond this many turns can only be degrees
 _MM_FACTOR = 20.0  # a tool point this many reaches away, that fits as millimetres, is millimetres
 _PACKAGE = str(pathlib.Path(__file__).resolve().parent)

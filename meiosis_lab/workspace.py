@@ -48,7 +48,8 @@ def _frame(u):
 def orientations(n: int = 1000) -> np.ndarray:
     """``n`` quasi-uniform rotations (n, 3, 3) (the module's Hopf grid) in a fixed shuffled
     order, so that any first chunk covers the sphere."""
-    if not isinstance(n, (int, np.integer)) or isinstance(n, bool) or not 1 <= n <= _MAX_ORIENTATIONS:
+    whole = isinstance(n, (int, np.integer)) and not isinstance(n, bool)
+    if not whole or not 1 <= n <= _MAX_ORIENTATIONS:
         raise InputError(f"the number of orientations must be a whole number from 1 to "
                          f"{_MAX_ORIENTATIONS}, got {n!r}.")
     k = np.arange(n)

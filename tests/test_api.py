@@ -111,7 +111,8 @@ LAB00_DEGREES = np.array([30, 60, -100, 0, -50, 0])  # what a student types for 
 
 
 def test_degrees_typed_as_radians_warn():
-    with pytest.warns(ml.MeiosisWarning, match=r"these look like degrees: use np\.radians\(\.\.\.\)"):
+    slip = r"these look like degrees: use np\.radians\(\.\.\.\)"
+    with pytest.warns(ml.MeiosisWarning, match=slip):
         ml.fk(LAB00_DEGREES)
     with pytest.warns(ml.MeiosisWarning, match="look like degrees"):
         ml.jacobian(LAB00_DEGREES)

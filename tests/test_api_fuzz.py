@@ -149,5 +149,5 @@ def test_examples_per_function_are_reported():
     lines = [f"{name:<{width}}  {COUNTS[name]}" for name in sorted(COUNTS)]
     print(f"\nexamples per function ({len(COUNTS)} functions, {sum(COUNTS.values())} calls):\n"
           + "\n".join(lines))
-    few = {n: c for n, c in COUNTS.items() if c < EXAMPLES and _parameters(TARGETS[n])[0] + _parameters(TARGETS[n])[1]}
+    few = {n: c for n, c in COUNTS.items() if c < EXAMPLES and any(_parameters(TARGETS[n]))}
     assert not few, few  # (a function without parameters runs once)

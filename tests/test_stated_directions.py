@@ -27,7 +27,8 @@ STATED = re.compile(r"\bpoint(?:s|ing)?\s+(?:straight\s+)?(down|up|forward|back|
                     r"away from the base)\b")
 # what orientation_words says for each stated direction
 SAYS = {"down": "pointing straight down", "up": "pointing straight up",
-        "forward": "pointing away from the base", "away from the base": "pointing away from the base",
+        "forward": "pointing away from the base",
+        "away from the base": "pointing away from the base",
         "back": "pointing back toward the base", "left": "pointing to the left",
         "right": "pointing to the right"}
 
