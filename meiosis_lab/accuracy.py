@@ -163,6 +163,9 @@ def required_reductions(delta=None, ticks: float = 1.0, model=None) -> np.ndarra
     servo error inside its budget ``delta`` [rad] (default 4.3.4's). One tick is the
     budget's own convention: the wrist's 0.29° is one AX-12A tick at N = 1."""
     delta = _budget(delta)
+    if (delta == 0).any():
+        raise InputError(f"every joint's error budget delta must be above 0 rad for a finite "
+                         f"reduction, got {delta.tolist()}.")
     ticks = as_number("ticks", ticks, "a number of servo ticks", 0.0, 1e6)
     if ticks == 0:
         raise InputError("ticks must be a positive number of servo ticks, got 0.")

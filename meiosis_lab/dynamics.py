@@ -237,12 +237,9 @@ class Dynamics:
         return np.stack(np.broadcast_arrays(*res), axis=-1)
 
 
-def _state(q, qd=None):
+def _state(q, *qd):
     """``q`` [rad] (and ``qd`` [rad/s]) through the one input check, named for messages."""
-    out = [check_q(q)]
-    if qd is not None:
-        out.append(check_q(qd, "qd", "joint velocities [rad/s]", angles=False))
-    return out
+    return [check_q(q)] + [check_q(v, "qd", "joint velocities [rad/s]", angles=False) for v in qd]
 
 
 def _plain(values: list, angles: bool) -> bool:
@@ -258,7 +255,7 @@ def _one(x, k: int = 0):
         values = x.tolist()
         if _plain(values, k == 0):
             return values
-    values = _state(x)[0] if k == 0 else _state(np.zeros(6), x)[1]
+    values = check_q(x) if k == 0 else check_q(x, "qd", "joint velocities [rad/s]", angles=False)
     return values.tolist() if values.shape == (6,) else None
 
 
