@@ -20,7 +20,7 @@ from .kinematics import ik_nearest, kinematics_for
 from .model import ArmModel, load_model, model_path
 from .rotations import rotx, rotz
 
-__all__ = ["Sheet", "Stroke", "WritingPlan", "text_strokes", "plan_writing", "marker_orientation"]
+__all__ = ["Sheet", "Stroke", "WritingPlan", "text_strokes", "plan_writing", "plan_drawing", "marker_orientation"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -143,18 +143,48 @@ def plan_writing(text: str, origin=None, height: float = 0.025, speed: float = 0
     Raises:
         MeiosisError: a letter leaves the sheet or the reach of the arm; says which and how far.
     """
-    kin = kinematics_for(model)
     sheet = sheet or Sheet.from_model()
     flat = text_strokes(text, height)
     extent = np.concatenate([p for p, _, _ in flat])
     if origin is None:
         origin = sheet.centre[:2] - (extent.min(0) + extent.max(0)) / 2
     strokes = [Stroke(np.column_stack([p + origin, np.full(len(p), sheet.centre[2])]), i, c) for p, i, c in flat]
+    return _plan_strokes(strokes, text, speed, lift, dt, sheet, model, q_start, margin, press)
+
+
+def plan_drawing(lines, speed: float = 0.03, lift: float = 0.01, dt: float = 0.01, sheet: Sheet | None = None,
+                 model: ArmModel | None = None, q_start=None, margin: float = 0.005,
+                 press: float = 0.0) -> WritingPlan:
+    """Plan drawing polylines on the sheet with the marker tip, as ``plan_writing`` writes letters.
+
+    Args:
+        lines: pen-down polylines, each (n, 2) tip points [m] on the sheet (base frame x, y).
+        speed, lift, dt, sheet, model, q_start, margin, press: as in ``plan_writing``.
+
+    Raises:
+        MeiosisError: a line leaves the sheet or the reach of the arm; says which and how far.
+    """
+    sheet = sheet or Sheet.from_model()
+    strokes = []
+    for k, line in enumerate(lines):
+        xy = np.asarray(line, dtype=float)
+        if xy.ndim != 2 or xy.shape[1] != 2 or len(xy) < 2 or not np.isfinite(xy).all():
+            raise InputError(f"line {k + 1} must be finite tip points of shape (n, 2), n >= 2, in "
+                             f"metres; got shape {xy.shape}. Give each line as [[x, y], ...].")
+        strokes.append(Stroke(np.column_stack([xy, np.full(len(xy), sheet.centre[2])]), k, ""))
+    if not strokes:
+        raise InputError("nothing to draw: give at least one line of (n, 2) points [m].")
+    return _plan_strokes(strokes, "the drawing", speed, lift, dt, sheet, model, q_start, margin, press)
+
+
+def _plan_strokes(strokes, text, speed, lift, dt, sheet, model, q_start, margin, press) -> WritingPlan:
+    """The timed joint path along ``strokes`` (checked on the sheet, in reach, within the servos)."""
+    kin = kinematics_for(model)
     for s in strokes:
         over = float(np.max(sheet.outside(s.points[:, :2]) + np.any(
             np.abs(s.points[:, :2] - sheet.centre[:2]) > sheet.size / 2 - margin, axis=-1) * margin))
         if over > 0:
-            raise MeiosisError(f"letter {s.char!r} (number {s.letter + 1} of {text!r}) leaves the sheet: "
+            raise MeiosisError(f"{_label(s, text)} leaves the sheet: "
                                f"it comes {over * 1e3:.1f} mm too close to or beyond the edge (margin "
                                f"{margin * 1e3:.0f} mm). Write smaller or move the origin.")
     q0 = kin.model.home if q_start is None else np.asarray(q_start, float)
@@ -169,12 +199,24 @@ def plan_writing(text: str, origin=None, height: float = 0.025, speed: float = 0
             previous = q[k] = ik_nearest(p, R, previous, model=kin.model)
         except (UnreachableError, JointLimitError) as exc:
             s = owner[k]
-            name = f"letter {s.char!r} (number {s.letter + 1})" if s else "the move to the first letter"
-            raise type(exc)(f"{name} of {text!r} cannot be written at ({tip[0] * 1e3:.0f}, "
+            if s is None:
+                name = f"the move to the first stroke of {text!r} cannot be made"
+            elif s.char:
+                name = f"letter {s.char!r} (number {s.letter + 1}) of {text!r} cannot be written"
+            else:
+                name = f"{_label(s, text)} cannot be drawn"
+            raise type(exc)(f"{name} at ({tip[0] * 1e3:.0f}, "
                             f"{tip[1] * 1e3:.0f}) mm: {exc}") from None
     t = np.arange(len(tips)) * dt
     check_path(t, q, kin.limits, kin.model.ax12a["no_load_speed"] / kin.model.reductions)
     return WritingPlan(t=t, q=q, tip=tips, pen_down=down, strokes=strokes)
+
+
+def _label(stroke, text) -> str:
+    """How an error names a stroke: ``letter 'M' (number 3 of 'MEIOSIS')`` or ``line 2 of the drawing``."""
+    if not stroke.char:
+        return f"line {stroke.letter + 1} of the drawing"
+    return f"letter {stroke.char!r} (number {stroke.letter + 1} of {text!r})"
 
 
 def _tip(kin, q):

@@ -14,7 +14,7 @@ from meiosis_lab.grading.merge import check_cells
 from instructor.solutions import ASSIGNMENTS, pristine, submission
 
 STEMS = ["rotations", "forward_kinematics", "inverse_kinematics", "jacobian", "equations_of_motion",
-         "servo_identification", "writing"]
+         "servo_identification", "writing", "two_link_fk", "two_link_ik", "pose_vectors", "draw_a_shape"]
 
 
 @pytest.mark.parametrize("stem", STEMS)
@@ -29,3 +29,33 @@ def test_reference_scores_full_and_blank_scores_zero(tmp_path, stem):
     assert sum(r.points for r in reference) == full
     assert sum(r.points for r in rows if r.student == "blank") == 0
     assert notes == {"reference": [], "blank": []}
+
+
+# Half-right answers of the high-school assignments: (stem, check, answer cell), each a slip a
+# student makes. Through the real grader each earns more than 0 and less than full points, and the
+# reason names what is wrong with a hint (checks whose reference uses the slipped function may
+# lose points too; only the slipped check is asserted).
+HALF_RIGHT = [
+    ("two_link_fk", "wrist_in_plane", "def wrist_in_plane(q2, q3):\n    return hand_point(q2, q3, upper_arm, forearm)\n"),
+    ("two_link_fk", "hand_point", "def hand_point(shoulder, elbow, a, b):\n    s, e = np.radians(shoulder), np.radians(elbow)\n"
+                                  "    return np.array([a * np.cos(s) + b * np.cos(s + e), a * np.sin(s)])\n"),
+    ("two_link_ik", "two_link_ik", "def two_link_ik(x, y, a, b):\n    e = np.arccos((x**2 + y**2 - a**2 - b**2) / (2 * a * b))\n"
+                                   "    s = np.arctan2(y, x) - np.arctan2(b * np.sin(e), a + b * np.cos(e))\n"
+                                   "    return np.degrees([[s, e], [s, -e]])\n"),
+    ("pose_vectors", "pose_down_at", "def pose_down_at(x, y, z):\n    return np.array([x, y, z, -90.0, 0.0, 0.0])\n"),
+    ("draw_a_shape", "square", "def square(centre, side):\n    cx, cy = centre\n"
+                               "    return np.array([[cx, cy], [cx + side, cy], [cx + side, cy + side], [cx, cy + side], [cx, cy]])\n"),
+]
+
+
+@pytest.mark.parametrize("stem, name, answer", HALF_RIGHT, ids=[f"{s}-{n}" for s, n, _ in HALF_RIGHT])
+def test_half_right_answer_earns_part_of_the_points(tmp_path, stem, name, answer):
+    nb = submission(stem)
+    cell = next(c for c in nb.cells if "answer" in c.metadata.get("tags", []) and f"def {name}(" in c.source)
+    cell.source = answer
+    nbformat.write(nb, str(tmp_path / "half.ipynb"))
+    rows, _ = grade_folder(tmp_path, ASSIGNMENTS / f"{stem}.ipynb", secret=99,
+                           limits=Limits(cell_timeout=60, wall=150))
+    row = next(r for r in rows if r.check == name)
+    assert 0 < row.points < row.max_points, row
+    assert "Hint" in row.reason or "hint" in row.reason, row.reason

@@ -3,6 +3,8 @@
 Each assignment: a title and the rules, a setup cell, then per graded function the task in prose,
 a blank answer cell (tag ``answer``, fixed function name, raises ``NotImplementedError``) and a
 check cell (tag ``check``, ``# NBVAL_CHECK_OUTPUT``) whose stored output is the PASS verdict.
+The high-school assignments (``highschool.py``) add a picture cell of what is asked before the
+answer and a self-check plot after the check, and their checks give partial credit.
 """
 
 import pathlib
@@ -13,6 +15,7 @@ import nbformat
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 from meiosis_lab.grading import CHECKS, verdict_pass  # noqa: E402
+from instructor.solutions.highschool import HIGH_SCHOOL, RULES_PARTIAL  # noqa: E402
 
 RULES = """**How this assignment is graded.** Write each function in its *answer* cell, under the fixed
 name it already has, and run the *check* cell below it. The check tries your function at random
@@ -158,16 +161,19 @@ def blank(name, args, doc):
     return f'def {name}({args}):\n    """{doc}"""\n    raise NotImplementedError("write {name}")'
 
 
-def build(stem, title, lab, setup, verifies, tasks):
+def build(stem, title, lab, setup, verifies, tasks, rules=RULES):
     nb = nbformat.v4.new_notebook()
     nb.metadata = {"kernelspec": {"display_name": "Python 3", "language": "python", "name": "python3"},
                    "language_info": {"name": "python"}}
     total = sum(CHECKS[name].points for name, *_ in tasks)
     intro = (f"# {title}\n\nThe graded version of {lab}. It verifies {verifies} of the design report. "
-             f"{len(tasks)} functions, {total} points.\n\n{RULES}")
+             f"{len(tasks)} functions, {total} points.\n\n{rules}")
     cells = [nbformat.v4.new_markdown_cell(intro, id="intro"), nbformat.v4.new_code_cell(setup, id="setup")]
-    for count, (name, args, doc, prose) in enumerate(tasks, start=1):
+    for count, (name, args, doc, prose, *extra) in enumerate(tasks, start=1):
+        picture, self_check = extra or (None, None)
         cells.append(nbformat.v4.new_markdown_cell(prose, id=f"task-{name}"))
+        if picture:
+            cells.append(nbformat.v4.new_code_cell(picture, id=f"picture-{name}"))
         cells.append(nbformat.v4.new_code_cell(blank(name, args, doc), id=f"answer-{name}",
                                                metadata={"tags": ["answer"]}))
         check = nbformat.v4.new_code_cell(f"# NBVAL_CHECK_OUTPUT\ngrading.check_{name}({name})",
@@ -176,6 +182,8 @@ def build(stem, title, lab, setup, verifies, tasks):
         check.outputs = [nbformat.v4.new_output("stream", name="stdout",
                                                 text=verdict_pass(name, CHECKS[name].points) + "\n")]
         cells.append(check)
+        if self_check:
+            cells.append(nbformat.v4.new_code_cell(self_check, id=f"self-check-{name}"))
     cells.append(nbformat.v4.new_markdown_cell(
         "## Hand in\n\nRestart the kernel, run every cell, save, and hand in this notebook.", id="hand-in"))
     nb.cells = cells
@@ -186,4 +194,7 @@ def build(stem, title, lab, setup, verifies, tasks):
 if __name__ == "__main__":
     for stem, spec in ASSIGNMENTS.items():
         build(stem, *spec)
+        print("wrote", f"assignments/{stem}.ipynb")
+    for stem, spec in HIGH_SCHOOL.items():
+        build(stem, *spec, rules=RULES + "\n\n" + RULES_PARTIAL)
         print("wrote", f"assignments/{stem}.ipynb")

@@ -9,6 +9,11 @@ failure with the input, what came back and what was expected.
 Out of band: when ``MEIOSIS_GRADING_RESULTS`` names a file, the check also appends what the
 student's function returned, as JSON. The grader re-draws the same inputs itself and judges those
 outputs against its own reference, so a printed (forged) verdict earns nothing.
+
+Partial credit: a judge may raise ``Partial(reason, points)`` for an answer that is partly right
+(x right but y wrong, one of two branches). The check keeps judging the other inputs and earns
+the fewest points any input earned; ``evaluate`` (in the kernel) and ``score`` (in the grader)
+share that rule, so both give the same points for the same outputs.
 """
 
 from __future__ import annotations
@@ -23,7 +28,7 @@ from typing import Callable
 
 import numpy as np
 
-__all__ = ["Check", "CHECKS", "Failure", "PRACTICE_SEED", "SEED_ENV", "RESULTS_ENV", "INCOMPLETE", "seed",
+__all__ = ["Check", "CHECKS", "Failure", "Partial", "PRACTICE_SEED", "SEED_ENV", "RESULTS_ENV", "INCOMPLETE", "seed",
            "register", "verdict_pass", "as_array", "fmt"]
 
 SEED_ENV = "MEIOSIS_GRADING_SEED"
@@ -35,6 +40,14 @@ INCOMPLETE = "no verified result for every input"
 
 class Failure(Exception):
     """A wrong answer; the message is the reason shown to the student."""
+
+
+class Partial(Failure):
+    """A partly right answer: the reason (with a hint) and the points it still earns."""
+
+    def __init__(self, reason: str, points: int):
+        super().__init__(reason)
+        self.points = int(points)
 
 
 def seed() -> int:
@@ -119,7 +132,7 @@ class Check:
 
     def evaluate(self, function) -> tuple[str, list]:
         """Call ``function`` on every input; the verdict line and the encoded outputs."""
-        outputs, inputs = [], self.inputs(seed())
+        outputs, inputs, worst = [], self.inputs(seed()), None
         try:
             if not callable(function):
                 raise Failure(f"{self.name} should be a function, got {type(function).__name__}")
@@ -127,7 +140,7 @@ class Check:
                 for args in inputs:
                     output = function(*args)
                     outputs.append(self._encode(output))
-                    self.judge(args, output)
+                    worst = self._judged(args, output, worst)
         except NotImplementedError:
             return f"{self.name}: not implemented yet: 0/{self.points} points", outputs
         except Failure as failure:
@@ -136,21 +149,40 @@ class Check:
             return f"{self.name}: too slow ({error}): 0/{self.points} points", outputs
         except Exception as error:  # the student's function raised: name it, do not crash the cell
             return f"{self.name}: raised {type(error).__name__}: {error}: 0/{self.points} points", outputs
+        if worst is not None:
+            return f"{self.name}: {worst[1]}: {worst[0]}/{self.points} points", outputs
         return verdict_pass(self.name, self.points), outputs
+
+    def _judged(self, args, output, worst):
+        """Judge one input; the fewest ``(points, reason)`` so far, ``None`` while all are right."""
+        try:
+            self.judge(args, output)
+        except Partial as partial:
+            if not 0 <= partial.points < self.points:
+                raise ValueError(f"{self.name}: partial credit {partial.points} is outside 0 to "
+                                 f"{self.points - 1} points; fix the judge")
+            if worst is None or partial.points < worst[0]:
+                return partial.points, str(partial)
+        return worst
+
+    def score(self, seed_value: int, outputs: list) -> tuple[int, str | None]:
+        """Judge recorded ``outputs`` against the reference: the points earned and the reason
+        (``None`` if fully right), by the same rule as ``evaluate``."""
+        inputs, worst = self.inputs(seed_value), None
+        if not isinstance(outputs, list) or len(outputs) != len(inputs):
+            return 0, INCOMPLETE
+        try:
+            for args, output in zip(inputs, outputs):
+                worst = self._judged(args, output, worst)
+        except Failure as failure:
+            return 0, str(failure)
+        except Exception as error:
+            return 0, f"recorded result unreadable ({type(error).__name__})"
+        return (self.points, None) if worst is None else worst
 
     def verify(self, seed_value: int, outputs: list) -> str | None:
         """Judge recorded ``outputs`` against the reference: ``None`` if right, else the reason."""
-        inputs = self.inputs(seed_value)
-        if not isinstance(outputs, list) or len(outputs) != len(inputs):
-            return INCOMPLETE
-        try:
-            for args, output in zip(inputs, outputs):
-                self.judge(args, output)
-        except Failure as failure:
-            return str(failure)
-        except Exception as error:
-            return f"recorded result unreadable ({type(error).__name__})"
-        return None
+        return self.score(seed_value, outputs)[1]
 
     def _encode(self, output):
         if self.encode is not None:

@@ -2,7 +2,9 @@
 
 Points are given for a check only if nbval passed its cell (the PASS verdict was printed there)
 *and* the outputs the check recorded out of band are right when the grader judges them again on
-inputs it draws itself from the student's secret seed. Every submission gets one row per check,
+inputs it draws itself from the student's secret seed. A partly right answer (a check's judge
+says so with ``Partial``) prints a verdict other than PASS, so nbval fails its cell; it earns the
+points the grader's own re-judging gives it. Every submission gets one row per check,
 whatever went wrong with it, and the batch goes on.
 """
 
@@ -129,10 +131,13 @@ def _score(student, checks, labels, seed, outcome, records) -> list:
     for number, name in checks:
         check = CHECKS[name]
         record = records.get(name)
-        wrong = check.verify(seed, record.get("outputs")) if record else "no result recorded"
+        earned, wrong = check.score(seed, record.get("outputs")) if record else (0, "no result recorded")
         cell = outcome.cells.get(number, "not run")
         if cell is None and wrong is None:
             rows.append(Row(student, name, check.points, check.points, "PASS"))
+            continue
+        if cell not in (None, "not run") and 0 < earned < check.points:  # partial credit, verified
+            rows.append(Row(student, name, earned, check.points, wrong))
             continue
         if cell == "not run" and wrong is None and outcome.status == sandbox.TIMED_OUT:
             rows.append(Row(student, name, check.points, check.points,
