@@ -1,7 +1,8 @@
 """The command line: ``meiosis-lab`` (also ``python -m meiosis_lab``).
 
 ``demo`` writes MEIOSIS in simulation, ``lab`` opens the course in JupyterLab, ``grade`` grades a
-folder of submissions, and ``hw scan | set-id | calibrate | emulate`` bring up the real arm.
+folder of submissions, ``handout OUT/`` writes what students get, and ``hw scan | set-id |
+calibrate | emulate`` bring up the real arm.
 Each command lives in the module of its idea; this file only wires them to argparse.
 """
 
@@ -23,6 +24,7 @@ COMMANDS = {
     "demo": ("meiosis_lab.demo", "write MEIOSIS in simulation; save a PNG and an HTML animation"),
     "grade": ("meiosis_lab.grading.command", "grade a folder of submitted notebooks with nbval"),
     "hw": ("meiosis_lab.hardware.command", "bring up the real arm: scan, set-id, calibrate, emulate"),
+    "handout": ("meiosis_lab.handout", "write what students get (labs, assignments, the kit) into a folder"),
 }
 
 

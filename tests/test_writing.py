@@ -72,3 +72,23 @@ def test_pressing_ramps_in_with_the_pen_descent():
     dz = np.abs(np.diff(plan.tip[:, 2]))
     assert dz.max() <= 0.03 * 0.01 + 1e-12  # no step larger than one sample of travel
     assert plan.tip[plan.pen_down, 2].max() == pytest.approx(Sheet.from_model().centre[2] - 0.002)
+
+
+def test_plan_drawing_follows_a_polyline_and_refuses_bad_lines():
+    from meiosis_lab.writing import Sheet, plan_drawing
+
+    sheet = Sheet.from_model()
+    square = sheet.centre[:2] + np.array([[-1, -1], [1, -1], [1, 1], [-1, 1], [-1, -1]]) * 0.02
+    plan = plan_drawing([square])
+    assert np.allclose(plan.tip[plan.pen_down][:, 2], sheet.centre[2])
+    from meiosis_lab.ink import distance_to_strokes
+
+    assert distance_to_strokes(plan.tip[plan.pen_down], [square]).max() < 1e-9
+    p, R = ml.fk(plan.q[plan.pen_down], tool="marker_tip")
+    assert np.allclose(p, plan.tip[plan.pen_down], atol=1e-9)
+    with pytest.raises(ml.InputError, match=r"line 1 must be .*shape \(n, 2\)"):
+        plan_drawing([np.zeros(3)])
+    with pytest.raises(ml.InputError, match="nothing to draw"):
+        plan_drawing([])
+    with pytest.raises(ml.MeiosisError, match="line 2 of the drawing leaves the sheet"):
+        plan_drawing([square, square + [0.3, 0.0]])
