@@ -116,3 +116,157 @@ def test_the_guide_has_its_diagrams_and_links():
 def test_the_kit_is_open_source_under_mit():
     assert (ROOT / "LICENSE").read_text().startswith("MIT License")
     assert 'license = { text = "MIT" }' in (ROOT / "pyproject.toml").read_text()
+
+
+# The teacher's part of the guide (sections 8-14): lesson plans, schedules, safety, troubleshooting,
+# numbering and glossary, kept from drifting from the labs and the kit.
+
+NEW_LABS = ["00a_python_and_jupyter", "00b_teach_pendant", "01a_angles_and_two_link_arm",
+            "03a_reaching_a_point", "13a_challenges"]  # the course's fixed names, planned before they land
+FIELDS = ["Track", "Prerequisites", "Periods", "Objectives", "Materials", "Vocabulary", "Misconceptions",
+          "Discussion", "Exit ticket", "Answer key"]
+
+
+def _section(title: str) -> str:
+    """The text of the guide's ``## N. title`` section, up to the next ``## `` heading."""
+    match = re.search(rf"^## \d+\. {re.escape(title)}\n(.*?)(?=^## |\Z)", GUIDE, re.M | re.S)
+    assert match, f"the guide has no section {title!r}"
+    return match.group(1)
+
+
+def _plans() -> dict:
+    """``{lab stem: text}`` of every ``### Lab .. (`notebooks/<stem>.ipynb`)`` plan."""
+    text = _section("Lesson plans")
+    found = re.findall(r"^### Lab (\w+) — .*?\(`notebooks/(\w+)\.ipynb`\)\n(.*?)(?=^### |\Z)", text, re.M | re.S)
+    plans = {}
+    for lab, stem, body in found:
+        assert stem.startswith(lab + "_"), (lab, stem)
+        assert stem not in plans, f"two plans for {stem}"
+        plans[stem] = body
+    return plans
+
+
+def _field(body: str, name: str) -> str:
+    match = re.search(rf"\*\*{name}:\*\* (.*?)(?=\*\*\w[\w ]*:\*\*|\n- |\Z)", body, re.S)
+    assert match, name
+    return match.group(1).strip()
+
+
+def _glossary() -> dict:
+    return {term.lower(): text for term, text in
+            re.findall(r"^- \*\*(.+?)\*\*: (.+)$", _section("Glossary"), re.M)}
+
+
+def _table(text: str) -> list:
+    return [[c.strip() for c in line.strip().strip("|").split("|")] for line in text.splitlines()
+            if line.startswith("| ") and not line.startswith("|---")][1:]
+
+
+def test_the_guide_has_a_lesson_plan_for_every_lab():
+    import nbformat
+
+    plans = _plans()
+    labs = {p.stem for p in (ROOT / "notebooks").glob("*.ipynb")} | set(NEW_LABS)
+    assert set(plans) == labs
+    for stem, body in plans.items():
+        for name in FIELDS:
+            assert _field(body, name), f"{stem}: no {name}"
+        assert f"`instructor/answer_keys/{stem}.ipynb`" in _field(body, "Answer key"), stem
+        for path in re.findall(r"`((?:assignments|instructor/solutions)/[\w.]+)`", body):
+            assert (ROOT / path).is_file(), f"{stem}: {path}"
+        lab = ROOT / "notebooks" / f"{stem}.ipynb"
+        if lab.exists():  # the lab's own top cell and the plan agree on its class time
+            top = nbformat.read(str(lab), as_version=4).cells[0].source
+            stated = re.search(r"\*\*Class time:\*\*\s*(\d+)", top)
+            if stated:
+                assert stated.group(1) in re.findall(r"\d+", _field(body, "Periods")), stem
+
+
+def test_every_vocabulary_word_is_in_the_glossary():
+    glossary = _glossary()
+    assert len(glossary) >= 60
+    for stem, body in _plans().items():
+        for word in _field(body, "Vocabulary").rstrip(".").split(", "):
+            assert word.lower() in glossary, f"{stem}: {word!r} is not in the glossary"
+    terms = list(glossary)
+    assert terms == sorted(terms, key=str.lower), "the glossary is in alphabetical order"
+
+
+def test_the_core_and_university_schedules_add_up_and_cover_the_labs():
+    text = _section("The two tracks and the schedules")
+    core, university = text.split("### University schedule")
+    rows = _table(core.split("### Core schedule")[1])
+    total = sum(int(r[0]) for r in rows)
+    assert f"**Total: {total} periods.**" in core and 18 <= total <= 22
+    scheduled = {r[1].split()[0] for r in rows}
+    plans = _plans()
+    core_labs = {stem.split("_")[0] for stem, body in plans.items() if _field(body, "Track").startswith("core")}
+    assert scheduled == core_labs
+    rows = _table(university)
+    hours = sum(float(r[2]) for r in rows)
+    assert f"**Total: {hours:g} hours.**" in university
+    taught = set(re.findall(r"\b(\d\d)\b", " ".join(r[1] for r in rows)))
+    assert taught == {f"{k:02d}" for k in range(14)}
+    for graded in re.findall(r"`(assignments/[\w.]+)`", university):
+        assert (ROOT / graded).is_file(), graded
+
+
+def test_the_safety_page_covers_people_around_the_arm():
+    text = _section("Safety around the arm").lower()
+    for words in ("hands out of the workspace while torque is on", "pinch points", "belts", "gripper",
+                  "the power switch is the stop", "hot servos", "long hair", "switch the 12 v supply off"):
+        assert words in text, words
+
+
+def _kit_source() -> str:
+    """The package's source with adjacent string literals joined, so a message split over lines reads whole."""
+    text = "\n".join(p.read_text(encoding="utf-8") for p in (ROOT / "meiosis_lab").rglob("*.py"))
+    return re.sub(r"\"\s*\n\s*f?\"", "", text)
+
+
+def test_every_message_the_troubleshooting_table_quotes_is_the_kits():
+    import meiosis_lab.hardware as hardware
+    import meiosis_lab.errors as errors
+
+    source = _kit_source()
+    rows = _table(_section("When something goes wrong").split("### A failure drill")[0])
+    assert len(rows) >= 12
+    for said, means, _ in rows:
+        quoted = re.findall(r"`([^`]+)`", said)
+        assert quoted, said
+        for text in quoted:
+            assert text in source, f"the kit no longer says {text!r}"
+        for name in re.findall(r"`(\w+Error)`", means):
+            assert hasattr(hardware, name) or hasattr(errors, name), name
+
+
+def test_the_failure_drill_runs_and_prints_what_the_guide_shows(capsys):
+    text = _section("When something goes wrong").split("### A failure drill")[1]
+    code = re.search(r"```python\n(.*?)```", text, re.S).group(1)
+    shown = re.search(r"It prints \(measured on the emulated bus\):\n\n```\n(.*?)```", text, re.S).group(1)
+    exec(compile(code, "failure drill", "exec"), {})
+    assert capsys.readouterr().out == shown
+
+
+def test_the_numbering_convention_is_stated_once():
+    text = _section("Numbering: one convention")
+    for words in ("Joints are numbered 1 to 6 in text", "`q[0]` to `q[5]`", "`T[row, col]`, both counted from 0"):
+        assert words in text
+
+
+def test_the_stale_statements_stay_fixed():
+    import nbformat
+
+    assert "ends with a summary and exercises to try" not in GUIDE
+    assert "meiosis-lab handout handout/" in GUIDE
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    assert "graded versions of labs 01-04" not in readme and "handout OUT/" in readme
+    assert "still to come" not in TABLE
+    lab = nbformat.read(str(ROOT / "notebooks" / "08_closed_loop_control.ipynb"), as_version=4)
+    printed = "".join(o.get("text", "") for c in lab.cells if c.cell_type == "code" for o in c.outputs)
+    feedforward = re.search(r"feedforward: max ([\d.]+) mm, ([\d.]+) deg; meets ±1 mm, ±5°: (\w+)", printed)
+    assert feedforward, "lab 08 no longer prints the feedforward's check"
+    mm, deg, meets = feedforward.groups()
+    row = _rows()["4.3.3"][3]
+    assert f"{mm} mm and {deg}°" in row and f'"meets ±1 mm, ±5°: {meets}"' in row
+    assert ("not met" in row) == (meets == "False")
