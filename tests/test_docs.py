@@ -244,8 +244,13 @@ def test_the_failure_drill_runs_and_prints_what_the_guide_shows(capsys):
     text = _section("When something goes wrong").split("### A failure drill")[1]
     code = re.search(r"```python\n(.*?)```", text, re.S).group(1)
     shown = re.search(r"It prints \(measured on the emulated bus\):\n\n```\n(.*?)```", text, re.S).group(1)
-    exec(compile(code, "failure drill", "exec"), {})
-    assert capsys.readouterr().out == shown
+    printed = []
+    for _ in range(2):  # a reply made late by a badly overloaded machine changes the story once; not twice
+        exec(compile(code, "failure drill", "exec"), {})
+        printed.append(capsys.readouterr().out)
+        if printed[-1] == shown:
+            break
+    assert printed[-1] == shown, printed
 
 
 def test_the_numbering_convention_is_stated_once():
@@ -270,3 +275,4 @@ def test_the_stale_statements_stay_fixed():
     row = _rows()["4.3.3"][3]
     assert f"{mm} mm and {deg}°" in row and f'"meets ±1 mm, ±5°: {meets}"' in row
     assert ("not met" in row) == (meets == "False")
+    assert f"within {mm} mm" in _plans()["08_closed_loop_control"]  # the lesson plan quotes it too

@@ -17,12 +17,17 @@ STEMS = ["rotations", "forward_kinematics", "inverse_kinematics", "jacobian", "e
          "servo_identification", "writing", "two_link_fk", "two_link_ik", "pose_vectors", "draw_a_shape"]
 
 
+def _limits(stem) -> Limits:
+    """The run's limits: drawing a shape simulates the marker's ink (seconds per check, more on a
+    busy machine)."""
+    return Limits(cell_timeout=180, wall=600) if stem == "draw_a_shape" else Limits(cell_timeout=30, wall=80)
+
+
 @pytest.mark.parametrize("stem", STEMS)
 def test_reference_scores_full_and_blank_scores_zero(tmp_path, stem):
     nbformat.write(submission(stem), str(tmp_path / "reference.ipynb"))
     nbformat.write(pristine(stem), str(tmp_path / "blank.ipynb"))
-    rows, notes = grade_folder(tmp_path, ASSIGNMENTS / f"{stem}.ipynb", secret=99,
-                               limits=Limits(cell_timeout=30, wall=80))
+    rows, notes = grade_folder(tmp_path, ASSIGNMENTS / f"{stem}.ipynb", secret=99, limits=_limits(stem))
     full = sum(CHECKS[name].points for _, name in check_cells(pristine(stem)))
     reference = [r for r in rows if r.student == "reference"]
     assert [r.reason for r in reference] == ["PASS"] * len(reference)
@@ -54,8 +59,7 @@ def test_half_right_answer_earns_part_of_the_points(tmp_path, stem, name, answer
     cell = next(c for c in nb.cells if "answer" in c.metadata.get("tags", []) and f"def {name}(" in c.source)
     cell.source = answer
     nbformat.write(nb, str(tmp_path / "half.ipynb"))
-    rows, _ = grade_folder(tmp_path, ASSIGNMENTS / f"{stem}.ipynb", secret=99,
-                           limits=Limits(cell_timeout=60, wall=150))
+    rows, _ = grade_folder(tmp_path, ASSIGNMENTS / f"{stem}.ipynb", secret=99, limits=_limits(stem))
     row = next(r for r in rows if r.check == name)
     assert 0 < row.points < row.max_points, row
     assert "Hint" in row.reason or "hint" in row.reason, row.reason

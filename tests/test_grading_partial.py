@@ -87,5 +87,10 @@ def test_unit_slips_are_named():
     assert "np.radians" in line and line.endswith("0/2 points")
     line, _ = _both("hand_point", lambda s, e, a, b: hand_reference(s, 0, a, 0) + hand_reference(e, 0, b, 0))
     assert "measured from the upper arm" in line
+    def radians(x, y, a, b):
+        e = np.arccos((x**2 + y**2 - a**2 - b**2) / (2 * a * b))
+        return np.array([[np.arctan2(y, x) - np.arctan2(b * np.sin(k), a + b * np.cos(k)), k] for k in (e, -e)])
+
+    assert "in radians" in _both("two_link_ik", radians)[0]
     line, _ = _both("pose_of", lambda q: np.concatenate([np.zeros(3), np.zeros(3)]))
     assert line.endswith("0/2 points")

@@ -65,7 +65,7 @@ import numpy as np
 import meiosis_lab as ml
 from meiosis_lab import grading
 from meiosis_lab import write_sim
-from meiosis_lab.writing import Sheet, plan_drawing
+from meiosis_lab.writing import Sheet
 
 np.set_printoptions(precision=4, suppress=True)
 sheet = Sheet.from_model()       # the paper: sheet.centre (3,) and sheet.size (2,) [m]
@@ -86,8 +86,9 @@ def show_sheet(ax):
 
 
 def draw_with_the_arm(line):
-    """Draw the polyline (n, 2) [m] with the simulated arm and plot the ink (takes a few seconds)."""
-    result = write_sim.simulate_writing(plan_drawing([line], press=0.002))
+    """Draw the polyline (n, 2) [m] with the simulated arm, as the check does, and plot the ink
+    (it takes a few seconds)."""
+    result = grading.drawing.ink_of(line)
     ax = write_sim.plot_ink(result, show_sheet(plt.subplots(figsize=(6, 4.5))[1]))
     plt.show()
     return result'''

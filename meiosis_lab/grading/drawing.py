@@ -2,7 +2,8 @@
 ink the simulated marker leaves (report 4.3.8).
 
 The student's function returns the pen-down polyline (n, 2) [m] of the shape. The check plans it
-with ``writing.plan_drawing`` (marker down, pen pressed 2 mm), draws it in MuJoCo with the
+with ``writing.plan_drawing`` (marker down, pen pressed 2 mm, starting with the pen just above
+the first point), draws it in MuJoCo with the
 marker in the gripper (``write_sim.simulate_writing``) and measures the ink: where its middle
 is, how big it is, and how close it lies to the true shape. Each of the three earns a point, so
 a shape of the right size in the wrong place earns part of the points, with a hint. A shape that
@@ -28,6 +29,7 @@ PLACE_TOL = 8.0  # [mm] the ink's middle from the asked centre
 SIZE_TOL = 8.0   # [mm] the ink's width (square) or diameter (circle) from the asked one
 INK_TOL = 5.0    # [mm] 95 % of the ink within this of the true shape, and of the shape within this of ink
 PRESS = 0.002    # [m] the pen aimed this far below the paper (as lab 11 writes)
+LIFT = 0.01      # [m] the pen's height between strokes (plan_drawing's default lift)
 
 
 @functools.lru_cache(maxsize=1)
@@ -55,7 +57,20 @@ def _ink_cached(key: bytes, n: int):
     from ..writing import plan_drawing
 
     line = np.frombuffer(key).reshape(n, 2)
-    return simulate_writing(plan_drawing([line], press=PRESS))
+    return simulate_writing(plan_drawing([line], press=PRESS, q_start=_above(line[0])))
+
+
+def _above(xy):
+    """Joint angles [rad] that hold the marker down, its tip ``LIFT`` above ``xy`` [m] (where the
+    pen comes down first), nearest home: the drawing starts there, not with the walk from home."""
+    from ..kinematics import ik_nearest
+    from ..model import default_model
+    from ..writing import marker_orientation
+
+    model = default_model()
+    tip = np.array([xy[0], xy[1], _sheet().centre[2] + LIFT])
+    R = marker_orientation(tip)
+    return ik_nearest(tip - R @ model.marker_tip, R, model.home)
 
 
 def ink_of(line):

@@ -171,6 +171,9 @@ def _judge_two_link_ik(args, output):
         raise Partial(f"one of the two answers is right for {where}: {fmt(rows)} (deg); the other does not "
                       f"reach the point. Hint: for the second answer use -e, and the shoulder "
                       f"atan2(y, x) - atan2(b sin(-e), a + b cos(-e))", 2)
+    if all(_branch_reaches(np.degrees(row), x, y, a, b) for row in rows):
+        raise Failure(f"the answers for {where} are in radians: {fmt(rows)}. Hint: return degrees "
+                      f"(np.degrees)")
     raise Failure(f"neither answer reaches {where}: got {fmt(rows)} (deg). Hint: the law of cosines gives "
                   f"the elbow: x^2 + y^2 = a^2 + b^2 + 2ab cos(e)")
 
