@@ -36,7 +36,7 @@ def _given() -> set:
     the blank assignments and the kit's own source. A solution line that is one of them (the
     signature of the function to write, a loop the lab shows) tells a student nothing new."""
     given = set()
-    for pattern in ("notebooks/*.ipynb", "assignments/*.ipynb", "meiosis_lab/**/*.py"):
+    for pattern in ("notebooks/*.ipynb", "assignments/*.ipynb", "meiosis_lab/**/*.py", "README.md"):
         for path in ROOT.glob(pattern):
             given |= _lines(path)
     return given
@@ -51,7 +51,7 @@ def secrets() -> list:
             found += [(path.name, line.strip()) for line in text.splitlines()]
     for path in sorted((ROOT / "instructor" / "answer_keys").glob("*.ipynb")):
         found += [(path.name, line.strip()) for line in _notebook_lines(path)]
-    given = _given()
+    given = "\n".join(_given())  # a line students see anyway, alone or inside a longer line
     return [(w, s) for w, s in found if len(s) >= MIN_LENGTH and s not in given
             and not s.startswith(("#", "import ", "from ", "%")) and not UNPACK.match(s)]
 
