@@ -342,3 +342,10 @@ class SimArm(Arm):
             lag = self.model.opt.timestep - (time.perf_counter() - wall)
             if lag > 0:
                 time.sleep(lag)
+
+    def advance(self, goal, seconds: float) -> None:
+        """Hold ``goal`` [rad] (6,), checked against the limits, for ``seconds`` [s] of simulated
+        time and return: one tick of a streamed command (the pendant's worker, ``viz.streamer``),
+        whose caller ramps ``goal`` at no more than ``max_speed``."""
+        self.goal = self.check_limits(goal)
+        self._hold(seconds)

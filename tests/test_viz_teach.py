@@ -1,5 +1,7 @@
 """The teach widgets headlessly: set a widget's value, the viewer, the arm and read-outs follow."""
 
+import time
+
 import numpy as np
 import pytest
 
@@ -52,7 +54,17 @@ def viewer():
 @pytest.fixture
 def panel(viewer, arm):
     fake = FakeArm(arm.home)
-    return teach(fake, viewer=viewer)
+    pendant = teach(fake, viewer=viewer)
+    yield pendant
+    pendant.close()
+
+
+@pytest.fixture
+def bare(viewer):
+    """A pendant with no arm: the viewer is the arm."""
+    pendant = teach(viewer=viewer)
+    yield pendant
+    pendant.close()
 
 
 def pose_boxes(panel):
@@ -70,11 +82,12 @@ def test_starts_at_the_arms_joints_and_bounds_sliders_by_the_limits(panel, arm):
 def test_a_joint_slider_moves_viewer_arm_and_readout(panel, viewer, arm):
     panel.joints[0].value = 35.0
     q = np.radians([s.value for s in panel.joints])
-    np.testing.assert_allclose(viewer.q, q)
+    assert panel.streamer.wait(10, tolerance=1e-9)
+    np.testing.assert_allclose(viewer.q, q, atol=1e-9)  # the view shows the measured arm
     np.testing.assert_allclose(panel.arm.moves[-1], q)
     expected = ml.pose_to_vector(*ml.fk(q))
     np.testing.assert_allclose(pose_boxes(panel), expected, atol=0.006)
-    assert " ".join(f"{v:.1f}" for v in expected) in panel.readout.value
+    assert " ".join(f"{v:.1f}" for v in expected + 0.0) in ml.viz.readout.readout_html(panel)
     assert "manipulability" in panel.readout.value and panel.status.value == ""
 
 
@@ -84,13 +97,15 @@ def test_the_pose_vector_solves_ik_and_moves_everything(panel, viewer, arm, rng)
         with panel._quiet():  # type all six boxes, then commit with the last one
             for box, v in zip(panel.pose[:5], vector[:5]):
                 box.value = float(v)
-        panel.pose[5].value = float(vector[5]) + 1e-7
+        panel.pose[5].value = float(vector[5]) + 1e-2
         assert panel.status.value == "", panel.status.value
+        assert panel.streamer.wait(20, tolerance=1e-9)
         p, R = ml.fk(viewer.q)
         np.testing.assert_allclose(ml.pose_to_vector(p, R)[:3], vector[:3], atol=0.05)  # [mm]
         assert ml.eigen_angle(R, ml.fk(q_goal)[1]) < np.radians(0.05)
         np.testing.assert_allclose(panel.arm.q, viewer.q)
-        np.testing.assert_allclose(np.radians([s.value for s in panel.joints]), viewer.q, atol=1e-12)
+        np.testing.assert_allclose(np.radians([s.value for s in panel.joints]), viewer.q,
+                                   atol=np.radians(0.05))  # the sliders show it to their 0.1°
 
 
 def test_an_unreachable_pose_shows_the_reason_instead_of_raising(panel, viewer):
@@ -112,20 +127,24 @@ def test_a_pose_outside_the_joint_limits_says_so(panel, viewer):
     np.testing.assert_allclose(viewer.q, q_before)
 
 
-def test_the_gripper_slider_mirrors_width_in_mm(panel, viewer):
+def test_the_gripper_slider_mirrors_width_in_mm(panel, bare, viewer):
     panel.gripper.value = 20.0
+    panel.streamer.wait(10)
     assert panel.arm.grips[-1] == 20.0
-    assert viewer.width == pytest.approx(0.020)
+    bare.gripper.value = 25.0
+    assert viewer.width == pytest.approx(0.025)
 
 
-def test_warnings_near_a_limit_and_a_singularity(panel):
-    panel.joints[4].value = -2.0  # q5 [deg]: 0.4 deg from its limit, axes 4 and 6 almost aligned
-    assert "q5 within" in panel.readout.value and "wrist singularity" in panel.readout.value
+def test_warnings_near_a_limit_and_a_singularity(bare):
+    bare.joints[4].value = -2.0  # q5 [deg]: 0.4 deg from its limit, axes 4 and 6 almost aligned
+    assert "q5 within" in bare.readout.value and "wrist singularity" in bare.readout.value
 
 
 def test_teach_does_not_move_the_arm_until_told(viewer, arm):
     fake = FakeArm(arm.home + np.radians([0, 0, 0, 0.03, 0, 0]))  # off the slider grid
-    teach(fake, viewer=viewer)
+    pendant = teach(fake, viewer=viewer)
+    pendant.streamer.wait(5)
+    pendant.close()
     assert fake.moves == []
 
 
@@ -133,6 +152,7 @@ def test_an_arm_outside_its_limits_is_announced(viewer, arm):
     fake = FakeArm(arm.home)
     fake._q[4] = np.radians(-1.0)  # q5 = -1 deg, 0.6 deg above its -1.6 deg limit
     panel = teach(fake, viewer=viewer)
+    panel.close()
     assert "q5 reads -1.0°" in panel.message and fake.moves == []
 
 
@@ -143,19 +163,32 @@ def test_a_closed_viewer_says_so_instead_of_hanging(arm):
         v.set_q(arm.home)
 
 
-def test_a_failing_arm_is_reported_in_the_widget(panel):
+def test_a_refusal_stays_until_the_next_successful_move(panel):
     panel.arm.fail = ml.JointLimitError("joint2 refused by the servo")
     panel.joints[1].value = 80.0
+    panel.streamer.wait(10)
     assert "joint2 refused" in panel.status.value
+    time.sleep(0.3)  # ticks go by: the reason stays
+    assert "joint2 refused" in panel.status.value
+    np.testing.assert_allclose(panel.goal, panel.arm.q)  # the sliders show where the arm is
+    panel.arm.fail = None
+    panel.joints[1].value = 70.0
+    panel.streamer.wait(10)
+    assert panel.status.value == "" and panel.arm.q[1] == pytest.approx(np.radians(70.0))
 
 
-def test_teach_mirrors_every_change_to_a_simulated_arm(viewer):
+def test_teach_streams_to_a_simulated_arm_and_shows_where_it_is(viewer):
     sim = ml.SimArm(scene=False, record=False, compensation="offset")
     panel = teach(sim, viewer=viewer)
+    start = time.perf_counter()
     panel.joints[0].value = 20.0
+    assert time.perf_counter() - start < 0.5  # the callback does not run the move
+    assert panel.streamer.wait(30, tolerance=np.radians(1.0))
     assert np.degrees(sim.goal[0]) == pytest.approx(20.0, abs=1e-6)
-    sim._hold(3.0)  # joint 1 swings the whole arm about the base on a soft servo: let it ring out
-    assert np.degrees(sim.q[0]) == pytest.approx(20.0, abs=1.0)  # the servo got there
+    time.sleep(0.2)
+    np.testing.assert_allclose(viewer.q, sim.q, atol=np.radians(0.5))  # measured, not commanded
     panel.gripper.value = 30.0
+    panel.streamer.wait(10)
     finger = sim.data.qpos[sim.model.joint("finger_left").qposadr[0]]
+    panel.close()
     assert sim.arm.finger_to_width(finger) * 1e3 == pytest.approx(30.0, abs=1.0)

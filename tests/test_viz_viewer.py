@@ -94,7 +94,7 @@ def test_animation_plays_in_the_exported_page(viewer, shots):
     still = screenshot(viewer.export_html(shots / "still.html").as_uri(), shots / "still.png")
     qs = np.linspace(q0, q1, 16)
     anim = viewer.animate(qs, fps=30)
-    assert len(anim.clips) == len(viewer._moving)
+    assert len(anim.clips) == len(viewer._moving) + 1  # the bodies and the tool frame
     path = viewer.export_html(shots / "animated.html")
     end = screenshot(path.as_uri(), shots / "animated.png", budget_ms=4000, extra=OFFLINE)
     assert (np.abs(end - still).sum(axis=-1) > 30).sum() > 1000  # it ended elsewhere

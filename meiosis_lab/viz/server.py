@@ -15,14 +15,16 @@ import re
 import selectors
 import subprocess
 import sys
+import threading
 import time
 import weakref
 
 from ..errors import MeiosisError
 
-__all__ = ["MeshcatServer", "ServerError"]
+__all__ = ["MeshcatServer", "ServerError", "visualizer"]
 
 _BRIDGE = pathlib.Path(__file__).with_name("_bridge.py")
+REPLY_TIMEOUT_MS = 10_000  # [ms] longest wait for the meshcat server's reply
 _LINE = re.compile(r"^(zmq_url|web_url|page_url)=(.*)$")
 
 
@@ -105,3 +107,31 @@ def _kill(proc: subprocess.Popen) -> None:
             proc.wait()
     if proc.stdout is not None:
         proc.stdout.close()
+
+
+def visualizer(zmq_url: str):
+    """A meshcat ``Visualizer`` on an existing server, without meshcat's banner print; its
+    requests are serialised by a lock (a ZeroMQ REQ socket takes one request at a time)."""
+    import meshcat
+    import zmq
+    from meshcat.visualizer import ViewerWindow
+
+    window = ViewerWindow.__new__(ViewerWindow)
+    window.server_proc, window.zmq_url = None, zmq_url
+    window.connect_zmq()
+    window.web_url = window.request_web_url()
+    window.connect_zmq()  # meshcat reconnects after asking for the URL (visualizer.py)
+    window.zmq_socket.setsockopt(zmq.RCVTIMEO, REPLY_TIMEOUT_MS)  # a dead server raises, not hangs
+    window.zmq_socket.setsockopt(zmq.LINGER, 0)
+    lock = threading.Lock()  # one request at a time: the pendant's worker thread draws too
+    for name in ("send", "get_scene", "get_image"):
+        setattr(window, name, _locked(lock, getattr(window, name)))
+    return meshcat.Visualizer(window=window)
+
+
+def _locked(lock, method):
+    def call(*args, **kwargs):
+        with lock:
+            return method(*args, **kwargs)
+
+    return call

@@ -1,162 +1,389 @@
-"""``teach(arm=None)``: sliders and the pose vector that move the arm in meshcat.
+"""``teach(arm=None)``: the teach pendant, one state shown by sliders, boxes and the 3-D view.
 
-Six joint sliders in degrees bounded by the joint limits (report 4.3.6.a), a gripper slider in
-millimetres, and six boxes for the report's pose vector ``[x, y, z, roll, pitch, yaw]`` (mm and
-degrees, 4.4.2.a) that solve the IK for the solution nearest the present joints. A read-out
-shows the tool's pose vector, the manipulability ``|det J|`` and a warning near a singularity
-or a joint limit. Given an ``Arm`` (simulated or real) every change is mirrored to it. Errors
-(an unreachable pose, a joint limit, a failing arm) are shown in the widget, never raised.
+**One source of truth.** The pendant's state is its goal ``goal`` [rad] (6,), gripper width
+[mm], pose vector (as typed, or ``fk(goal)``), and message. Every change (a slider, a typed pose
+vector, a preset, a jog, a replay, a call from code, a pose set on the viewer) goes through one
+rule, ``_command``, and every widget is then *rendered from the state*. A value that comes back
+from the browser within half a widget's step of what was rendered (the browser rounds a slider
+to 0.1°) is the pendant's own echo and changes nothing: no extra motion, no lost message.
+
+**Orientation** (issue 18): the read-out says where the gripper points in words
+(``orientation_words``), a preset menu points it by name (``pointing``), and the view draws the
+tool frame: the approach axis (tool y) as a yellow arrow, the jaws' axis labelled.
+
+**A live arm** (``teach(arm=SimArm())`` or ``RealArm(port)``): goals stream from a worker thread
+(``streamer.Streamer``, latest goal wins), so no callback waits for the arm; the view shows the
+*measured* arm and the goal as a ghost where they differ; torque, stop, home; a refusal stays
+shown until the next successful move. Waypoints (``waypoints.Waypoints``) are added, deleted,
+reordered, saved and loaded as JSON and replayed as one checked path through ``Arm.follow``;
+with the torque off the arm is taught by hand, its pose recorded every ``1 / rate`` seconds.
 """
 
 from __future__ import annotations
 
 import contextlib
+import html
+import threading
 
 import numpy as np
 
+from ..arm import check_path
 from ..errors import MeiosisError
 from ..kinematics import fk, ik_nearest
 from ..model import default_model
+from ..orientation import pointing
 from ..pose import pose_to_vector, vector_to_pose
-from ..singularity import singularities
+from . import jog, panel
+from .readout import readout_html
+from .live import LiveArm, take_over
+from .streamer import Streamer
+from .waypoints import Waypoints
 
 __all__ = ["Teach", "teach"]
 
-POSE_FIELDS = ("x (mm)", "y (mm)", "z (mm)", "roll (°)", "pitch (°)", "yaw (°)")
-NEAR_LIMIT = 5.0  # [deg] a joint this close to a limit gets a warning
+_SHOWN = ("joints", "gripper", "pose", "preset", "jog_mode", "jog_step", "jog_minus", "jog_plus",
+          "jog_labels", "keys", "torque", "readout", "status", "heartbeat")  # widgets as attributes
 
 
-class Teach:
-    """The teach pendant: widgets bound to a ``Viewer`` and, optionally, an ``Arm``.
+class Teach(LiveArm):
+    """The teach pendant: widgets bound to a ``Viewer`` and, optionally, a live ``Arm``.
 
     Attributes:
-        joints: six ``FloatSlider`` [deg]; gripper: ``FloatSlider`` [mm];
-        pose: six ``FloatText`` (pose vector, mm and deg); readout, status: ``HTML``;
-        message: the status as plain text ("" when all is well);
-        widget: the whole panel (``VBox``); viewer: the ``Viewer``; arm: the ``Arm`` or None.
+        goal: the pendant's joint goal [rad] (6,); ``q`` is the same.
+        width: the gripper goal [mm]; vector: the pose vector shown [mm, deg] (6,).
+        message: the refusal or warning shown ("" when all is well).
+        waypoints: the ``Waypoints`` list; viewer: the ``Viewer``; arm: the ``Arm`` or None;
+        streamer: the worker driving ``arm`` (None without one); widget: the whole panel.
+        joints, gripper, pose, preset, readout, status...: the widgets (``panel.build``).
     """
 
-    def __init__(self, arm=None, viewer=None, model=None):
-        import ipywidgets as w
-
+    def __init__(self, arm=None, viewer=None, model=None, rate: float = 10.0):
         from .viewer import Viewer
 
         if model is None:
             model = viewer.model if viewer is not None else default_model()
-        self.model, self.arm = model, arm
+        self.model, self.arm, self.rate = model, arm, float(rate)
         self.viewer = viewer if viewer is not None else Viewer(self.model)
-        self._busy = False
-        q0 = np.asarray(arm.q, dtype=float) if arm is not None else self.viewer.q
-        lo, hi = np.degrees(self.model.limits).T
-        self.joints = [w.FloatSlider(value=float(np.clip(np.degrees(v), a, b)), min=float(a),
-                                     max=float(b), step=0.1, description=f"q{k + 1} (°)",
-                                     continuous_update=True, readout_format=".1f")
-                       for k, (v, a, b) in enumerate(zip(q0, lo, hi))]
-        w0, w1 = sorted(self.model.gripper_width_range * 1e3)
-        self.gripper = w.FloatSlider(value=float(np.clip(self.viewer.width * 1e3, w0, w1)), min=w0,
-                                     max=w1, step=0.5, description="grip (mm)", readout_format=".1f")
-        self.pose = [w.FloatText(description=name, step=1.0, layout=w.Layout(width="170px"))
-                     for name in POSE_FIELDS]
-        self.readout = w.HTML()
-        self.status = w.HTML()
-        self.message = ""
+        self._lock, self._busy, self._drawing = threading.RLock(), False, False
+        self.message, self._arm_error, self._recording, self._last_readout = "", None, None, 0.0
+        self.waypoints = Waypoints()
+        q0 = np.asarray(arm.q if arm is not None else self.viewer.q, dtype=float)
+        lo, hi = self.model.limits.T
+        self.goal = np.clip(q0, lo, hi)
+        self.width, self.measured = self.viewer.width * 1e3, q0.copy()
+        self.vector = pose_to_vector(*fk(self.goal, model=self.model))
+        self.ui = panel.build(self.model, np.degrees(self.goal), self.width,
+                              self.viewer.iframe(height=420), arm is not None, self.viewer.url)
+        for name in _SHOWN:
+            setattr(self, name, getattr(self.ui, name))
+        self.widget = self.ui.widget
+        self._wire()
+        self.viewer.listeners.append(self._on_viewer)
+        self.streamer, self._drawn, self._ghost_shown = None, np.full(6, np.inf), None
+        with self._lock:
+            self._draw(self.goal)
+            if arm is not None:  # send the ghost's geoms now, not in the first slider change
+                self.viewer.set_ghost(self.goal)
+                self.viewer.set_ghost(None)
+            self._render()
+        if arm is not None:  # from here on only the worker draws this pendant's view
+            take_over(arm, self)
+            self.streamer = Streamer(arm, self._on_arm)
+        outside = [f"q{k + 1} reads {np.degrees(v):.1f}°, outside [{np.degrees(a):.1f}, "
+                   f"{np.degrees(b):.1f}]°" for k, (v, a, b) in enumerate(zip(q0, lo, hi))
+                   if not a - 1e-8 <= v <= b + 1e-8]
+        if outside:
+            self._say("; ".join(outside) + ": its slider starts at the limit, and the arm goes "
+                      "there when you next move it.", error=True)
+
+    q = property(lambda self: self.goal.copy(), doc="The pendant's joint goal [rad] (6,).")
+
+    # -- moves (from widgets and from code alike) ---------------------------------------------
+    def move_joints(self, q) -> bool:
+        """Make ``q`` [rad] (6,) the goal; returns False (and says why) if it is refused."""
+        return self._command(np.asarray(q, dtype=float))
+
+    def move_to(self, pose_vector) -> bool:
+        """Go to the pose vector ``[x, y, z, roll, pitch, yaw]`` [mm, deg] (the IK solution
+        nearest the goal, as ``Arm.move_to``); the boxes keep it exactly as given."""
+        vector = np.array(pose_vector, dtype=float)
+        try:
+            q = ik_nearest(*vector_to_pose(vector), self.goal, model=self.model)
+        except (MeiosisError, ValueError) as exc:
+            with self._lock:
+                self._shown_pose = list(vector)  # the boxes keep what was typed
+            self._say(f"cannot go to {np.round(vector, 2).tolist()}: {exc}", error=True)
+            return False
+        return self._command(q, vector)
+
+    def point(self, direction: str, jaw: float = 0.0) -> bool:
+        """Keep the tool point, turn the gripper to point ``direction`` (``ml.pointing``)."""
+        try:
+            vector = pointing(direction, at=self.vector[:3], jaw=jaw)
+        except MeiosisError as exc:
+            self._say(str(exc), error=True)
+            return False
+        return self.move_to(vector)
+
+    def jog(self, axis, step: float, frame: str = "joints") -> bool:
+        """One jog step: ``frame="joints"`` turns joint ``axis`` (0..5) by ``step`` [deg];
+        ``"base"`` or ``"tool"`` moves the tool along ``axis`` (x, y, z) by ``step`` [mm] or
+        turns it about ``rx``, ``ry``, ``rz`` by ``step`` [deg], through ``ik_nearest``."""
+        try:
+            if frame == "joints":
+                q = jog.jog_joint(self.goal, int(axis), np.radians(step), self.model.limits)
+            else:
+                scale = 1e-3 if axis in ("x", "y", "z") else np.pi / 180
+                q = jog.jog_cartesian(self.goal, axis, step * scale, frame, model=self.model)
+        except (MeiosisError, ValueError) as exc:
+            self._say(f"cannot jog {axis} by {step:g}: {exc}", error=True)
+            return False
+        return self._command(q)
+
+    def grip(self, width_mm: float) -> bool:
+        """Open or close the gripper to ``width_mm`` [mm]."""
+        with self._lock:
+            try:
+                if self.arm is None:
+                    self._draw(self.viewer.q, width_mm * 1e-3)
+                else:
+                    self.viewer._finger(width_mm * 1e-3)  # the range check, nothing drawn
+                    self.streamer.grip(width_mm)
+            except MeiosisError as exc:
+                self._say(str(exc), error=True)
+                return False
+            self.width = float(width_mm)
+            self._render()
+        return True
+
+    def home(self) -> bool:
+        """Go to the model's ``home`` keyframe."""
+        return self._command(self.model.home.copy())
+
+    def sync(self) -> None:
+        """Adopt where the arm (or, without one, the viewer) is now as the goal."""
+        q = self.streamer.measured if self.streamer is not None else self.viewer.q
+        with self._lock:
+            self.goal = np.clip(q, *self.model.limits.T)
+            self.vector = pose_to_vector(*fk(self.goal, model=self.model))
+            self._render()
+
+    # -- waypoints ----------------------------------------------------------------------------
+    def add_waypoint(self) -> None:
+        """Add the present goal and gripper width to the end of the list."""
+        self.waypoints.add(self.goal, self.width)
+        self._render_waypoints()
+
+    def delete_waypoint(self, index: int) -> None:
+        self.waypoints.delete(index)
+        self._render_waypoints()
+
+    def move_waypoint(self, index: int, to: int) -> None:
+        self.waypoints.move(index, to)
+        self._render_waypoints(selected=to)
+
+    def save(self, path) -> None:
+        """Save the waypoints as JSON (``waypoints`` module docstring)."""
+        self._say(f"saved {len(self.waypoints)} waypoints to {self.waypoints.save(path)}")
+
+    def load(self, path) -> None:
+        """Replace the waypoints by those of a JSON file."""
+        self.waypoints = Waypoints.load(path)
+        self._render_waypoints()
+        self._say(f"loaded {len(self.waypoints)} waypoints from {path}")
+
+    def replay(self, fraction: float = 0.5) -> bool:
+        """Replay the waypoints as one timed path, checked as a whole before anything moves
+        (``Arm.follow``; without an arm, the viewer's animation). Returns False if refused."""
+        arm = self.arm
+        limits, speed = arm.path_bounds() if arm is not None else (self.model.limits, None)
+        if speed is None:
+            speed = self.model.ax12a["no_load_speed"] / self.model.reductions
+        try:
+            t, q, grips = self.waypoints.timed_path(speed, fraction)
+            check_path(t, q, limits, speed)
+        except MeiosisError as exc:
+            self._say(f"cannot replay: {exc}", error=True)
+            return False
+        if arm is None:
+            self.viewer.animate(q, t, widths=np.array([self.waypoints[g].gripper for g in grips]) * 1e-3)
+        else:
+            self.streamer.call(self._replay_job, t, q, grips)
+        self._say("")
+        return True
+
+    def close(self) -> None:
+        """Stop the worker (the arm stays open: closing it is its owner's call)."""
+        if self.streamer is not None:
+            self.streamer.close()
+        if self._on_viewer in self.viewer.listeners:
+            self.viewer.listeners.remove(self._on_viewer)
+
+    # -- the one rule -------------------------------------------------------------------------
+    def _command(self, q, vector=None) -> bool:
+        with self._lock:
+            try:
+                q = self.viewer._check(q)
+                if self.arm is None:
+                    self._draw(q)
+                else:
+                    self.streamer.goal(q)
+            except (MeiosisError, ValueError) as exc:
+                self._say(f"{type(exc).__name__}: {exc}", error=True)
+                self._render()
+                return False
+            self.goal = q
+            self.vector = vector if vector is not None else pose_to_vector(*fk(q, model=self.model))
+            self._arm_error = None
+            self._render()
+            self._say("")
+        return True
+
+    def _draw(self, q, width=None) -> None:
+        self._drawing = True
+        try:
+            self.viewer.set_q(q, width)
+        finally:
+            self._drawing = False
+
+    def _render(self) -> None:
+        """Show the state: sliders, boxes, read-out (under the lock, quietly)."""
+        with self._quiet():
+            self._shown_joints = [round(float(v), 1) for v in np.degrees(self.goal)]
+            for slider, v in zip(self.joints, self._shown_joints):
+                slider.value = v
+            self._shown_pose = [round(float(v), panel.POSE_DECIMALS) + 0.0 for v in self.vector]
+            for box, v in zip(self.pose, self._shown_pose):
+                box.value = v
+            self._shown_width = round(self.width / panel.GRIP_STEP) * panel.GRIP_STEP
+            self.gripper.value = float(np.clip(self._shown_width, self.gripper.min, self.gripper.max))
+        self.readout.value = readout_html(self)
+
+    def _say(self, text: str, error: bool = False) -> None:
+        self.message = text
+        color = "#b00020" if error else "inherit"
+        self.status.value = f"<span style='color:{color}'>{html.escape(text)}</span>" if text else ""
+
+    @contextlib.contextmanager
+    def _quiet(self):
+        busy, self._busy = self._busy, True
+        try:
+            yield
+        finally:
+            self._busy = busy
+
+    def _render_waypoints(self, selected=None) -> None:
+        with self._quiet():
+            labels = self.waypoints.labels()
+            self.waypoints_list.options = labels
+            if labels:
+                self.waypoints_list.index = min(len(labels) - 1, selected or len(labels) - 1)
+
+    # -- from the widgets ---------------------------------------------------------------------
+    def _wire(self) -> None:
+        self.waypoints_list = self.ui.waypoints
         for slider in self.joints:
             slider.observe(self._on_joint, names="value")
         self.gripper.observe(self._on_gripper, names="value")
         for box in self.pose:
             box.observe(self._on_pose, names="value")
-        view = w.HTML(self.viewer.iframe(height=420))
-        self.widget = w.VBox([view, w.HBox([w.VBox(self.joints + [self.gripper]),
-                              w.VBox([w.HTML("<b>pose vector</b>"), *self.pose])]),
-                              self.readout, self.status])
-        self._apply(self.q, mirror=False)  # show where the arm is; move nothing yet
-        outside = [f"q{k + 1} reads {np.degrees(v):.1f}°, outside [{a:.1f}, {b:.1f}]°"
-                   for k, (v, a, b) in enumerate(zip(q0, lo, hi))
-                   if not a - 1e-6 <= np.degrees(v) <= b + 1e-6]
-        if outside:
-            self._say("; ".join(outside) + ": its slider starts at the limit, and the arm goes "
-                      "there when you next move it.", error=True)
+        self.preset.observe(self._on_preset, names="value")
+        self.jog_mode.observe(lambda _: self._label_jog(), names="value")
+        self._label_jog()
+        for row, (minus, plus) in enumerate(zip(self.jog_minus, self.jog_plus)):
+            minus.on_click(lambda _, r=row: self._jog_row(r, -1))
+            plus.on_click(lambda _, r=row: self._jog_row(r, +1))
+        self.keys.observe(self._on_keys, names="value")
+        self.ui.home.on_click(lambda _: self.home())
+        self.ui.stop.on_click(lambda _: self.stop())
+        self.torque.observe(lambda c: None if self._busy else self.set_torque(c["new"]), "value")
+        self.ui.add.on_click(lambda _: self.add_waypoint())
+        self.ui.delete.on_click(lambda _: self._on_selected(self.delete_waypoint))
+        self.ui.up.on_click(lambda _: self._on_selected(lambda i: self.move_waypoint(i, max(0, i - 1))))
+        self.ui.down.on_click(lambda _: self._on_selected(
+            lambda i: self.move_waypoint(i, min(len(self.waypoints) - 1, i + 1))))
+        self.ui.save.on_click(lambda _: self._guard(lambda: self.save(self.ui.file.value)))
+        self.ui.load.on_click(lambda _: self._guard(lambda: self.load(self.ui.file.value)))
+        self.ui.replay.on_click(lambda _: self.replay())
+        self.ui.record.observe(lambda c: None if self._busy else self.record_by_hand(c["new"]),
+                               "value")
 
-    @property
-    def q(self) -> np.ndarray:
-        """The sliders' joint angles [rad], shape (6,)."""
-        return np.radians([s.value for s in self.joints])
-
-    @contextlib.contextmanager
-    def _quiet(self):
-        self._busy = True
-        try:
-            yield
-        finally:
-            self._busy = False
-
-    # -- callbacks --------------------------------------------------------------------------
     def _on_joint(self, change) -> None:
-        if not self._busy:
-            self._apply(self.q)
-
-    def _on_gripper(self, change) -> None:
-        width = change["new"] * 1e-3  # [m]
-        self._guard(lambda: self.viewer.set_q(self.viewer.q, width))
-        if self.arm is not None:
-            self._guard(lambda: self.arm.grip(change["new"]))
+        if self._busy:
+            return
+        new = [s.value for s in self.joints]
+        moved = [k for k in range(6) if abs(new[k] - self._shown_joints[k]) > panel.JOINT_STEP / 2 + 1e-9]
+        if not moved:
+            return  # the browser's rounding of what was shown: an echo, not a move
+        q = self.goal.copy()
+        q[moved] = np.radians(np.asarray(new)[moved])
+        self._command(q)
 
     def _on_pose(self, change) -> None:
         if self._busy:
             return
-        vector = np.array([box.value for box in self.pose])
-        try:
-            q = ik_nearest(*vector_to_pose(vector), self.q, model=self.model)
-        except (MeiosisError, ValueError) as exc:
-            self._say(f"cannot go to {np.round(vector, 1).tolist()}: {exc}", error=True)
+        new = [b.value for b in self.pose]
+        tol = 0.5 * 10.0 ** -panel.POSE_DECIMALS + 1e-9
+        moved = [k for k in range(6) if abs(new[k] - self._shown_pose[k]) > tol]
+        if moved:
+            vector = self.vector.copy()
+            vector[moved] = np.asarray(new)[moved]
+            self.move_to(vector)
+
+    def _on_gripper(self, change) -> None:
+        if not self._busy and abs(change["new"] - self._shown_width) > panel.GRIP_STEP / 2 + 1e-9:
+            self.grip(change["new"])
+
+    def _on_preset(self, change) -> None:
+        if self._busy or change["new"] == panel.PRESETS[0]:
             return
+        self.point(change["new"])
         with self._quiet():
-            for slider, v in zip(self.joints, np.degrees(q)):
-                slider.value = float(v)
-        self._apply(q)
+            self.preset.value = panel.PRESETS[0]
 
-    # -- effects ----------------------------------------------------------------------------
-    def _apply(self, q, mirror: bool = True) -> None:
-        """Show ``q`` [rad], mirror it to the arm, refresh the pose boxes and the read-out."""
-        if not self._guard(lambda: self.viewer.set_q(q)):
+    def _label_jog(self) -> None:
+        mode = self.jog_mode.value
+        names = [f"q{k + 1}" for k in range(6)] if mode == "joints" else list(jog.AXES)
+        unit = "°" if mode == "joints" else ""
+        for label, name, (up, down) in zip(self.jog_labels, names, panel.KEYS):
+            label.value = f"{name}{unit}  [{up} / {down}]"
+
+    def _jog_row(self, row: int, sign: int) -> None:
+        mode = self.jog_mode.value
+        self.jog(row if mode == "joints" else jog.AXES[row], sign * self.jog_step.value, mode)
+
+    def _on_keys(self, change) -> None:
+        if self._busy or not change["new"]:
             return
-        if mirror and self.arm is not None and not self._guard(lambda: self.arm.move_joints(q)):
-            return
-        vector = pose_to_vector(*fk(q, model=self.model))
+        for key in change["new"]:
+            for row, (up, down) in enumerate(panel.KEYS):
+                if key.lower() in (up, down):
+                    self._jog_row(row, +1 if key.lower() == up else -1)
         with self._quiet():
-            for box, v in zip(self.pose, vector):
-                box.value = round(float(v), 2)
-        self.readout.value = self._readout(q, vector)
-        self._say("")
+            self.keys.value = ""
 
-    def _readout(self, q, vector) -> str:
-        s = singularities(q, model=self.model)
-        near = [f"near the {name} singularity" for name in s.near()]
-        lo, hi = np.degrees(self.model.limits).T
-        qd = np.degrees(q)
-        near += [f"q{k + 1} within {NEAR_LIMIT:.0f}° of its limit" for k in range(6)
-                 if min(qd[k] - lo[k], hi[k] - qd[k]) < NEAR_LIMIT and hi[k] - lo[k] < 360 - 1e-6]
-        text = ("tool pose [x y z (mm), roll pitch yaw (°)]: <code>"
-                + " ".join(f"{v:.1f}" for v in vector) + "</code><br>"
-                + f"manipulability |det J| = {float(s.manipulability) * 1e6:.1f} cm³")
-        if near:
-            text += "<br><span style='color:#b05000'>⚠ " + "; ".join(near) + "</span>"
-        return text
+    def _on_selected(self, action) -> None:
+        index = self.waypoints_list.index
+        if index is None:
+            self._say("select a waypoint in the list first.", error=True)
+        else:
+            action(index)
 
-    def _guard(self, action) -> bool:
+    def _guard(self, action) -> None:
         try:
             action()
-        except Exception as exc:  # a widget callback must show, never raise
-            self._say(f"{type(exc).__name__}: {exc}", error=True)
-            return False
-        return True
+        except MeiosisError as exc:
+            self._say(str(exc), error=True)
 
-    def _say(self, text: str, error: bool = False) -> None:
-        import html
-
-        self.message = text
-        color = "#b00020" if error else "inherit"
-        self.status.value = f"<span style='color:{color}'>{html.escape(text)}</span>" if text else ""
+    # -- from the viewer and the arm (the worker thread) ---------------------------------------
+    def _on_viewer(self, viewer) -> None:
+        """A pose set on the viewer by code (``set_q``, ``animate``): the sliders follow it."""
+        if self._drawing or self.arm is not None:
+            return
+        with self._lock:
+            self.goal, self.width = np.clip(viewer.q, *self.model.limits.T), viewer.width * 1e3
+            self.vector = pose_to_vector(*fk(self.goal, model=self.model))
+            self._render()
 
     def _ipython_display_(self) -> None:
         from IPython.display import display
@@ -164,7 +391,9 @@ class Teach:
         display(self.widget)
 
 
-def teach(arm=None, viewer=None) -> Teach:
-    """Sliders (deg, mm) and pose-vector boxes (mm, deg) that move the arm in meshcat and, given
-    an ``Arm``, mirror every change to it. Display the result in a notebook cell."""
-    return Teach(arm=arm, viewer=viewer)
+def teach(arm=None, viewer=None, rate: float = 10.0) -> Teach:
+    """The teach pendant (sliders in deg and mm, pose-vector boxes, presets, jogging, waypoints);
+    given an ``Arm``, it drives it live. ``rate`` [1/s]: poses recorded when taught by hand.
+    Display the result in a notebook cell."""
+    return Teach(arm=arm, viewer=viewer, rate=rate)
+

@@ -20,31 +20,16 @@ from ..errors import InputError, JointLimitError
 from ..kinematics import check_q, fk
 from ..model import JOINTS, default_model
 from .geometry import VISIBLE_GROUPS, body_shapes
-from .server import MeshcatServer, ServerError
+from .ghost import GHOST, draw_ghost, ghost_path
+from .server import MeshcatServer, ServerError, visualizer
+from .tool_frame import PATH as TOOL_FRAME, draw_tool_frame, tool_transform
 
 __all__ = ["Viewer"]
 
 _LIMIT_TOL = 1e-9  # [rad] angles this close outside a limit count as on it
 _CAMERA = (0.7, -0.3, 0.45)  # [m] camera position, base frame
-_REPLY_TIMEOUT_MS = 10_000  # [ms] longest wait for the meshcat server's reply
 INK = 0x1a2a80  # dry-erase blue
 _INK_LIFT = 3e-4  # [m] ink drawn this far above the paper, so it is not hidden in it
-
-
-def _visualizer(zmq_url: str):
-    """A meshcat ``Visualizer`` on an existing server, without meshcat's banner print."""
-    import meshcat
-    import zmq
-    from meshcat.visualizer import ViewerWindow
-
-    window = ViewerWindow.__new__(ViewerWindow)
-    window.server_proc, window.zmq_url = None, zmq_url
-    window.connect_zmq()
-    window.web_url = window.request_web_url()
-    window.connect_zmq()  # meshcat reconnects after asking for the URL (visualizer.py)
-    window.zmq_socket.setsockopt(zmq.RCVTIMEO, _REPLY_TIMEOUT_MS)  # a dead server raises, not hangs
-    window.zmq_socket.setsockopt(zmq.LINGER, 0)
-    return meshcat.Visualizer(window=window)
 
 
 def _transform(p=None, R=None) -> np.ndarray:
@@ -83,7 +68,7 @@ class Viewer:
 
         self.model = model if model is not None else default_model()
         self._server = MeshcatServer() if zmq_url is None else None
-        self.vis = _visualizer(zmq_url or self._server.zmq_url)
+        self.vis = visualizer(zmq_url or self._server.zmq_url)
         mj = self.model.mj_model
         self._data = mujoco.MjData(mj)
         self._fingers = [mj.jnt_qposadr[mj.joint(f).id] for f in ("finger_left", "finger_right")]
@@ -95,6 +80,8 @@ class Viewer:
         self._ink = 0
         home_finger = mj.key_qpos[mj.key("home").id][self._fingers[0]]
         self.q, self.width = self.model.home.copy(), float(self.model.finger_to_width(home_finger))
+        self.listeners = []  # callables(viewer) run after the arm is posed or animated
+        self._ghost = False  # the ghost's geoms are sent on first use
         self._draw()
         self.set_camera()
         self.set_q(self.q, self.width)
@@ -122,6 +109,7 @@ class Viewer:
                 T = np.eye(4)
                 T[:3, :3], T[:3, 3] = data.xmat[b].reshape(3, 3), data.xpos[b]
                 self._node(self._paths[b]).set_transform(T)
+        draw_tool_frame(self._node(TOOL_FRAME))
         if 0 in self._shapes:  # the model brings its own floor or table: hide meshcat's grid
             self._node("/Grid").set_property("visible", False)
 
@@ -148,9 +136,29 @@ class Viewer:
         """Pose the arm: joint angles ``q`` [rad] (6,), finger gap ``width`` [m] (None: keep)."""
         for path, T in self.body_transforms(q, width).items():
             self._node(path).set_transform(T)
+        self._node(TOOL_FRAME).set_transform(tool_transform(*fk(q, model=self.model)))
         self.q = np.array(q, dtype=float)
         if width is not None:
             self.width = float(width)
+        self._notify()
+
+    def set_ghost(self, q=None) -> None:
+        """Draw the goal ``q`` [rad] (6,) as a translucent ghost of the arm; None hides it."""
+        if q is None:
+            if self._ghost:
+                self._node(GHOST).set_property("visible", False)
+            return
+        if not self._ghost:
+            draw_ghost(self.vis, self._shapes, self._paths, self._moving)
+            self._ghost = True
+        for path, T in self.body_transforms(q).items():
+            self._node(ghost_path(path)).set_transform(T)
+        self.body_transforms(self.q, self.width)  # MuJoCo's data back at the arm's own pose
+        self._node(GHOST).set_property("visible", True)
+
+    def _notify(self) -> None:
+        for listener in list(self.listeners):
+            listener(self)
 
     def _check(self, q) -> np.ndarray:
         q = check_q(q)
@@ -300,8 +308,10 @@ class Viewer:
             with anim.at_frame(self.vis, int(round(t * fps))) as frame:
                 for path, T in self.body_transforms(qk, wk).items():
                     frame[path].set_transform(T)
+                frame[TOOL_FRAME].set_transform(tool_transform(*fk(qk, model=self.model)))
         self._node("").set_animation(anim, play=play, repetitions=repetitions)
         self.q, self.width = q[-1].copy(), float(widths[-1])
+        self._notify()
         return anim
 
     def static_html(self) -> str:

@@ -1,0 +1,157 @@
+"""The pendant's live arm: what the worker thread reports, torque, stop, teaching by hand.
+
+A mixin of ``teach.Teach`` (it uses the pendant's state, lock and widgets): ``_on_arm`` runs in
+the worker thread (``streamer.Streamer``) after each tick, draws the *measured* arm and the goal
+as a ghost where they differ by more than ``GHOST_AT``, keeps a refusal on screen until the next
+successful move, and, with the torque off, lets the goal follow the arm moved by hand (recorded
+every ``1 / rate`` seconds while teaching by hand). Replays run as one ``Arm.follow`` job.
+"""
+
+from __future__ import annotations
+
+import time
+import weakref
+
+import numpy as np
+
+from ..kinematics import fk
+from ..pose import pose_to_vector
+from .readout import readout_html
+from .waypoints import Waypoints
+
+__all__ = ["GHOST_AT", "LiveArm", "take_over"]
+
+GHOST_AT = np.radians(0.5)  # [rad] measured this far from the goal: the goal shows as a ghost
+READOUT_PERIOD = 0.1  # [s] the live read-out is refreshed at most this often
+_MOVED = 1e-6  # [rad] a measured change smaller than this is not drawn again
+_DRIVERS = weakref.WeakKeyDictionary()  # arm -> the pendant driving it
+
+
+def take_over(arm, pendant) -> None:
+    """Make ``pendant`` the one driving ``arm``: a pendant made before (a cell run again) stops."""
+    try:
+        previous = _DRIVERS.get(arm)
+        _DRIVERS[arm] = pendant
+    except TypeError:  # an arm that cannot be weakly referenced: nothing to remember
+        return
+    if previous is not None and previous is not pendant:
+        previous.close()
+
+
+class LiveArm:
+    """The live-arm half of the pendant (see the module docstring)."""
+
+    def stop(self) -> None:
+        """Stop: the live arm holds where it is now and the goal becomes that pose."""
+        if self.streamer is not None:
+            self.streamer.stop()
+            self.sync()
+
+    def set_torque(self, on: bool) -> None:
+        """Switch the live arm's torque on (holding where it is) or off (limp, moved by hand)."""
+        if self.arm is None or not hasattr(self.arm, "torque_off"):
+            self._say("this arm has no torque switch (the simulated arm always holds its goal).",
+                      error=True)
+            with self._quiet():
+                self.torque.value = True
+            return
+        self.streamer.call(self._torque_job, bool(on))
+
+    def record_by_hand(self, on: bool = True) -> None:
+        """Teach by hand: torque off and record the measured pose every ``1 / rate`` s into a
+        fresh timed list; ``on=False`` stops, switches the torque back on and keeps the list."""
+        if on:
+            if self.arm is None or not hasattr(self.arm, "torque_off"):
+                self._say("teaching by hand needs an arm with a torque switch (RealArm).",
+                          error=True)
+                return
+            self.waypoints = Waypoints()
+            self._render_waypoints()
+            self._recording = [time.monotonic(), -np.inf]
+            self.set_torque(False)
+        else:
+            self._recording = None
+            self.set_torque(True)
+            self._render_waypoints()
+
+    def _on_arm(self, measured, commanded, error) -> None:
+        """After a worker tick: draw the measured arm and the ghost (only the worker draws a
+        live pendant's view), then update the state and widgets under the lock."""
+        if self.streamer is None:
+            return  # the worker's first ticks, before the pendant holds it
+        goal, limits = self.goal, self.model.limits.T
+        if np.max(np.abs(measured - self._drawn)) > _MOVED:
+            self._drawn = measured
+            self.viewer.set_q(np.clip(measured, *limits))
+        far = bool(np.max(np.abs(goal - measured)) > GHOST_AT)
+        if far or far != self._ghost_shown:
+            self.viewer.set_ghost(goal if far else None)
+            self._ghost_shown = far
+        with self._lock:
+            self.measured = measured
+            if self._recording is not None:
+                self._record(measured)
+            if not self.streamer.torque or (error is not None and error is not self._arm_error):
+                self.goal = np.clip(measured if not self.streamer.torque else commanded, *limits)
+                self.vector = pose_to_vector(*fk(self.goal, model=self.model))
+                self._render()
+            if error is not None and error is not self._arm_error:
+                self._arm_error = error
+                self._say(f"the arm refused: {type(error).__name__}: {error}", error=True)
+            elif time.monotonic() - self._last_readout > READOUT_PERIOD:
+                self._last_readout = time.monotonic()
+                self.readout.value = readout_html(self)
+
+    def _record(self, measured) -> None:
+        start, last = self._recording
+        now = time.monotonic()
+        if now - last >= 1.0 / self.rate - 1e-3:
+            self._recording[1] = now
+            self.waypoints.add(measured, self.width, t=round(now - start, 3))
+
+    def _torque_job(self, on: bool) -> None:
+        if on:
+            self.arm.torque_on()
+        else:
+            self.arm.torque_off()
+        self.streamer.torque = on
+        with self._quiet():
+            self.torque.value = on
+            self.torque.description = "torque on" if on else "torque off"
+
+    def _replay_job(self, t, q, grips) -> None:
+        """Follow the path on the arm, gripper changes between the segments; a ``SimArm``
+        runs in real time meanwhile, and shows its measured pose in the view."""
+        observers = getattr(self.arm, "observers", None)
+        realtime = getattr(self.arm, "realtime", None)
+        show = _Every(1 / 30, lambda data: self._on_arm(np.asarray(self.arm.q), self.arm.q, None))
+        if observers is not None:
+            observers.append(show)
+            self.arm.realtime = True
+        try:
+            cuts = [0] + [k for k in range(1, len(q)) if self.waypoints[grips[k]].gripper
+                          != self.waypoints[grips[k - 1]].gripper] + [len(q)]
+            for a, b in zip(cuts[:-1], cuts[1:]):
+                if a:
+                    self.arm.grip(self.waypoints[grips[a]].gripper)
+                self.arm.follow(t[a:b] - t[a], q[a:b])
+        finally:
+            if observers is not None:
+                observers.remove(show)
+                self.arm.realtime = realtime
+        self.goal = np.clip(np.asarray(self.arm.q), *self.model.limits.T)
+        self.vector = pose_to_vector(*fk(self.goal, model=self.model))
+        with self._lock:
+            self._render()
+
+
+class _Every:
+    """A SimArm observer that calls ``action(data)`` at most every ``period`` [s] of wall time."""
+
+    def __init__(self, period: float, action):
+        self.period, self.action, self.last = period, action, 0.0
+
+    def __call__(self, data) -> None:
+        if time.monotonic() - self.last >= self.period:
+            self.last = time.monotonic()
+            self.action(data)

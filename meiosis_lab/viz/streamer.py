@@ -1,0 +1,200 @@
+"""Streaming goals to a live arm from a worker thread: the kernel never waits (issue 14, item 2).
+
+The pendant's callbacks only leave the newest goal in one slot (``goal``: latest wins) and
+return at once. A worker thread owns the arm and, every ``period`` [s] (the servo bus's rate,
+20 ms), does one tick:
+
+1. runs a queued job (``call``: torque on or off, a replay through ``Arm.follow``);
+2. moves its commanded point ``c`` one step toward the goal ``g``, no joint faster than the
+   arm's speed limit ``v`` [rad/s] (``arm.path_bounds()``): ``c += clip(g - c, -v dt, v dt)``,
+   and sends it with the arm's own non-blocking command (``RealArm.move_joints(c, wait=False)``,
+   ``SimArm.advance(c, dt)``, else a plain ``move_joints``);
+3. reads the measured joints ``arm.q`` and hands ``(measured, commanded, error)`` to
+   ``on_state``.
+
+A refusal (a joint limit, a servo fault) stops the move and is kept in ``error`` until the
+next command succeeds. With the torque off the arm is moved by hand: nothing is sent and the
+commanded point follows the measured one, so torque back on holds the arm where it is.
+"""
+
+from __future__ import annotations
+
+import inspect
+import queue
+import threading
+import time
+
+import numpy as np
+
+__all__ = ["PERIOD", "Streamer"]
+
+PERIOD = 0.02  # [s] one tick: the rate RealArm streams goals at
+
+
+class Streamer:
+    """The worker thread that drives ``arm``; see the module docstring.
+
+    Args:
+        arm: an ``Arm`` (``SimArm``, ``RealArm``, or any other).
+        on_state: ``callable(measured [rad] (6,), commanded [rad] (6,), error or None)``, run in
+            the worker after every tick.
+        period: the tick [s].
+        speed: joint speed limits [rad/s] (6,) (default: ``arm.path_bounds()[1]``).
+    """
+
+    def __init__(self, arm, on_state=None, period: float = PERIOD, speed=None):
+        self.arm, self.on_state, self.period = arm, on_state, float(period)
+        self.speed = np.asarray(arm.path_bounds()[1] if speed is None else speed, dtype=float)
+        self.measured = np.asarray(arm.q, dtype=float)
+        self.commanded = self.measured.copy()
+        self.error, self.torque, self.ticks = None, True, 0
+        self._goal, self._grip, self._halt = None, None, False
+        self._lock, self._jobs = threading.Lock(), queue.Queue()
+        self._closed, self._idle = threading.Event(), threading.Event()
+        self._non_blocking = "wait" in inspect.signature(arm.move_joints).parameters
+        self._thread = threading.Thread(target=self._run, name="meiosis-pendant", daemon=True)
+        self._thread.start()
+
+    # -- what the kernel calls (each returns at once) ---------------------------------------
+    def goal(self, q) -> None:
+        """Make ``q`` [rad] (6,) the goal; a newer goal replaces one not reached yet."""
+        with self._lock:
+            self._goal, self._halt = np.array(q, dtype=float), False
+            self._idle.clear()
+
+    def grip(self, width_mm: float) -> None:
+        """Open or close the gripper to ``width_mm`` [mm] at the next tick (latest wins)."""
+        with self._lock:
+            self._grip = float(width_mm)
+            self._idle.clear()
+
+    def stop(self) -> None:
+        """Drop the goal and hold the arm where it is measured now."""
+        with self._lock:
+            self._goal, self._halt = None, True
+
+    def call(self, job, *args) -> None:
+        """Run ``job(*args)`` in the worker at the next tick (e.g. ``arm.follow``, a torque switch)."""
+        with self._lock:
+            self._jobs.put((job, args))
+            self._idle.clear()
+
+    @property
+    def moving(self) -> bool:
+        """True while a goal is not reached or a job is queued or running."""
+        return not self._idle.is_set()
+
+    def wait(self, timeout: float = 30.0, tolerance: float | None = None) -> bool:
+        """Block until the goal is sent and the jobs are done, and (given ``tolerance`` [rad])
+        until every measured joint is within it of the commanded point; False on ``timeout`` [s].
+        For scripts and tests: the pendant itself never waits."""
+        deadline = time.monotonic() + timeout
+
+        def busy():
+            far = tolerance is not None and np.max(np.abs(self.measured - self.commanded)) > tolerance
+            return self.moving or far
+
+        while busy() and time.monotonic() < deadline:
+            time.sleep(self.period)
+        return not busy()
+
+    def close(self) -> None:
+        """Stop the worker (the arm is left as it is; ``arm.close()`` is the owner's call)."""
+        self._closed.set()
+        if self._thread is not threading.current_thread():
+            self._thread.join(timeout=5)
+
+    # -- the worker -------------------------------------------------------------------------
+    def _run(self) -> None:
+        next_tick = time.monotonic()
+        while not self._closed.is_set():
+            self._tick()
+            next_tick += self.period
+            delay = next_tick - time.monotonic()
+            if delay > 0:
+                self._closed.wait(delay)
+            else:
+                next_tick = time.monotonic()  # late (a job ran): start counting again
+
+    def _tick(self) -> None:
+        busy = self._run_job()
+        with self._lock:
+            goal, width, halt = self._goal, self._grip, self._halt
+            self._grip, self._halt = None, False
+        if halt:
+            self.commanded, goal = self.measured.copy(), self.measured.copy()
+        if width is not None:
+            self._attempt(lambda: self._send_grip(width))
+        if not self.torque:
+            self.commanded = self.measured.copy()
+        elif goal is not None:
+            step = self.speed * self.period
+            target = self.commanded + np.clip(goal - self.commanded, -step, step)
+            if self._attempt(lambda: self._send(target)):
+                self.commanded = target
+                if np.array_equal(target, goal):
+                    self._clear_goal(goal)
+            else:
+                self._clear_goal(goal)
+        elif hasattr(self.arm, "advance"):
+            self._attempt(lambda: self.arm.advance(self.commanded, self.period), report=False)
+        self._measure()
+        with self._lock:
+            idle = self._goal is None and self._grip is None and self._jobs.empty() and not busy
+            self._idle.set() if idle else self._idle.clear()
+        self.ticks += 1
+
+    def _run_job(self) -> bool:
+        try:
+            job, args = self._jobs.get_nowait()
+        except queue.Empty:
+            return False
+        self._idle.clear()
+        if self._attempt(lambda: job(*args)):
+            self.measured = np.asarray(self.arm.q, dtype=float)
+            self.commanded = self.measured.copy()
+        return True
+
+    def _clear_goal(self, goal) -> None:
+        with self._lock:
+            if self._goal is goal:
+                self._goal = None
+
+    def _send(self, q) -> None:
+        if hasattr(self.arm, "advance"):
+            self.arm.advance(q, self.period)
+        elif self._non_blocking:
+            self.arm.move_joints(q, wait=False)
+        else:
+            self.arm.move_joints(q)
+
+    def _send_grip(self, width_mm: float) -> None:
+        if "wait" in inspect.signature(self.arm.grip).parameters:
+            self.arm.grip(width_mm, wait=False)
+        else:
+            self.arm.grip(width_mm)
+
+    def _attempt(self, action, report: bool = True) -> bool:
+        try:
+            action()
+        except Exception as exc:  # shown in the pendant, never raised in the worker
+            self.error = exc
+            self._report()
+            return False
+        if report:
+            self.error = None
+        return True
+
+    def _measure(self) -> None:
+        try:
+            self.measured = np.asarray(self.arm.q, dtype=float)
+        except Exception as exc:
+            self.error = exc
+        self._report()
+
+    def _report(self) -> None:
+        if self.on_state is not None:
+            try:
+                self.on_state(self.measured.copy(), self.commanded.copy(), self.error)
+            except Exception:  # a broken display must not stop the arm's worker
+                pass
