@@ -12,6 +12,11 @@ return at once. A worker thread owns the arm and, every ``period`` [s] (the serv
 3. reads the measured joints ``arm.q`` and hands ``(measured, commanded, error)`` to
    ``on_state``.
 
+A goal reached and left alone for ``SETTLE`` seconds gets one blocking ``move_joints`` on an
+arm that streams without waiting (``RealArm``): its arrival corrects the servos' compliance sag,
+which streamed goals do not (an AX-12A has no integral action). It runs in the worker, so the
+kernel still does not wait; a newer goal waits for it (at most about a second).
+
 A refusal (a joint limit, a servo fault) stops the move and is kept in ``error`` until the
 next command succeeds. With the torque off the arm is moved by hand: nothing is sent and the
 commanded point follows the measured one, so torque back on holds the arm where it is.
@@ -29,6 +34,7 @@ import numpy as np
 __all__ = ["PERIOD", "Streamer"]
 
 PERIOD = 0.02  # [s] one tick: the rate RealArm streams goals at
+SETTLE = 0.3  # [s] a goal left alone this long gets one blocking move, which corrects sag
 
 
 class Streamer:
@@ -48,7 +54,7 @@ class Streamer:
         self.measured = np.asarray(arm.q, dtype=float)
         self.commanded = self.measured.copy()
         self.error, self.torque, self.ticks = None, True, 0
-        self._goal, self._grip, self._halt = None, None, False
+        self._goal, self._grip, self._halt, self._reached = None, None, False, None
         self._lock, self._jobs = threading.Lock(), queue.Queue()
         self._closed, self._idle = threading.Event(), threading.Event()
         self._non_blocking = "wait" in inspect.signature(arm.move_joints).parameters
@@ -71,7 +77,7 @@ class Streamer:
     def stop(self) -> None:
         """Drop the goal and hold the arm where it is measured now."""
         with self._lock:
-            self._goal, self._halt = None, True
+            self._goal, self._halt, self._reached = None, True, None
 
     def call(self, job, *args) -> None:
         """Run ``job(*args)`` in the worker at the next tick (e.g. ``arm.follow``, a torque switch)."""
@@ -134,13 +140,19 @@ class Streamer:
                 self.commanded = target
                 if np.array_equal(target, goal):
                     self._clear_goal(goal)
+                    self._reached = time.monotonic() if self._non_blocking else None
             else:
                 self._clear_goal(goal)
+        elif self._reached is not None and time.monotonic() - self._reached > SETTLE:
+            self._reached = None
+            target = self.commanded
+            self._attempt(lambda: self.arm.move_joints(target))
         elif hasattr(self.arm, "advance"):
             self._attempt(lambda: self.arm.advance(self.commanded, self.period), report=False)
         self._measure()
         with self._lock:
-            idle = self._goal is None and self._grip is None and self._jobs.empty() and not busy
+            idle = (self._goal is None and self._grip is None and self._jobs.empty()
+                    and not busy and self._reached is None)
             self._idle.set() if idle else self._idle.clear()
         self.ticks += 1
 
