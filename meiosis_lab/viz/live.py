@@ -121,7 +121,8 @@ class LiveArm:
 
     def _replay_job(self, t, q, grips) -> None:
         """Follow the path on the arm, gripper changes between the segments; a ``SimArm``
-        runs in real time meanwhile, and shows its measured pose in the view."""
+        runs in real time meanwhile, and shows its measured pose in the view. The path's end
+        becomes the goal."""
         observers = getattr(self.arm, "observers", None)
         realtime = getattr(self.arm, "realtime", None)
         show = _Every(1 / 30, lambda data: self._on_arm(np.asarray(self.arm.q), self.arm.q, None))
@@ -139,10 +140,11 @@ class LiveArm:
             if observers is not None:
                 observers.remove(show)
                 self.arm.realtime = realtime
-        self.goal = np.clip(np.asarray(self.arm.q), *self.model.limits.T)
-        self.vector = pose_to_vector(*fk(self.goal, model=self.model))
         with self._lock:
+            self.goal = np.array(q[-1], dtype=float)
+            self.vector = pose_to_vector(*fk(self.goal, model=self.model))
             self._render()
+        return self.goal.copy()
 
 
 class _Every:

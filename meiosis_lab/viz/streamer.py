@@ -80,7 +80,9 @@ class Streamer:
             self._goal, self._halt, self._reached = None, True, None
 
     def call(self, job, *args) -> None:
-        """Run ``job(*args)`` in the worker at the next tick (e.g. ``arm.follow``, a torque switch)."""
+        """Run ``job(*args)`` in the worker at the next tick (e.g. ``arm.follow``, a torque
+        switch); a job that returns joint angles [rad] (6,) leaves the commanded point there,
+        else at the measured pose."""
         with self._lock:
             self._jobs.put((job, args))
             self._idle.clear()
@@ -162,9 +164,11 @@ class Streamer:
         except queue.Empty:
             return False
         self._idle.clear()
-        if self._attempt(lambda: job(*args)):
+        result = []
+        if self._attempt(lambda: result.append(job(*args))):
             self.measured = np.asarray(self.arm.q, dtype=float)
-            self.commanded = self.measured.copy()
+            last = result[0]  # a job may say where it left the arm's goal [rad] (6,)
+            self.commanded = self.measured.copy() if last is None else np.array(last, dtype=float)
         return True
 
     def _clear_goal(self, goal) -> None:
