@@ -23,6 +23,7 @@ COMMANDS = {
     "demo": ("meiosis_lab.demo", "write MEIOSIS in simulation; save a PNG and an HTML animation"),
     "grade": ("meiosis_lab.grading.command", "grade a folder of submitted notebooks with nbval"),
     "hw": ("meiosis_lab.hardware.command", "bring up the real arm: scan, set-id, calibrate, emulate"),
+    "teach": ("meiosis_lab.viz.app", "the teach pendant as a web page (Voila) on 127.0.0.1"),
 }
 
 

@@ -1,0 +1,82 @@
+"""``meiosis-lab teach --emulated``: the pendant served by Voilà on 127.0.0.1, seen in Chromium."""
+
+import os
+import pathlib
+import signal
+import socket
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+pytest.importorskip("voila")
+playwright = pytest.importorskip("playwright.sync_api")
+psutil = pytest.importorskip("psutil")
+Image = pytest.importorskip("PIL.Image")
+
+CHROMIUM = "/usr/bin/chromium"
+ARGS = ["--no-sandbox", "--disable-gpu", "--use-gl=swiftshader", "--enable-unsafe-swiftshader"]
+ACCENT = np.array([0.96, 0.47, 0.12]) * 255  # the model's orange PLA parts
+pytestmark = pytest.mark.skipif(not os.path.exists(CHROMIUM), reason="chromium is not installed")
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture
+def app(tmp_path):
+    port = free_port()
+    env = dict(os.environ, MUJOCO_GL="egl")
+    proc = subprocess.Popen([sys.executable, "-m", "meiosis_lab", "teach", "--emulated",
+                             "--no-browser", "--http-port", str(port)], env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    deadline = time.monotonic() + 90
+    while time.monotonic() < deadline:
+        try:
+            socket.create_connection(("127.0.0.1", port), 1).close()
+            break
+        except OSError:
+            time.sleep(0.5)
+    yield proc, port
+    os.killpg(proc.pid, signal.SIGTERM)
+    proc.wait(timeout=30)
+
+
+def listening(pid):
+    """Addresses every process of the tree under ``pid`` listens on."""
+    tree = [psutil.Process(pid)] + psutil.Process(pid).children(recursive=True)
+    return {c.laddr.ip for p in tree for c in p.net_connections(kind="inet")
+            if c.status == psutil.CONN_LISTEN}
+
+
+def test_the_app_shows_the_arm_and_the_controls_on_loopback_only(app, tmp_path):
+    proc, port = app
+    shot = tmp_path / "teach_app.png"
+    with playwright.sync_playwright() as pw:
+        browser = pw.chromium.launch(executable_path=CHROMIUM, args=ARGS)
+        try:
+            page = browser.new_page(viewport={"width": 1280, "height": 1100})
+            page.goto(f"http://127.0.0.1:{port}/", timeout=180_000)
+            page.wait_for_selector(".meiosis-pendant", timeout=120_000)
+            assert page.locator(".meiosis-pendant .widget-slider").count() == 7  # 6 joints, grip
+            assert page.get_by_role("button", name="replay").count() == 1
+            assert page.get_by_text("torque on").count() >= 1
+            page.wait_for_timeout(5000)  # the 3-D view loads its scene
+            page.screenshot(path=str(shot), full_page=True)
+            pendant_text = page.locator(".meiosis-pendant").inner_text()
+        finally:
+            browser.close()
+        addresses = listening(proc.pid)
+    assert addresses and addresses <= {"127.0.0.1"}, addresses
+    assert "the gripper is pointing" in pendant_text
+    img = np.asarray(Image.open(shot).convert("RGB"), dtype=float)
+    view = img[:450]  # the 3-D view sits on top
+    assert (np.linalg.norm(view - ACCENT, axis=-1) < 40).sum() > 200  # the orange arm is drawn
+    if os.environ.get("MEIOSIS_SHOTS"):  # a folder to keep the screenshot in, to look at it
+        pathlib.Path(os.environ["MEIOSIS_SHOTS"], shot.name).write_bytes(shot.read_bytes())
