@@ -12,7 +12,8 @@ import dataclasses
 
 import numpy as np
 
-__all__ = ["GeomShape", "body_shapes", "capsule_mesh", "meshcat_object", "VISIBLE_GROUPS"]
+__all__ = ["GeomShape", "body_shapes", "capsule_mesh", "floor_grid", "meshcat_object",
+           "VISIBLE_GROUPS"]
 
 VISIBLE_GROUPS = (0, 1, 2)  # MuJoCo's default visible geom groups; collision geoms sit in 3
 _PLANE_HALF = 1.0  # [m] half size drawn for an infinite plane
@@ -137,3 +138,16 @@ def body_shapes(model, groups=VISIBLE_GROUPS) -> dict:
         name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, g) or f"geom{g}"
         shapes.setdefault(int(model.geom_bodyid[g]), []).append(GeomShape(g, name, obj, local @ fix))
     return shapes
+
+
+def floor_grid(half: float = 0.6, step: float = 0.1, color: int = 0x8090a0):
+    """A grid of lines on the floor, z = 0, ``half`` [m] each way from the base, every ``step``
+    [m]: meshcat ``LineSegments``."""
+    import meshcat.geometry as mg
+
+    ticks = np.arange(-half, half + step / 2, step)
+    ends = []
+    for t in ticks:
+        ends += [(t, -half, 0), (t, half, 0), (-half, t, 0), (half, t, 0)]
+    points = np.array(ends, dtype=np.float32).T
+    return mg.LineSegments(mg.PointsGeometry(points), mg.LineBasicMaterial(color=color))

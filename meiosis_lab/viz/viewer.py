@@ -19,7 +19,7 @@ import numpy as np
 from ..errors import InputError, JointLimitError
 from ..kinematics import check_q, fk
 from ..model import JOINTS, default_model
-from .geometry import VISIBLE_GROUPS, body_shapes
+from .geometry import VISIBLE_GROUPS, body_shapes, floor_grid
 from .ghost import GHOST, draw_ghost, ghost_path
 from .server import MeshcatServer, ServerError, visualizer
 from .tool_frame import PATH as TOOL_FRAME, draw_tool_frame, tool_transform
@@ -27,7 +27,8 @@ from .tool_frame import PATH as TOOL_FRAME, draw_tool_frame, tool_transform
 __all__ = ["Viewer"]
 
 _LIMIT_TOL = 1e-9  # [rad] angles this close outside a limit count as on it
-_CAMERA = (0.7, -0.3, 0.45)  # [m] camera position, base frame
+_CAMERA = (0.75, -0.33, 0.57)  # [m] camera position, base frame: the arm fills half the view
+_LOOK_AT = (0.0, 0.12, 0.22)  # [m] where the camera looks and orbits: the middle of the arm
 INK = 0x1a2a80  # dry-erase blue
 _INK_LIFT = 3e-4  # [m] ink drawn this far above the paper, so it is not hidden in it
 
@@ -110,8 +111,9 @@ class Viewer:
                 T[:3, :3], T[:3, 3] = data.xmat[b].reshape(3, 3), data.xpos[b]
                 self._node(self._paths[b]).set_transform(T)
         draw_tool_frame(self._node(TOOL_FRAME))
-        if 0 in self._shapes:  # the model brings its own floor or table: hide meshcat's grid
-            self._node("/Grid").set_property("visible", False)
+        self._node("/Grid").set_property("visible", False)  # meshcat's grid is not on z = 0
+        if 0 not in self._shapes:  # no floor or table in the model: draw a floor grid
+            self._node("floor").set_object(floor_grid())
 
     def body_transforms(self, q, width=None) -> dict:
         """World transforms (4x4) of the moving bodies at ``q`` [rad] (6,) and finger gap
@@ -325,10 +327,13 @@ class Viewer:
         return path
 
     # -- camera and display -----------------------------------------------------------------
-    def set_camera(self, position=_CAMERA) -> None:
-        """Put the camera at ``position`` [m] (base frame, z up); meshcat's orbit controls look
-        at the base frame's origin (three.js ``lookAt`` works in world coordinates)."""
-        x, y, z = position  # the camera's parent frame is y up: (x, y, z) -> (x, z, -y)
+    def set_camera(self, position=_CAMERA, look_at=_LOOK_AT) -> None:
+        """Put the camera at ``position`` [m] (base frame, z up), looking at and orbiting about
+        ``look_at`` [m]: meshcat's orbit controls look at the origin of ``/Cameras/default``,
+        which is moved there."""
+        target = np.asarray(look_at, dtype=float)
+        self._node("/Cameras/default").set_transform(_transform(target))
+        x, y, z = np.asarray(position, dtype=float) - target  # the camera's own parent is y up
         self._node("/Cameras/default/rotated/<object>").set_property("position", [x, z, -y])
 
     @property
