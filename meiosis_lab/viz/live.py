@@ -98,9 +98,10 @@ class LiveArm:
             if error is not None and error is not self._arm_error:
                 self._arm_error = error
                 self._say(f"the arm refused: {type(error).__name__}: {error}", error=True)
-            elif time.monotonic() - self._last_readout > READOUT_PERIOD:
-                self._last_readout = time.monotonic()
-                self.readout.value = readout_html(self)
+                return
+        if time.monotonic() - self._last_readout > READOUT_PERIOD:
+            self._last_readout = time.monotonic()
+            self.readout.value = readout_html(self)  # computed outside the lock
 
     def _record(self, measured) -> None:
         start, last = self._recording

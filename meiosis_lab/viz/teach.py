@@ -257,7 +257,8 @@ class Teach(LiveArm):
                 box.value = v
             self._shown_width = round(self.width / panel.GRIP_STEP) * panel.GRIP_STEP
             self.gripper.value = float(np.clip(self._shown_width, self.gripper.min, self.gripper.max))
-        self.readout.value = readout_html(self)
+        if self.arm is None:  # a live arm's read-out is the measured arm's, from the worker
+            self.readout.value = readout_html(self)
 
     def _say(self, text: str, error: bool = False) -> None:
         self.message = text
