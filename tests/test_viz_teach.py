@@ -180,11 +180,10 @@ def test_a_refusal_stays_until_the_next_successful_move(panel):
 def test_teach_streams_to_a_simulated_arm_and_shows_where_it_is(viewer):
     sim = ml.SimArm(scene=False, record=False, compensation="offset")
     panel = teach(sim, viewer=viewer)
-    start = time.perf_counter()
-    panel.joints[0].value = 20.0
-    assert time.perf_counter() - start < 0.5  # the callback does not run the move
+    panel.joints[0].value = 90.0
+    assert np.degrees(sim.goal[0]) < 80.0  # the callback returned long before the move ends
     assert panel.streamer.wait(30, tolerance=np.radians(1.0))
-    assert np.degrees(sim.goal[0]) == pytest.approx(20.0, abs=1e-6)
+    assert np.degrees(sim.goal[0]) == pytest.approx(90.0, abs=1e-6)
     time.sleep(0.2)
     np.testing.assert_allclose(viewer.q, sim.q, atol=np.radians(0.5))  # measured, not commanded
     panel.gripper.value = 30.0
