@@ -184,10 +184,9 @@ def test_teach_streams_to_a_simulated_arm_and_shows_where_it_is(viewer):
     assert np.degrees(sim.goal[0]) < 80.0  # the callback returned long before the move ends
     assert panel.streamer.wait(30, tolerance=np.radians(1.0))
     assert np.degrees(sim.goal[0]) == pytest.approx(90.0, abs=1e-6)
-    time.sleep(0.2)
-    np.testing.assert_allclose(viewer.q, sim.q, atol=np.radians(0.5))  # measured, not commanded
     panel.gripper.value = 30.0
     panel.streamer.wait(10)
+    panel.close()  # the worker stops: the view keeps the last pose it drew
+    np.testing.assert_allclose(viewer.q, sim.q, atol=np.radians(0.1))  # measured, not commanded
     finger = sim.data.qpos[sim.model.joint("finger_left").qposadr[0]]
-    panel.close()
     assert sim.arm.finger_to_width(finger) * 1e3 == pytest.approx(30.0, abs=1.0)

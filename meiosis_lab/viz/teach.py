@@ -27,7 +27,6 @@ import threading
 
 import numpy as np
 
-from ..arm import check_path
 from ..errors import MeiosisError
 from ..kinematics import fk, ik_nearest
 from ..model import default_model
@@ -35,7 +34,9 @@ from ..orientation import pointing
 from ..pose import pose_to_vector, vector_to_pose
 from . import jog, panel
 from .readout import readout_html
+from .echo import Shown
 from .live import LiveArm, take_over
+from .recording import WaypointList
 from .streamer import Streamer
 from .waypoints import Waypoints
 
@@ -45,7 +46,7 @@ _SHOWN = ("joints", "gripper", "pose", "preset", "jog_mode", "jog_step", "jog_mi
           "jog_labels", "keys", "torque", "readout", "status", "heartbeat")  # widgets as attributes
 
 
-class Teach(LiveArm):
+class Teach(LiveArm, WaypointList):
     """The teach pendant: widgets bound to a ``Viewer`` and, optionally, a live ``Arm``.
 
     Attributes:
@@ -77,6 +78,10 @@ class Teach(LiveArm):
         for name in _SHOWN:
             setattr(self, name, getattr(self.ui, name))
         self.widget = self.ui.widget
+        self._shown_joints = [Shown(panel.JOINT_STEP / 2, s.value) for s in self.joints]
+        self._shown_pose = [Shown(0.5 * 10.0 ** -panel.POSE_DECIMALS, 0.0, window=0.0)
+                            for _ in self.pose]
+        self._shown_width = Shown(panel.GRIP_STEP / 2, self.gripper.value)
         self._wire()
         self.viewer.listeners.append(self._on_viewer)
         self.streamer, self._drawn, self._ghost_shown = None, np.full(6, np.inf), None
@@ -111,7 +116,8 @@ class Teach(LiveArm):
             q = ik_nearest(*vector_to_pose(vector), self.goal, model=self.model)
         except (MeiosisError, ValueError) as exc:
             with self._lock:
-                self._shown_pose = list(vector)  # the boxes keep what was typed
+                for shown, v in zip(self._shown_pose, vector):
+                    shown.show(v)  # the boxes keep what was typed
             self._say(f"cannot go to {np.round(vector, 2).tolist()}: {exc}", error=True)
             return False
         return self._command(q, vector)
@@ -168,50 +174,6 @@ class Teach(LiveArm):
             self.vector = pose_to_vector(*fk(self.goal, model=self.model))
             self._render()
 
-    # -- waypoints ----------------------------------------------------------------------------
-    def add_waypoint(self) -> None:
-        """Add the present goal and gripper width to the end of the list."""
-        self.waypoints.add(self.goal, self.width)
-        self._render_waypoints()
-
-    def delete_waypoint(self, index: int) -> None:
-        self.waypoints.delete(index)
-        self._render_waypoints()
-
-    def move_waypoint(self, index: int, to: int) -> None:
-        self.waypoints.move(index, to)
-        self._render_waypoints(selected=to)
-
-    def save(self, path) -> None:
-        """Save the waypoints as JSON (``waypoints`` module docstring)."""
-        self._say(f"saved {len(self.waypoints)} waypoints to {self.waypoints.save(path)}")
-
-    def load(self, path) -> None:
-        """Replace the waypoints by those of a JSON file."""
-        self.waypoints = Waypoints.load(path)
-        self._render_waypoints()
-        self._say(f"loaded {len(self.waypoints)} waypoints from {path}")
-
-    def replay(self, fraction: float = 0.5) -> bool:
-        """Replay the waypoints as one timed path, checked as a whole before anything moves
-        (``Arm.follow``; without an arm, the viewer's animation). Returns False if refused."""
-        arm = self.arm
-        limits, speed = arm.path_bounds() if arm is not None else (self.model.limits, None)
-        if speed is None:
-            speed = self.model.ax12a["no_load_speed"] / self.model.reductions
-        try:
-            t, q, grips = self.waypoints.timed_path(speed, fraction)
-            check_path(t, q, limits, speed)
-        except MeiosisError as exc:
-            self._say(f"cannot replay: {exc}", error=True)
-            return False
-        if arm is None:
-            self.viewer.animate(q, t, widths=np.array([self.waypoints[g].gripper for g in grips]) * 1e-3)
-        else:
-            self.streamer.call(self._replay_job, t, q, grips)
-        self._say("")
-        return True
-
     def close(self) -> None:
         """Stop the worker (the arm stays open: closing it is its owner's call)."""
         if self.streamer is not None:
@@ -249,14 +211,13 @@ class Teach(LiveArm):
     def _render(self) -> None:
         """Show the state: sliders, boxes, read-out (under the lock, quietly)."""
         with self._quiet():
-            self._shown_joints = [round(float(v), 1) for v in np.degrees(self.goal)]
-            for slider, v in zip(self.joints, self._shown_joints):
-                slider.value = v
-            self._shown_pose = [round(float(v), panel.POSE_DECIMALS) + 0.0 for v in self.vector]
-            for box, v in zip(self.pose, self._shown_pose):
-                box.value = v
-            self._shown_width = round(self.width / panel.GRIP_STEP) * panel.GRIP_STEP
-            self.gripper.value = float(np.clip(self._shown_width, self.gripper.min, self.gripper.max))
+            for slider, shown, v in zip(self.joints, self._shown_joints, np.degrees(self.goal)):
+                slider.value = shown.show(round(float(v), 1))
+            for box, shown, v in zip(self.pose, self._shown_pose, self.vector):
+                box.value = shown.show(round(float(v), panel.POSE_DECIMALS) + 0.0)
+            width = float(np.clip(round(self.width / panel.GRIP_STEP) * panel.GRIP_STEP,
+                                  self.gripper.min, self.gripper.max))
+            self.gripper.value = self._shown_width.show(width)
         if self.arm is None:  # a live arm's read-out is the measured arm's, from the worker
             self.readout.value = readout_html(self)
 
@@ -272,13 +233,6 @@ class Teach(LiveArm):
             yield
         finally:
             self._busy = busy
-
-    def _render_waypoints(self, selected=None) -> None:
-        with self._quiet():
-            labels = self.waypoints.labels()
-            self.waypoints_list.options = labels
-            if labels:
-                self.waypoints_list.index = min(len(labels) - 1, selected or len(labels) - 1)
 
     # -- from the widgets ---------------------------------------------------------------------
     def _wire(self) -> None:
@@ -309,31 +263,41 @@ class Teach(LiveArm):
         self.ui.record.observe(lambda c: None if self._busy else self.record_by_hand(c["new"]),
                                "value")
 
+    def _changed(self, widgets, shown) -> list:
+        """Indices of ``widgets`` whose value is a person's change; echoes change nothing, and
+        a stale echo (a value shown before) gets the present value shown again."""
+        moved, stale = [], []
+        for k, (widget, record) in enumerate(zip(widgets, shown)):
+            if not record.is_current(widget.value):
+                (stale if record.is_echo(widget.value) else moved).append(k)
+        with self._quiet():
+            for k in stale:
+                widgets[k].value = shown[k].current
+        for k in moved:
+            shown[k].sent(widgets[k].value)
+        return moved
+
     def _on_joint(self, change) -> None:
         if self._busy:
             return
-        new = [s.value for s in self.joints]
-        moved = [k for k in range(6) if abs(new[k] - self._shown_joints[k]) > panel.JOINT_STEP / 2 + 1e-9]
-        if not moved:
-            return  # the browser's rounding of what was shown: an echo, not a move
-        q = self.goal.copy()
-        q[moved] = np.radians(np.asarray(new)[moved])
-        self._command(q)
+        moved = self._changed(self.joints, self._shown_joints)
+        if moved:
+            q = self.goal.copy()
+            q[moved] = np.radians([self.joints[k].value for k in moved])
+            self._command(q)
 
     def _on_pose(self, change) -> None:
         if self._busy:
             return
-        new = [b.value for b in self.pose]
-        tol = 0.5 * 10.0 ** -panel.POSE_DECIMALS + 1e-9
-        moved = [k for k in range(6) if abs(new[k] - self._shown_pose[k]) > tol]
+        moved = self._changed(self.pose, self._shown_pose)
         if moved:
             vector = self.vector.copy()
-            vector[moved] = np.asarray(new)[moved]
+            vector[moved] = [self.pose[k].value for k in moved]
             self.move_to(vector)
 
     def _on_gripper(self, change) -> None:
-        if not self._busy and abs(change["new"] - self._shown_width) > panel.GRIP_STEP / 2 + 1e-9:
-            self.grip(change["new"])
+        if not self._busy and self._changed([self.gripper], [self._shown_width]):
+            self.grip(self.gripper.value)
 
     def _on_preset(self, change) -> None:
         if self._busy or change["new"] == panel.PRESETS[0]:
