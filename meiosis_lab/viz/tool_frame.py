@@ -16,8 +16,8 @@ __all__ = ["ARROW", "PATH", "draw_tool_frame", "tool_transform"]
 PATH = "meiosis/tool_frame"
 ARROW = 0xf0c000  # the approach arrow's colour (yellow: it reads on the orange arm and blue sky)
 JAWS = 0xd02020  # the jaw axis's colour (red, as meshcat draws x)
-SHAFT = (0.12, 0.005)  # [m] the arrow's shaft: length, radius
-HEAD = (0.04, 0.013)  # [m] the arrow's head: length, radius
+SHAFT = (0.12, 0.008)  # [m] the arrow's shaft: length, radius
+HEAD = (0.05, 0.02)  # [m] the arrow's head: length, radius
 BAR = (0.09, 0.0025)  # [m] the jaw bar: length, radius
 
 
