@@ -1,4 +1,4 @@
-"""The arm in 3-D: the meshcat ``Viewer`` and the ``teach`` widgets.
+"""The arm in 3-D: the meshcat ``Viewer``, the ``teach`` pendant and its ``Waypoints``.
 
 meshcat and ipywidgets are imported here only (``pip install 'meiosis-lab[viz]'``).
 """
@@ -6,5 +6,6 @@ meshcat and ipywidgets are imported here only (``pip install 'meiosis-lab[viz]'`
 from .server import MeshcatServer
 from .teach import Teach, teach
 from .viewer import Viewer
+from .waypoints import Waypoints
 
-__all__ = ["MeshcatServer", "Teach", "Viewer", "teach"]
+__all__ = ["MeshcatServer", "Teach", "Viewer", "Waypoints", "teach"]
