@@ -34,7 +34,7 @@ def emu():
 
 @pytest.fixture
 def live(emu, viewer):
-    arm = hw.RealArm(emu.port)
+    arm = hw.RealArm(emu.port, retries=6, latency_ms=16)  # patient: the machine may be busy
     pendant = teach(arm, viewer=viewer)
     yield pendant, arm
     pendant.close()

@@ -98,7 +98,12 @@ class LiveArm:
             if error is not None and error is not self._arm_error:
                 self._arm_error = error
                 self._say(f"the arm refused: {type(error).__name__}: {error}", error=True)
+                self._arm_message = self.message
                 return
+            if error is None and self._arm_error is not None:  # the arm answers again
+                self._arm_error = None
+                if self.message == getattr(self, "_arm_message", None):
+                    self._say("")
         if time.monotonic() - self._last_readout > READOUT_PERIOD:
             self._last_readout = time.monotonic()
             self.readout.value = readout_html(self)  # computed outside the lock

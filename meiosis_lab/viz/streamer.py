@@ -53,7 +53,7 @@ class Streamer:
         self.speed = np.asarray(arm.path_bounds()[1] if speed is None else speed, dtype=float)
         self.measured = np.asarray(arm.q, dtype=float)
         self.commanded = self.measured.copy()
-        self.error, self.torque, self.ticks = None, True, 0
+        self.error, self.torque, self.ticks, self._read_failed = None, True, 0, False
         self._goal, self._grip, self._halt, self._reached = None, None, False, None
         self._lock, self._jobs = threading.Lock(), queue.Queue()
         self._closed, self._idle = threading.Event(), threading.Event()
@@ -202,10 +202,15 @@ class Streamer:
         return True
 
     def _measure(self) -> None:
+        """Read the arm; a failed read is shown until a read succeeds (a refused move stays
+        until the next command succeeds)."""
         try:
             self.measured = np.asarray(self.arm.q, dtype=float)
         except Exception as exc:
-            self.error = exc
+            self.error, self._read_failed = exc, True
+        else:
+            if self._read_failed:
+                self.error, self._read_failed = None, False
         self._report()
 
     def _report(self) -> None:

@@ -196,7 +196,6 @@ class Teach(LiveArm, WaypointList):
                 return False
             self.goal = q
             self.vector = vector if vector is not None else pose_to_vector(*fk(q, model=self.model))
-            self._arm_error = None
             self._render()
             self._say("")
         return True
