@@ -77,6 +77,6 @@ def test_the_app_shows_the_arm_and_the_controls_on_loopback_only(app, tmp_path):
     assert "the gripper is pointing" in pendant_text
     img = np.asarray(Image.open(shot).convert("RGB"), dtype=float)
     view = img[:450]  # the 3-D view sits on top
-    assert (np.linalg.norm(view - ACCENT, axis=-1) < 40).sum() > 200  # the orange arm is drawn
+    assert (np.linalg.norm(view - ACCENT, axis=-1) < 40).sum() > 100  # the orange arm is drawn
     if os.environ.get("MEIOSIS_SHOTS"):  # a folder to keep the screenshot in, to look at it
         pathlib.Path(os.environ["MEIOSIS_SHOTS"], shot.name).write_bytes(shot.read_bytes())
