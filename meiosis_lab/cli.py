@@ -25,6 +25,7 @@ COMMANDS = {
     "grade": ("meiosis_lab.grading.command", "grade a folder of submitted notebooks with nbval"),
     "hw": ("meiosis_lab.hardware.command", "bring up the real arm: scan, set-id, calibrate, emulate"),
     "handout": ("meiosis_lab.handout", "write what students get (labs, assignments, the kit) into a folder"),
+    "teach": ("meiosis_lab.viz.app", "the teach pendant as a web page (Voila) on 127.0.0.1"),
 }
 
 

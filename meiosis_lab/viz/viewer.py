@@ -19,32 +19,18 @@ import numpy as np
 from ..errors import InputError, JointLimitError
 from ..kinematics import check_q, fk
 from ..model import JOINTS, default_model
-from .geometry import VISIBLE_GROUPS, body_shapes
-from .server import MeshcatServer, ServerError
+from .geometry import VISIBLE_GROUPS, body_shapes, floor_grid
+from .ghost import GHOST, draw_ghost, ghost_path
+from .server import MeshcatServer, ServerError, visualizer
+from .tool_frame import PATH as TOOL_FRAME, draw_tool_frame, tool_transform
 
 __all__ = ["Viewer"]
 
 _LIMIT_TOL = 1e-9  # [rad] angles this close outside a limit count as on it
-_CAMERA = (0.7, -0.3, 0.45)  # [m] camera position, base frame
-_REPLY_TIMEOUT_MS = 10_000  # [ms] longest wait for the meshcat server's reply
+_CAMERA = (0.75, -0.33, 0.57)  # [m] camera position, base frame: the arm fills half the view
+_LOOK_AT = (0.0, 0.12, 0.22)  # [m] where the camera looks and orbits: the middle of the arm
 INK = 0x1a2a80  # dry-erase blue
 _INK_LIFT = 3e-4  # [m] ink drawn this far above the paper, so it is not hidden in it
-
-
-def _visualizer(zmq_url: str):
-    """A meshcat ``Visualizer`` on an existing server, without meshcat's banner print."""
-    import meshcat
-    import zmq
-    from meshcat.visualizer import ViewerWindow
-
-    window = ViewerWindow.__new__(ViewerWindow)
-    window.server_proc, window.zmq_url = None, zmq_url
-    window.connect_zmq()
-    window.web_url = window.request_web_url()
-    window.connect_zmq()  # meshcat reconnects after asking for the URL (visualizer.py)
-    window.zmq_socket.setsockopt(zmq.RCVTIMEO, _REPLY_TIMEOUT_MS)  # a dead server raises, not hangs
-    window.zmq_socket.setsockopt(zmq.LINGER, 0)
-    return meshcat.Visualizer(window=window)
 
 
 def _transform(p=None, R=None) -> np.ndarray:
@@ -83,7 +69,7 @@ class Viewer:
 
         self.model = model if model is not None else default_model()
         self._server = MeshcatServer() if zmq_url is None else None
-        self.vis = _visualizer(zmq_url or self._server.zmq_url)
+        self.vis = visualizer(zmq_url or self._server.zmq_url)
         mj = self.model.mj_model
         self._data = mujoco.MjData(mj)
         self._fingers = [mj.jnt_qposadr[mj.joint(f).id] for f in ("finger_left", "finger_right")]
@@ -95,6 +81,8 @@ class Viewer:
         self._ink = 0
         home_finger = mj.key_qpos[mj.key("home").id][self._fingers[0]]
         self.q, self.width = self.model.home.copy(), float(self.model.finger_to_width(home_finger))
+        self.listeners = []  # callables(viewer) run after the arm is posed or animated
+        self._ghost = False  # the ghost's geoms are sent on first use
         self._draw()
         self.set_camera()
         self.set_q(self.q, self.width)
@@ -122,8 +110,10 @@ class Viewer:
                 T = np.eye(4)
                 T[:3, :3], T[:3, 3] = data.xmat[b].reshape(3, 3), data.xpos[b]
                 self._node(self._paths[b]).set_transform(T)
-        if 0 in self._shapes:  # the model brings its own floor or table: hide meshcat's grid
-            self._node("/Grid").set_property("visible", False)
+        draw_tool_frame(self._node(TOOL_FRAME))
+        self._node("/Grid").set_property("visible", False)  # meshcat's grid is not on z = 0
+        if 0 not in self._shapes:  # no floor or table in the model: draw a floor grid
+            self._node("floor").set_object(floor_grid())
 
     def body_transforms(self, q, width=None) -> dict:
         """World transforms (4x4) of the moving bodies at ``q`` [rad] (6,) and finger gap
@@ -148,9 +138,29 @@ class Viewer:
         """Pose the arm: joint angles ``q`` [rad] (6,), finger gap ``width`` [m] (None: keep)."""
         for path, T in self.body_transforms(q, width).items():
             self._node(path).set_transform(T)
+        self._node(TOOL_FRAME).set_transform(tool_transform(*fk(q, model=self.model)))
         self.q = np.array(q, dtype=float)
         if width is not None:
             self.width = float(width)
+        self._notify()
+
+    def set_ghost(self, q=None) -> None:
+        """Draw the goal ``q`` [rad] (6,) as a translucent ghost of the arm; None hides it."""
+        if q is None:
+            if self._ghost:
+                self._node(GHOST).set_property("visible", False)
+            return
+        if not self._ghost:
+            draw_ghost(self.vis, self._shapes, self._paths, self._moving)
+            self._ghost = True
+        for path, T in self.body_transforms(q).items():
+            self._node(ghost_path(path)).set_transform(T)
+        self.body_transforms(self.q, self.width)  # MuJoCo's data back at the arm's own pose
+        self._node(GHOST).set_property("visible", True)
+
+    def _notify(self) -> None:
+        for listener in list(self.listeners):
+            listener(self)
 
     def _check(self, q) -> np.ndarray:
         q = check_q(q)
@@ -300,8 +310,10 @@ class Viewer:
             with anim.at_frame(self.vis, int(round(t * fps))) as frame:
                 for path, T in self.body_transforms(qk, wk).items():
                     frame[path].set_transform(T)
+                frame[TOOL_FRAME].set_transform(tool_transform(*fk(qk, model=self.model)))
         self._node("").set_animation(anim, play=play, repetitions=repetitions)
         self.q, self.width = q[-1].copy(), float(widths[-1])
+        self._notify()
         return anim
 
     def static_html(self) -> str:
@@ -315,10 +327,13 @@ class Viewer:
         return path
 
     # -- camera and display -----------------------------------------------------------------
-    def set_camera(self, position=_CAMERA) -> None:
-        """Put the camera at ``position`` [m] (base frame, z up); meshcat's orbit controls look
-        at the base frame's origin (three.js ``lookAt`` works in world coordinates)."""
-        x, y, z = position  # the camera's parent frame is y up: (x, y, z) -> (x, z, -y)
+    def set_camera(self, position=_CAMERA, look_at=_LOOK_AT) -> None:
+        """Put the camera at ``position`` [m] (base frame, z up), looking at and orbiting about
+        ``look_at`` [m]: meshcat's orbit controls look at the origin of ``/Cameras/default``,
+        which is moved there."""
+        target = np.asarray(look_at, dtype=float)
+        self._node("/Cameras/default").set_transform(_transform(target))
+        x, y, z = np.asarray(position, dtype=float) - target  # the camera's own parent is y up
         self._node("/Cameras/default/rotated/<object>").set_property("position", [x, z, -y])
 
     @property
