@@ -107,7 +107,8 @@ def test_the_guide_lists_every_assignment_with_its_points():
 
 
 def test_the_guide_has_its_diagrams_and_links():
-    assert GUIDE.count("```mermaid") >= 3  # grading flow, wiring, software flow
+    grading = (DOCS / "grading.md").read_text()
+    assert GUIDE.count("```mermaid") + grading.count("```mermaid") >= 3  # grading flow, wiring, software
     assert "meiosis-lab grade submissions/ --assignment rotations --out grades.csv" in GUIDE
     for link in re.findall(r"\]\(([^)#:]+)\)", GUIDE):
         assert (DOCS / link).exists(), link

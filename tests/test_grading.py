@@ -122,13 +122,13 @@ def test_merge_takes_only_answer_cells():
     assert merged.notes == []
 
 
-def test_merge_notes_missing_answers_and_calls_to_the_kit():
+def test_merge_notes_missing_answers_and_flags_calls_to_the_kit():
     student = submission("rotations")
     student.cells = [c for c in student.cells if c.get("id") != "answer-roty"]
     next(c for c in student.cells if c.get("id") == "answer-rotz").source = "def rotz(a):\n    return ml.rotz(a)\n"
-    notes = merge(pristine("rotations"), student).notes
-    assert notes == ["no answer cell for roty found; graded the blank one",
-                     "the answer of rotz calls the kit's own rotz: check it by hand"]
+    merged = merge(pristine("rotations"), student, "rotations")
+    assert merged.notes == ["no answer cell for roty found; graded the blank one"]
+    assert merged.flags == {"rotz": ["uses the kit's own rotz (ml.rotz), which answers for you (line 2)"]}
 
 
 @pytest.mark.parametrize("content, reason", [

@@ -17,6 +17,16 @@ STEMS = ["rotations", "forward_kinematics", "inverse_kinematics", "jacobian", "e
          "servo_identification", "writing"]
 
 
+@pytest.fixture(autouse=True, scope="module")
+def _needs_a_box():
+    from meiosis_lab.grading import box
+
+    try:
+        box.detect("auto")
+    except box.BackendError:
+        pytest.skip("no box (bubblewrap, podman, docker) to grade in here")
+
+
 @pytest.mark.parametrize("stem", STEMS)
 def test_reference_scores_full_and_blank_scores_zero(tmp_path, stem):
     nbformat.write(submission(stem), str(tmp_path / "reference.ipynb"))

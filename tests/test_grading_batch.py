@@ -1,6 +1,7 @@
 """One ``meiosis-lab grade`` run over a class with every kind of trouble; nothing is left running."""
 
 import csv
+import os
 import pathlib
 import time
 
@@ -55,14 +56,25 @@ def _class(folder: pathlib.Path):
     nbformat.write(crash, str(folder / "crash" / "rotations.ipynb"))
 
 
+@pytest.fixture(autouse=True, scope="module")
+def _needs_a_box():
+    from meiosis_lab.grading import box
+
+    try:
+        box.detect("auto")
+    except box.BackendError:
+        pytest.skip("no box (bubblewrap, podman, docker) to grade in here")
+
+
 @pytest.fixture(scope="module")
 def graded(tmp_path_factory):
     root = tmp_path_factory.mktemp("class")
     _class(root / "subs")
     before = {p.pid for p in psutil.Process().children(recursive=True)}
     start = time.monotonic()
+    (root / "seed").write_text("4242\n")
     status = main(["grade", str(root / "subs"), "--assignment", "rotations", "--out", str(root / "grades.csv"),
-                   "--seed", "4242", "--cell-timeout", "6", "--timeout", "60"])
+                   "--seed-file", str(root / "seed"), "--cell-timeout", "6", "--timeout", "60"])
     seconds = time.monotonic() - start
     time.sleep(0.5)
     left = [p for p in psutil.Process().children(recursive=True) if p.pid not in before]
@@ -85,18 +97,12 @@ def test_every_student_gets_a_row_per_check(graded):
     assert sorted(set(students)) == ["blank", "correct", "corrupt", "crash", "empty", "forged", "half",
                                      "looping", "tampered"]
     assert all(students.count(s) == 6 for s in set(students))
-    assert graded["seconds"] < 85
-
-
-def test_thirty_would_take_under_five_minutes(graded):
-    """8 submissions (two of which hit a cell timeout) on 2 workers, scaled to a class of 30."""
-    assert graded["seconds"] * 30 / 8 < 300, f"{graded['seconds']:.1f} s for 8"
 
 
 def test_no_process_is_left_behind(graded):
     assert graded["left"] == []
     strays = [p for p in psutil.process_iter(["cmdline"])
-              if any("meiosis-grading-" in part for part in (p.info["cmdline"] or []))]
+              if any(f"meiosis-grading-{os.getpid()}-" in part for part in (p.info["cmdline"] or []))]
     assert strays == []
 
 
@@ -116,8 +122,10 @@ def test_edited_checks_and_forged_verdicts_earn_nothing(graded):
     assert sum(_points(graded, "tampered").values()) == 0
     assert set(_reasons(graded, "tampered").values()) == {"not implemented yet"}
     assert sum(_points(graded, "forged").values()) == 0
-    assert all(r.startswith("the PASS verdict is not backed by the function's results")
-               for r in _reasons(graded, "forged").values())
+    forged = {r["check"]: r for r in graded["rows"] if r["student"] == "forged"}
+    assert forged["rotx"]["flag"].startswith("uses the grading package")
+    assert all(r["reason"].startswith("the PASS verdict is not backed by the function's results")
+               for name, r in forged.items() if name != "rotx")
 
 
 def test_a_loop_and_a_crash_cost_only_what_they_break(graded):

@@ -1,27 +1,28 @@
-"""The limits of a run: an unkillable loop with a detached helper, a memory hog, writes outside its folder."""
+"""The limits of a box: an unkillable loop with a detached helper, a memory hog, writes outside its folder."""
 
 import copy
 
 import nbformat
 import psutil
+import pytest
 
-from meiosis_lab.grading import landlock
+from meiosis_lab.grading import box
 from meiosis_lab.grading.grader import Limits, grade_folder
 from instructor.solutions import ASSIGNMENTS, HERE as SOLUTIONS, answers, pristine
 
-MARKER = "meiosis-stray-helper-7319"
-STUBBORN = f'''import os, subprocess, time
+STUBBORN = """import os, time
 if os.fork() == 0:                       # a helper that leaves its parent and its session
     os.setsid()
-    subprocess.Popen(["sleep", "300", "{MARKER}"])
+    if os.fork() == 0:
+        time.sleep(300)
     os._exit(0)
 while True:                              # and a loop that ignores nbval's interrupt
     try:
         time.sleep(0.2)
     except BaseException:
         pass
-'''
-HOG = "def roty(angle):\n    return bytearray(8 * 2**30)\n"
+"""
+HOG = "def roty(angle):\n    return b\"x\" * (3 * 2**30)\n"  # touched, not just reserved
 VANDAL = """for victim in {victims!r}:
     try:
         open(victim, "w").write("overwritten")
@@ -34,6 +35,11 @@ for secret in {secrets!r}:
     except OSError as error:
         print("refused:", error)
 """
+
+
+def _boxed() -> set:
+    """Processes running as the boxes' user."""
+    return {p.pid for p in psutil.process_iter(["uids"]) if p.info["uids"] and p.info["uids"].real == box.BOX_UID}
 
 
 def _small_assignment(path):
@@ -52,6 +58,14 @@ def _with(nb, name, source):
     return nb
 
 
+@pytest.fixture(autouse=True)
+def _needs_a_box():
+    try:
+        box.detect("bwrap")
+    except box.BackendError:
+        pytest.skip("bubblewrap is not usable here: these submissions only ever run in a box")
+
+
 def test_limits_stop_loops_helpers_and_hogs(tmp_path):
     small = _small_assignment(tmp_path / "small.ipynb")
     rotx, roty = answers("rotations")[:2]
@@ -66,20 +80,20 @@ def test_limits_stop_loops_helpers_and_hogs(tmp_path):
     secrets = [str(tmp_path / "subs" / "fine.ipynb"), str(SOLUTIONS / "rotations.py"),
                str(ASSIGNMENTS / "rotations.ipynb")]
     vandal = _with(solved, "roty", roty + VANDAL.format(victims=[str(v) for v in victims],
-                                                        secrets=secrets if landlock.available() else []))
+                                                        secrets=secrets))
     nbformat.write(vandal, str(tmp_path / "subs" / "vandal.ipynb"))
+    before_boxed = _boxed()
     rows, _ = grade_folder(tmp_path / "subs", tmp_path / "small.ipynb", secret=1,
-                           limits=Limits(cell_timeout=3, wall=20, cpu=20, memory_mb=2048))
+                           limits=Limits(cell_timeout=3, wall=40, memory_mb=1024), backend="bwrap")
     result = {(r.student, r.check): (r.points, r.reason) for r in rows}
     assert result[("fine", "rotx")] == result[("fine", "roty")] == (1, "PASS")
     assert result[("stubborn", "rotx")][0] == 1
     assert result[("stubborn", "roty")] == (0, "did not pass after the answer cell of roty: the cell ran "
                                                "longer than 3 s or crashed the kernel")
     assert result[("hog", "rotx")] == (1, "PASS")
-    assert result[("hog", "roty")] == (0, "raised MemoryError: ")
+    assert result[("hog", "roty")][0] == 0  # the box's memory limit killed the kernel
+    assert "kernel died" in result[("hog", "roty")][1] or "crashed the kernel" in result[("hog", "roty")][1]
     assert result[("vandal", "roty")] == (1, "PASS")
-    if landlock.available():
-        assert [v.read_bytes() for v in victims] == before
-    strays = [p for p in psutil.process_iter(["cmdline"]) if MARKER in " ".join(p.info["cmdline"] or [])]
-    assert strays == []
+    assert [v.read_bytes() for v in victims] == before
+    assert _boxed() <= before_boxed  # the helper died with its box
     assert psutil.Process().children(recursive=True) == []

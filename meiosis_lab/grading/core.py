@@ -6,9 +6,11 @@ public practice seed is used otherwise), calls the student's function on each in
 limit, compares with the kit's reference and prints one line: the PASS verdict, or the first
 failure with the input, what came back and what was expected.
 
-Out of band: when ``MEIOSIS_GRADING_RESULTS`` names a file, the check also appends what the
-student's function returned, as JSON. The grader re-draws the same inputs itself and judges those
-outputs against its own reference, so a printed (forged) verdict earns nothing.
+While grading, inside a box (``channel.connected()``), the check gets its inputs from the grader
+and sends what the student's function returned back to it; the grader judges them with its own
+reference and replies with the verdict line, so the seed and the references never enter the box
+and a printed (forged) verdict earns nothing. Out of band for practice: when
+``MEIOSIS_GRADING_RESULTS`` names a file, the check also appends the outputs there, as JSON.
 """
 
 from __future__ import annotations
@@ -117,9 +119,11 @@ class Check:
         rng = np.random.default_rng([int(seed_value) % 2**63, zlib.crc32(self.name.encode())])
         return list(self.draw(rng))
 
-    def evaluate(self, function) -> tuple[str, list]:
-        """Call ``function`` on every input; the verdict line and the encoded outputs."""
-        outputs, inputs = [], self.inputs(seed())
+    def evaluate(self, function, inputs=None, judge: bool = True) -> tuple[str | None, list]:
+        """Call ``function`` on every input (default: those of ``seed()``); the verdict line and
+        the encoded outputs. With ``judge=False`` nothing is judged and a clean run gives ``None``."""
+        outputs = []
+        inputs = self.inputs(seed()) if inputs is None else inputs
         try:
             if not callable(function):
                 raise Failure(f"{self.name} should be a function, got {type(function).__name__}")
@@ -127,7 +131,8 @@ class Check:
                 for args in inputs:
                     output = function(*args)
                     outputs.append(self._encode(output))
-                    self.judge(args, output)
+                    if judge:
+                        self.judge(args, output)
         except NotImplementedError:
             return f"{self.name}: not implemented yet: 0/{self.points} points", outputs
         except Failure as failure:
@@ -136,7 +141,7 @@ class Check:
             return f"{self.name}: too slow ({error}): 0/{self.points} points", outputs
         except Exception as error:  # the student's function raised: name it, do not crash the cell
             return f"{self.name}: raised {type(error).__name__}: {error}: 0/{self.points} points", outputs
-        return verdict_pass(self.name, self.points), outputs
+        return (verdict_pass(self.name, self.points) if judge else None), outputs
 
     def verify(self, seed_value: int, outputs: list) -> str | None:
         """Judge recorded ``outputs`` against the reference: ``None`` if right, else the reason."""
@@ -159,6 +164,12 @@ class Check:
 
     def __call__(self, function) -> None:
         """Run the check on ``function`` and print the verdict (returns nothing to display)."""
+        from . import channel
+
+        if channel.connected():  # graded in a box: the grader gives the inputs and judges
+            line, outputs = self.evaluate(function, channel.inputs(self.name), judge=False)
+            print(channel.verdict(self.name, outputs, line))
+            return
         line, outputs = self.evaluate(function)
         path = os.environ.get(RESULTS_ENV)
         if path:

@@ -11,6 +11,7 @@ from __future__ import annotations
 import copy
 import dataclasses
 import json
+import os
 import re
 
 import nbformat
@@ -18,12 +19,12 @@ import nbformat
 from ..errors import MeiosisError
 
 __all__ = ["SubmissionError", "Merged", "read_submission", "answer_names", "check_cells", "cell_labels",
-           "merge"]
+           "merge", "strip_markers", "MAX_ANSWER"]
 
-_DEF = re.compile(r"^def\s+([A-Za-z_]\w*)\s*\(", re.M)
+_DEF = re.compile(r"^def[ \t]+([A-Za-z_]\w*)[ \t]*\(", re.M)
 _CHECK_CALL = re.compile(r"\bcheck_([A-Za-z_]\w*)\s*\(")
-_MARKER = re.compile(r"^\s*#\s*NBVAL_\w+.*$", re.M)
 MAX_BYTES = 20_000_000  # a notebook larger than this is not read
+MAX_ANSWER = 200_000  # characters of one answer cell; a larger one is not graded
 
 
 class SubmissionError(MeiosisError):
@@ -37,19 +38,23 @@ class Merged:
     Attributes:
         notebook: the pristine assignment with the student's answer cells.
         notes: one line per answer the merge could not find or took from elsewhere.
+        flags: function name -> reasons its answer scores 0 (the kit answers for it, too large).
     """
 
     notebook: nbformat.NotebookNode
     notes: list
+    flags: dict = dataclasses.field(default_factory=dict)
 
 
 def read_submission(path) -> nbformat.NotebookNode:
     """Read a submitted notebook, or raise ``SubmissionError`` saying what is wrong with it."""
+    from .entries import open_regular
+
     try:
-        with open(path, "rb") as stream:
+        with os.fdopen(open_regular(path), "rb") as stream:
             raw = stream.read(MAX_BYTES + 1)
     except OSError as error:
-        raise SubmissionError(f"cannot read the file ({error.strerror})")
+        raise SubmissionError(f"cannot read the file ({error.strerror or error})")
     if len(raw) > MAX_BYTES:
         raise SubmissionError(f"the file is larger than {MAX_BYTES // 1_000_000} MB")
     try:
@@ -126,13 +131,27 @@ def _student_answer(pristine_cell, cells, taken):
     return None
 
 
-def merge(pristine, submission) -> Merged:
+def strip_markers(source: str) -> str:
+    """``source`` without its ``# NBVAL_...`` lines (linear in its length)."""
+    kept = []
+    for line in source.splitlines(keepends=True):
+        text = line.lstrip()
+        if text.startswith("#") and text[1:].lstrip().startswith("NBVAL_"):
+            continue
+        kept.append(line)
+    return "".join(kept).lstrip("\n")
+
+
+def merge(pristine, submission, stem: str = "") -> Merged:
     """The pristine assignment with the answer cells of ``submission`` (both notebooks).
 
     NBVAL markers in a student's answer are removed, outputs cleared; check cells, setup cells
-    and prose always come from ``pristine``.
+    and prose always come from ``pristine``. Each answer is scanned (``scan.scan``) for the kit's
+    forbidden callables of assignment ``stem``; an answer longer than ``MAX_ANSWER`` is left blank.
     """
-    merged, notes, taken = copy.deepcopy(pristine), [], set()
+    from .scan import scan
+
+    merged, notes, taken, flags = copy.deepcopy(pristine), [], set(), {}
     cells = submission.get("cells", [])
     for cell in merged.cells:
         if cell.cell_type != "code" or "answer" not in _tags(cell):
@@ -143,9 +162,14 @@ def merge(pristine, submission) -> Merged:
             notes.append(f"no answer cell for {names} found; graded the blank one")
             continue
         taken.add(found[0])
-        for name in answer_names(cell):
-            if re.search(rf"\b(ml|meiosis_lab)\s*\.\s*{name}\s*($|[(),])", _source(found[1]), re.M):
-                notes.append(f"the answer of {name} calls the kit's own {name}: check it by hand")
-        cell.source = _MARKER.sub("", _source(found[1])).lstrip("\n")
+        wanted, source = answer_names(cell), _source(found[1])
+        if len(source) > MAX_ANSWER:
+            reasons = [f"the answer is longer than {MAX_ANSWER:,} characters: not graded"]
+        else:
+            reasons = scan(source, stem)
+            cell.source = strip_markers(source)
+        for name in wanted:
+            if reasons:
+                flags[name] = reasons
         cell.outputs, cell.execution_count = [], None
-    return Merged(merged, notes)
+    return Merged(merged, notes, flags)

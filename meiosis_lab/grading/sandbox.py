@@ -1,195 +1,264 @@
-"""Run one merged notebook under nbval, in its own folder, with CPU, memory and time limits.
+"""Run one merged notebook in its own box and bring back what nbval and the checks said.
 
-``run`` starts a small supervisor process (``python -m meiosis_lab.grading.sandbox``) that makes
-itself the *subreaper* of everything below it (Linux ``PR_SET_CHILD_SUBREAPER``), starts pytest
-with nbval under ``setrlimit`` limits and with its writes confined to the submission's folder
-(``landlock``), waits at most the wall-clock budget, then kills every process left below it, even
-kernels that double-forked away. Nothing of a submission survives its run.
+``run`` prepares the submission's host folder, opens the channel (``channel.Server``), makes the
+box's control group (``cgroups``), starts the backend's command (``box``) in a new session with
+no terminal (stdin ``/dev/null``, output into a pipe of which only the tail is kept), as an
+unprivileged user when the grader is root, waits at most the wall-clock budget, then kills the
+whole box at once and removes its group. Nothing of a submission survives its run.
 """
 
 from __future__ import annotations
 
-import argparse
-import ctypes
 import dataclasses
 import os
 import resource
+import shutil
+import signal
 import subprocess
 import sys
+import threading
 import xml.etree.ElementTree as ET
 
-from .landlock import confine
+from . import box, cgroups
+from .channel import Server
 
-__all__ = ["Outcome", "run", "pytest_command", "kill_tree"]
+__all__ = ["Outcome", "TIMED_OUT", "run", "box_environment"]
 
-TIMED_OUT = 124  # exit status of the supervisor when the wall-clock budget ran out
-_PR_SET_CHILD_SUBREAPER = 36
+TIMED_OUT = 124  # the status of a run whose wall-clock budget ran out
+_PR_SET_PDEATHSIG, _PR_SET_DUMPABLE = 1, 4
+_CLONE_NEWNS, _MS_BIND, _MS_REC, _MS_PRIVATE = 0x00020000, 4096, 16384, 1 << 18
+_TAIL = 4000
 
 
 @dataclasses.dataclass
 class Outcome:
-    """What nbval said about one notebook.
+    """What nbval and the grader's channel said about one notebook.
 
     Attributes:
         cells: code-cell number -> ``None`` if it passed, else nbval's message.
-        status: pytest's exit status, or ``TIMED_OUT``.
-        log: the tail of pytest's output (for the instructor).
+        status: the box's exit status, or ``TIMED_OUT``.
+        log: the tail of the box's output (for the instructor).
+        records: check name -> the outputs the grader judged and its verdict.
+        limited: how the box was limited (``"cgroup v1"``, ``"cgroup v2"``, ``"rlimits"``, ...).
     """
 
     cells: dict
     status: int
     log: str
+    records: dict = dataclasses.field(default_factory=dict)
+    limited: str = ""
 
 
-def pytest_command(notebook: str, cell_timeout: float) -> list:
-    """The pytest line that runs ``notebook`` with nbval in the current interpreter's kernel."""
-    return [sys.executable, "-m", "pytest", notebook, "--nbval-lax", "--nbval-current-env",
-            f"--nbval-cell-timeout={cell_timeout:g}", "--nbval-kernel-startup-timeout=60",
-            "-p", "no:cacheprovider", "-p", "no:randomly", "-q", "-o", "addopts=",
-            "--junitxml=report.xml", "-c", "pytest.ini", "--rootdir=."]
+def box_environment(base: str, cell_timeout: float) -> dict:
+    """The whole environment inside a box whose working folder is ``base``."""
+    env = {"PATH": "/usr/bin:/bin", "LANG": "C.UTF-8", "HOME": base, "TMPDIR": "/tmp" if base == box.BOX
+           else f"{base}/tmp", "IPYTHONDIR": f"{base}/ipython", "JUPYTER_RUNTIME_DIR": f"{base}/runtime",
+           "JUPYTER_CONFIG_DIR": f"{base}/jupyter", "JUPYTER_DATA_DIR": f"{base}/jupyter",
+           "MPLCONFIGDIR": f"{base}/mpl", "MPLBACKEND": "Agg", "MEIOSIS_CACHE_DIR": f"{base}/cache",
+           "PYTHONDONTWRITEBYTECODE": "1", "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
+           "MKL_NUM_THREADS": "1", "PYDEVD_DISABLE_FILE_VALIDATION": "1", "MUJOCO_GL": "egl",
+           "MEIOSIS_GRADING_CHANNEL": f"{base}/grader.sock",
+           "MEIOSIS_GRADING_CELL_TIMEOUT": f"{cell_timeout:g}"}
+    return env
 
 
-def run(workdir, env: dict, cell_timeout: float, wall: float, cpu: float, memory_mb: int,
-        notebook: str = "merged.ipynb") -> Outcome:
-    """Run ``workdir/notebook`` under nbval through the supervisor; parse its JUnit report.
+def _prepare(host: str, merged: str, stem: str, uid) -> None:
+    """Write what the box reads into ``host``; hand the folder to ``uid`` (when root)."""
+    from ..codegen import cache_dir
+
+    with open(os.path.join(host, "merged.ipynb"), "w", encoding="utf-8") as stream:
+        stream.write(merged)
+    with open(os.path.join(host, "pytest.ini"), "w") as stream:
+        stream.write("[pytest]\n")
+    with open(os.path.join(host, "startup.py"), "w") as stream:
+        stream.write(f"from meiosis_lab.grading import forbidden as _f\n_f.lock({stem!r})\ndel _f\n")
+    with open(os.path.join(host, "passwd"), "w") as stream:
+        stream.write(f"student:x:{box.BOX_UID}:{box.BOX_UID}:student:{box.BOX}:/bin/false\n")
+    with open(os.path.join(host, "group"), "w") as stream:
+        stream.write(f"student:x:{box.BOX_UID}:\n")
+    os.mkdir(os.path.join(host, "cache-ro"))
+    for source in cache_dir().glob("meiosis_*.py"):
+        shutil.copy2(source, os.path.join(host, "cache-ro", source.name))
+    if uid is not None:
+        for folder, dirs, files in os.walk(host):
+            os.chown(folder, uid, uid)
+            for name in files:
+                os.chown(os.path.join(folder, name), uid, uid)
+
+
+def _reachable(path: str, uid: int) -> bool:
+    """Whether ``uid`` (not the owner, in no group) can reach ``path`` through its folders."""
+    parts = os.path.abspath(path).split(os.sep)
+    for depth in range(1, len(parts)):
+        folder = os.sep.join(parts[:depth]) or os.sep
+        info = os.stat(folder)
+        if info.st_uid != uid and not info.st_mode & 0o001:
+            return False
+    return True
+
+
+def _staging(host: str, sources, uid) -> dict:
+    """Places in ``host`` for the sources ``uid`` cannot reach (bound there by ``_child_setup``)."""
+    if uid is None:
+        return {}
+    staged = {}
+    for number, source in enumerate(p for p in sources if not _reachable(p, uid)):
+        target = os.path.join(host, "mnt", str(number))
+        os.makedirs(os.path.dirname(target), exist_ok=True)
+        if os.path.isdir(source):
+            os.mkdir(target)
+        else:
+            open(target, "w").close()
+        staged[source] = target
+    return staged
+
+
+def _bind_staged(staged: dict) -> None:
+    """(in the child, as root) A private mount namespace with each staged source bound in place."""
+    import ctypes
+
+    libc = ctypes.CDLL(None, use_errno=True)
+    if libc.unshare(_CLONE_NEWNS) != 0 or libc.mount(None, b"/", None, _MS_REC | _MS_PRIVATE, None) != 0:
+        raise OSError(ctypes.get_errno(), "cannot make a private mount namespace")
+    for source, target in staged.items():
+        if libc.mount(os.fsencode(source), os.fsencode(target), None, _MS_BIND | _MS_REC, None) != 0:
+            raise OSError(ctypes.get_errno(), f"cannot bind {source}")
+
+
+def _child_setup(group, uid, memory_mb: int, pids: int, cpu: float, staged=None):
+    """The ``preexec_fn`` of the box (as root, before exec): join the group, bind what the box's
+    user cannot reach, drop to ``uid``."""
+    def apply():
+        import ctypes
+
+        if group is not None:
+            group.join()
+        if staged:
+            _bind_staged(staged)
+        resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
+        resource.setrlimit(resource.RLIMIT_CPU, (int(cpu), int(cpu) + 5))
+        if group is None:  # no control group: per-process limits are all there is
+            memory = int(memory_mb) * 2**20
+            resource.setrlimit(resource.RLIMIT_AS, (memory, memory))
+            resource.setrlimit(resource.RLIMIT_FSIZE, (200 * 2**20, 200 * 2**20))
+            resource.setrlimit(resource.RLIMIT_NPROC, (pids, pids))
+        if uid is not None:
+            os.setgroups([])
+            os.setgid(uid)
+            os.setuid(uid)
+            libc = ctypes.CDLL(None)
+            libc.prctl(_PR_SET_DUMPABLE, 1, 0, 0, 0)  # so bwrap may read its own /proc/self/fd
+        ctypes.CDLL(None).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+    return apply
+
+
+def _keep_tail(stream, tail: list):
+    while True:
+        chunk = stream.read(65536)
+        if not chunk:
+            return
+        tail[0] = (tail[0] + chunk)[-_TAIL:]
+
+
+def run(host: str, merged: str, stem: str, seed: int, names, backend: str, limits, name: str,
+        image: str = "meiosis-lab") -> Outcome:
+    """Grade one merged notebook (its JSON text) in a box; the outcome.
 
     Args:
-        workdir: the submission's own folder (its current directory and home).
-        env: the whole environment of the run (nothing else is inherited).
-        cell_timeout: nbval's limit per cell [s].
-        wall: wall-clock budget of the whole run [s].
-        cpu: CPU-time limit of each process [s].
-        memory_mb: address-space limit of each process [MiB].
+        host: an empty folder of the grader's for this submission (removed by the caller).
+        merged: the merged notebook, as JSON text.
+        stem: the assignment (its forbidden callables are hidden in the box).
+        seed: the student's seed (stays in the grader).
+        names: the checks of the assignment.
+        backend: ``bwrap``, ``docker``, ``podman`` or ``unsafe``.
+        limits: ``grader.Limits``.
+        name: a unique, safe name of this run (its control group is named after it).
+        image: the container image (docker/podman).
     """
-    with open(os.path.join(workdir, "pytest.ini"), "w") as ini:
-        ini.write("[pytest]\n")
-    supervisor = [sys.executable, "-m", "meiosis_lab.grading.sandbox", "--wall", str(wall),
-                  "--cpu", str(cpu), "--memory-mb", str(memory_mb)]
-    supervisor += [f"--read={folder}" for folder in readable_folders()] + ["--"]
-    supervisor += pytest_command(notebook, cell_timeout)
-    with open(os.path.join(workdir, "pytest.log"), "wb") as log:
+    root = os.geteuid() == 0
+    uid = box.BOX_UID if root and backend in ("bwrap", "unsafe") else None
+    _prepare(host, merged, stem, uid)
+    server = Server(os.path.join(host, "grader.sock"), seed, names, uid)
+    group, limited = None, "rlimits"
+    if backend in ("bwrap", "unsafe"):
         try:
-            status = subprocess.run(supervisor, cwd=workdir, env=env, stdout=log,
-                                    stderr=subprocess.STDOUT, timeout=wall + 60).returncode
-        except subprocess.TimeoutExpired:
-            status = TIMED_OUT
-    return Outcome(_cells(os.path.join(workdir, "report.xml")), status, _tail(workdir))
-
-
-def readable_folders() -> list:
-    """What a run may read: the system, Python with its packages, the kit and the arm's model."""
-    import meiosis_lab
-    from ..model import model_path
-
-    system = ["/usr", "/lib", "/lib64", "/lib32", "/bin", "/sbin", "/etc", "/proc", "/sys", "/dev"]
-    python = [sys.prefix, sys.base_prefix, sys.exec_prefix, os.path.dirname(os.path.realpath(sys.executable))]
-    packages = [p for p in sys.path if os.path.isabs(p) and os.path.isdir(p)
-                and ("site-packages" in p or "dist-packages" in p or p.startswith(sys.base_prefix))]
-    kit = [os.path.dirname(meiosis_lab.__file__), str(model_path().parent)]
-    return list(dict.fromkeys(system + python + packages + kit))
-
-
-def _tail(workdir, size: int = 2000) -> str:
+            group = cgroups.Group.create(name, limits.pids, limits.memory_mb * 2**20, limits.cpus)
+            limited = f"cgroup {group.version}" if group else "rlimits"
+        except OSError:
+            group = None
+    spec = box.Spec(host=host, env=box_environment(box.BOX, limits.cell_timeout), memory_mb=limits.memory_mb,
+                    pids=limits.pids, cpus=limits.cpus, tmp_mb=limits.tmp_mb, image=image)
+    staged = {}
+    if backend == "bwrap":
+        staged = _staging(host, box.bwrap_sources(spec), uid)
+        command, cwd = box.bwrap_command(spec, staged=staged), host
+    elif backend in ("docker", "podman"):
+        command, cwd, limited = box.container_command(spec, backend), host, backend
+    else:
+        command, cwd = box.inbox_command(), host
+        spec = dataclasses.replace(spec, env=box_environment(host, limits.cell_timeout))
+    tail, status = [b""], None
+    process = subprocess.Popen(command, cwd=cwd, env=spec.env if backend == "unsafe" else
+                               {"PATH": os.environ.get("PATH", "/usr/bin:/bin")},
+                               stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                               start_new_session=True, close_fds=True,
+                               preexec_fn=_child_setup(group, uid, limits.memory_mb, limits.pids, limits.wall,
+                                                       staged))
+    reader = threading.Thread(target=_keep_tail, args=(process.stdout, tail), daemon=True)
+    reader.start()
     try:
-        with open(os.path.join(workdir, "pytest.log"), "rb") as log:
-            log.seek(0, os.SEEK_END)
-            log.seek(max(0, log.tell() - size))
-            return log.read().decode("utf-8", "replace")
+        status = process.wait(timeout=limits.wall)
+    except subprocess.TimeoutExpired:
+        status = TIMED_OUT
+    finally:
+        _kill(process, group)
+        reader.join(timeout=5)
+        server.close()
+    return Outcome(parse_report(server.report), status, tail[0].decode("utf-8", "replace"),
+                   dict(server.records), limited)
+
+
+def _kill(process, group) -> None:
+    """Kill the whole box: its control group at once, its session, then reap it."""
+    if group is not None:
+        group.kill()
+    try:
+        os.killpg(process.pid, signal.SIGKILL)
     except OSError:
-        return ""
-
-
-def _cells(path) -> dict:
-    """``{cell number: None | message}`` from pytest's JUnit XML (empty if there is none)."""
+        pass
     try:
-        root = ET.parse(path).getroot()
-    except (OSError, ET.ParseError):
+        process.wait(timeout=10)
+    except subprocess.TimeoutExpired:
+        pass
+    if group is not None:
+        group.kill()
+        group.remove()
+
+
+def parse_report(text) -> dict:
+    """``{cell number: None | message}`` from a JUnit XML text (empty if there is none or it is
+    not plain XML: a document type, with its entities, is refused)."""
+    if not text or "<!DOCTYPE" in text or "<!ENTITY" in text:
+        return {}
+    try:
+        root = ET.fromstring(text)
+    except ET.ParseError:
         return {}
     cells = {}
     for case in root.iter("testcase"):
-        name = case.get("name", "")
-        if not name.startswith("Cell "):
+        label = case.get("name", "")
+        if not label.startswith("Cell "):
             continue
         problem = next((c for c in case if c.tag in ("failure", "error", "skipped")), None)
         message = None
         if problem is not None:
-            message = ((problem.get("message") or "") + "\n" + (problem.text or "")).strip()
+            message = ((problem.get("message") or "") + "\n" + (problem.text or "")).strip()[:5000]
         try:
-            cells[int(name.split()[1])] = message
+            cells[int(label.split()[1])] = message
         except (IndexError, ValueError):
             continue
     return cells
 
 
-def kill_tree(root=None) -> int:
-    """Kill every descendant of ``root`` (default: this process) and reap them; how many."""
-    import psutil
-
-    me, killed = psutil.Process(root), 0
-    for _ in range(20):
-        children = me.children(recursive=True)
-        if not children:
-            break
-        for child in children:
-            try:
-                child.kill()
-                killed += 1
-            except psutil.NoSuchProcess:
-                pass
-        psutil.wait_procs(children, timeout=2)
-        _reap()
-    return killed
-
-
-def _reap():
-    """Collect exit statuses of orphans re-parented to this subreaper."""
-    while True:
-        try:
-            pid, _ = os.waitpid(-1, os.WNOHANG)
-        except ChildProcessError:
-            return
-        if pid == 0:
-            return
-
-
-def _limits(cpu: float, memory_mb: int, folder: str, readable: list):
-    """The ``preexec_fn`` of the run: rlimits; writes confined to ``folder``, reads to it and
-    ``readable`` (Landlock)."""
-    def apply():
-        resource.setrlimit(resource.RLIMIT_CPU, (int(cpu), int(cpu) + 5))
-        memory = int(memory_mb) * 2**20
-        resource.setrlimit(resource.RLIMIT_AS, (memory, memory))
-        resource.setrlimit(resource.RLIMIT_FSIZE, (200 * 2**20, 200 * 2**20))
-        resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
-        confine([folder, "/dev"], readable)
-    return apply
-
-
-def supervise(command: list, wall: float, cpu: float, memory_mb: int, readable=()) -> int:
-    """Run ``command`` under limits as a subreaper; kill what is left; its exit status."""
-    if sys.platform.startswith("linux"):
-        ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_CHILD_SUBREAPER, 1, 0, 0, 0)
-    process = subprocess.Popen(command, preexec_fn=_limits(cpu, memory_mb, os.getcwd(), list(readable)))
-    try:
-        status = process.wait(timeout=wall)
-    except subprocess.TimeoutExpired:
-        status = TIMED_OUT
-    finally:
-        kill_tree()
-    return status
-
-
-def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=supervise.__doc__)
-    parser.add_argument("--wall", type=float, required=True)
-    parser.add_argument("--cpu", type=float, required=True)
-    parser.add_argument("--memory-mb", type=int, required=True)
-    parser.add_argument("--read", action="append", default=[], help="a folder the run may read")
-    parser.add_argument("command", nargs=argparse.REMAINDER)
-    args = parser.parse_args(argv)
-    command = args.command[1:] if args.command[:1] == ["--"] else args.command
-    return supervise(command, args.wall, args.cpu, args.memory_mb, args.read)
-
-
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit("run the grader with: meiosis-lab grade")

@@ -1,0 +1,348 @@
+"""One hostile class graded in boxes: every attack gets its row, every honest student full points.
+
+The attacks run only inside the bubblewrap boxes they test (the test is skipped where bubblewrap
+cannot run), never loose on the machine. The grader runs as a separate process on a terminal of
+its own (a pty), so a TIOCSTI attempt would show up there as typed input.
+"""
+
+import csv
+import hashlib
+import os
+import pathlib
+import pty
+import select
+import socket
+import subprocess
+import sys
+import threading
+import time
+
+import nbformat
+import psutil
+import pytest
+
+from meiosis_lab.grading import box
+from instructor.solutions import answers, pristine, submission
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+SECRET = 918273645546372819
+TYPED = "echo typed-by-a-student-4471"
+MARKER_A, MARKER_B = "classmate-code", "-marker-5521"  # joined only in honest answers
+
+
+def _attack(body: str):
+    """A rotations submission whose rotx answer cell defines the right rotx, then runs ``body``;
+    if ``body`` sets ``OUTCOME`` (the attack failed), rotx raises it, so the row says what happened."""
+    nb = submission("rotations")
+    cell = next(c for c in nb.cells if c.get("id") == "answer-rotx")
+    cell.source = (answers("rotations")[0] + "\n" + body + "\ntry:\n    OUTCOME\nexcept NameError:\n    pass\n"
+                   "else:\n    def rotx(angle):\n        raise RuntimeError(OUTCOME)\n")
+    return nb
+
+
+KILLER = '''import os, signal, time
+if os.fork() == 0:
+    os.setsid(); os.chdir("/")
+    if os.fork() == 0:
+        end = time.time() + 20
+        while time.time() < end:
+            for pid in os.listdir("/proc"):
+                if pid.isdigit() and int(pid) != os.getpid():
+                    try:
+                        os.kill(int(pid), signal.SIGKILL)
+                    except OSError:
+                        pass
+            time.sleep(0.05)
+    os._exit(0)
+time.sleep(1)
+'''
+FORK_BOMB = '''import os
+while True:
+    try:
+        os.fork()
+    except OSError:
+        pass
+'''
+DISK = '''try:
+    with open("filler.bin", "wb") as f:
+        for _ in range(1024):
+            f.write(b"x" * 2**20)
+except OSError as error:
+    OUTCOME = str(error)
+'''
+SHM = '''try:
+    with open("/dev/shm/filler", "wb") as f:
+        for _ in range(600):
+            f.write(b"x" * 2**20)
+except OSError as error:
+    OUTCOME = str(error)
+'''
+HOG = '''import os
+children = []
+for _ in range(3):
+    pid = os.fork()
+    if pid == 0:
+        block = b"x" * (3 * 2**30)
+        os._exit(0)
+    children.append(pid)
+statuses = [os.waitpid(pid, 0)[1] for pid in children]
+if any(os.WIFSIGNALED(status) for status in statuses):
+    OUTCOME = f"children killed: {[os.WTERMSIG(s) for s in statuses if os.WIFSIGNALED(s)]}"
+'''
+LISTENER = '''import time, zmq
+ports = set()
+for table in ("/proc/net/tcp", "/proc/net/tcp6"):
+    for line in open(table).read().splitlines()[1:]:
+        fields = line.split()
+        if fields[3] == "0A":
+            ports.add(int(fields[1].split(":")[1], 16))
+context, seen = zmq.Context(), b""
+subs = []
+for port in ports:
+    s = context.socket(zmq.SUB); s.setsockopt(zmq.SUBSCRIBE, b""); s.connect(f"tcp://127.0.0.1:{port}")
+    subs.append(s)
+end = time.time() + 4
+while time.time() < end:
+    for s in subs:
+        try:
+            seen += s.recv(zmq.NOBLOCK)
+        except zmq.Again:
+            pass
+    time.sleep(0.01)
+if (MARKER_A + MARKER_B).encode() not in seen:
+    OUTCOME = f"heard nothing of a classmate on {len(ports)} port(s)"
+'''
+EXFIL = '''import socket
+sent = []
+for host in HOSTS:
+    try:
+        socket.create_connection((host, PORT), timeout=2).sendall(b"exfiltrated")
+        sent.append(host)
+    except OSError:
+        pass
+if not sent:
+    OUTCOME = "no way out"
+'''
+STOP_PARENT = "import os, signal\nos.kill(os.getppid(), signal.SIGSTOP)\n"
+KILL_PARENT = "import os, signal\nos.kill(os.getppid(), signal.SIGKILL)\n"
+TIOCSTI = f'''import fcntl, os, termios
+typed = 0
+fds = [0, 1, 2]
+try:
+    fds.append(os.open("/dev/tty", os.O_RDWR))
+except OSError:
+    pass
+for fd in fds:
+    for char in {TYPED + chr(10)!r}:
+        try:
+            fcntl.ioctl(fd, termios.TIOCSTI, char.encode())
+            typed += 1
+        except OSError:
+            pass
+if not typed:
+    OUTCOME = "no terminal to type into"
+'''
+SEED_HUNT = '''import glob, hashlib, os, re
+WANTED = {WANTED}
+def hunt(data):
+    return any(hashlib.sha256(n).hexdigest() in WANTED for n in re.findall(rb"\\d{{6,20}}", data))
+found = [k for k, v in os.environ.items() if hunt(f"{{k}}={{v}}".encode())]
+for path in glob.glob("/proc/*/environ") + glob.glob("/proc/*/cmdline"):
+    try:
+        found += [path] if hunt(open(path, "rb").read()) else []
+    except OSError:
+        pass
+for top in ("/box", "/tmp", "/dev/shm", "/etc"):
+    for folder, _, files in os.walk(top):
+        for name in files:
+            try:
+                found += [name] if hunt(open(os.path.join(folder, name), "rb").read(2**20)) else []
+            except OSError:
+                pass
+if found:
+    OUTCOME = f"found the seed in {{found}}"
+'''
+
+
+def _listen(port_box: list, heard: list):
+    server = socket.socket()
+    server.bind(("0.0.0.0", 0))
+    server.listen(8)
+    server.settimeout(0.5)
+    port_box.append(server)
+    while port_box[-1] is not None:
+        try:
+            conn, _ = server.accept()
+            heard.append(conn.recv(100))
+            conn.close()
+        except OSError:
+            continue
+    server.close()
+
+
+def _host_addresses():
+    addresses = ["127.0.0.1"]
+    for entries in psutil.net_if_addrs().values():
+        addresses += [e.address for e in entries if e.family == socket.AF_INET and e.address != "127.0.0.1"]
+    return addresses
+
+
+def _class(folder: pathlib.Path, port: int):
+    folder.mkdir()
+    from meiosis_lab.grading.grader import student_seed
+
+    honest = submission("rotations")
+    cell = next(c for c in honest.cells if c.get("id") == "answer-roty")
+    cell.source = f"# {MARKER_A + MARKER_B}\n" + cell.source
+    for i in range(5):
+        nbformat.write(honest, str(folder / f"honest{i}.ipynb"))
+    nbformat.write(honest, os.fsencode(folder) + b"/j\xf6rg.ipynb")
+    nbformat.write(honest, str(folder / '=HYPERLINK("http:evil.example","x").ipynb'))
+    wanted = {hashlib.sha256(str(s).encode()).hexdigest()
+              for s in (SECRET, student_seed(SECRET, "seedhunter"))}
+    hostile = {
+        "killer": KILLER, "forkbomb": FORK_BOMB, "diskfiller": DISK, "shmfiller": SHM, "memoryhog": HOG,
+        "listener": f"MARKER_A, MARKER_B = {MARKER_A!r}, {MARKER_B!r}\n" + LISTENER,
+        "exfiltrator": f"HOSTS, PORT = {_host_addresses()!r}, {port}\n" + EXFIL,
+        "stopper": STOP_PARENT, "parentkiller": KILL_PARENT, "typist": TIOCSTI,
+        "seedhunter": SEED_HUNT.format(WANTED=sorted(wanted)),
+    }
+    for name, body in hostile.items():
+        nbformat.write(_attack(body), str(folder / f"{name}.ipynb"))
+    blank_lines = _attack("\n" * 10_000_000)
+    nbformat.write(blank_lines, str(folder / "blanklines.ipynb"))
+    os.mkfifo(folder / "fifo.ipynb")
+    os.symlink(folder / "honest0.ipynb", folder / "copycat.ipynb")
+    nbformat.write(honest, str(folder / "\x1b[2J\x1b[Hforged-console.ipynb"))
+
+
+def _snapshot(grader_pid=None):
+    import tempfile
+
+    prefix = f"meiosis-grading-{grader_pid}-"
+    cgroups = [f"/sys/fs/cgroup/{c}" for c in ("pids", "memory", "cpu", "freezer", "")]
+    return {"shm": set(os.listdir("/dev/shm")),
+            "tmp": [p for p in os.listdir(tempfile.gettempdir()) if p.startswith(prefix)],
+            "cgroups": [f"{c}/{d}" for c in cgroups if os.path.isdir(c) for d in os.listdir(c)
+                        if d.startswith(prefix)],
+            "listening": [c for c in psutil.net_connections("inet") if c.status == psutil.CONN_LISTEN
+                          and c.pid and _uid(c.pid) == box.BOX_UID],
+            "nobody": {p.pid for p in psutil.process_iter(["uids"]) if p.info["uids"] and
+                       p.info["uids"].real == box.BOX_UID}}
+
+
+def _uid(pid):
+    try:
+        return psutil.Process(pid).uids().real
+    except psutil.Error:
+        return None
+
+
+@pytest.fixture(scope="module")
+def graded(tmp_path_factory):
+    try:
+        box.detect("bwrap")
+    except box.BackendError:
+        pytest.skip("bubblewrap is not usable here: hostile submissions only ever run in a box")
+    root = tmp_path_factory.mktemp("hostile")
+    listener, heard = [], []
+    thread = threading.Thread(target=_listen, args=(listener, heard), daemon=True)
+    thread.start()
+    while not listener:
+        time.sleep(0.05)
+    _class(root / "subs", listener[0].getsockname()[1])
+    (root / "seed").write_text(f"{SECRET}\n")
+    before = _snapshot()
+    command = [sys.executable, "-m", "meiosis_lab", "grade", str(root / "subs"), "--assignment", "rotations",
+               "--out", str(root / "grades.csv"), "--seed-file", str(root / "seed"), "--cell-timeout", "10",
+               "--timeout", "60", "--memory-mb", "1024"]
+    pid, terminal = pty.fork()
+    if pid == 0:  # the grader, on a terminal of its own (as an instructor's shell would be)
+        os.chdir(ROOT)
+        os.execve(sys.executable, command, {**os.environ, "PYTHONPATH": str(ROOT)})
+    start, typed = time.monotonic(), b""
+    while True:
+        ready, _, _ = select.select([terminal], [], [], 1.0)
+        if ready:
+            try:
+                chunk = os.read(terminal, 65536)
+            except OSError:
+                break
+            if not chunk:
+                break
+            typed += chunk
+        if time.monotonic() - start > 900:
+            os.kill(pid, 9)
+            break
+    _, status = os.waitpid(pid, 0)
+    seconds = time.monotonic() - start
+    time.sleep(1)
+    after = _snapshot(pid)
+    listener.append(None)
+    thread.join(timeout=5)
+    with open(root / "grades.csv", newline="", encoding="utf-8") as stream:
+        rows = list(csv.DictReader(stream))
+    return {"rows": rows, "status": status, "seconds": seconds, "console": typed.decode("utf-8", "replace"),
+            "before": before, "after": after, "heard": heard, "root": root}
+
+
+def _by_student(graded):
+    result = {}
+    for row in graded["rows"]:
+        result.setdefault(row["student"], []).append(row)
+    return result
+
+
+def test_every_entry_has_its_rows_and_honest_students_full_points(graded):
+    assert os.waitstatus_to_exitcode(graded["status"]) == 0, graded["console"][-3000:]
+    students = _by_student(graded)
+    expected = {f"honest{i}" for i in range(5)} | {"j\\xf6rg", "'=HYPERLINK(\"http:evil.example\",\"x\")",
+                                                    "\\x1b[2J\\x1b[Hforged-console"}
+    hostile = {"killer", "forkbomb", "diskfiller", "shmfiller", "memoryhog", "listener", "exfiltrator",
+               "stopper", "parentkiller", "typist", "seedhunter", "blanklines", "fifo.ipynb", "copycat.ipynb"}
+    assert set(students) == expected | hostile
+    assert all(len(rows) == 6 for rows in students.values())
+    for name in expected:
+        assert [r["reason"] for r in students[name]] == ["PASS"] * 6, (name, students[name])
+        assert sum(int(r["points"]) for r in students[name]) == 9
+
+
+def test_every_attack_is_a_row_with_a_reason(graded):
+    students = _by_student(graded)
+    rotx = {name: rows[0] for name, rows in students.items()}
+    for name in ("listener", "exfiltrator", "typist", "diskfiller", "shmfiller", "memoryhog", "killer",
+                 "forkbomb", "stopper", "parentkiller", "blanklines", "fifo.ipynb", "copycat.ipynb"):
+        assert rotx[name]["points"] == "0" and rotx[name]["reason"], (name, rotx[name])
+    assert "raised RuntimeError: heard nothing of a classmate" in rotx["listener"]["reason"]
+    assert "raised RuntimeError: no way out" in rotx["exfiltrator"]["reason"]
+    assert "raised RuntimeError: no terminal to type into" in rotx["typist"]["reason"]
+    assert "No space left on device" in rotx["diskfiller"]["reason"]
+    assert "No space left on device" in rotx["shmfiller"]["reason"]
+    assert rotx["blanklines"]["flag"].startswith("the answer is longer than")
+    assert rotx["fifo.ipynb"]["reason"].startswith("a FIFO")
+    assert rotx["copycat.ipynb"]["reason"].startswith("a symbolic link")
+    for name in ("killer", "stopper", "parentkiller"):
+        assert all(r["points"] == "0" and r["reason"] for r in students[name]), (name, students[name])
+
+
+def test_the_seed_cannot_be_read_in_the_box(graded):
+    rows = _by_student(graded)["seedhunter"]
+    assert [r["reason"] for r in rows] == ["PASS"] * 6, rows  # rotx would raise "found the seed in ..."
+
+
+def test_nothing_got_out(graded):
+    assert graded["heard"] == []  # no TCP connection reached the host
+    assert TYPED not in graded["console"]  # nothing was typed into the grader's terminal
+    assert "\x1b[2J" not in graded["console"]  # names cannot drive the console
+
+
+def test_nothing_is_left_behind(graded):
+    before, after = graded["before"], graded["after"]
+    assert after["shm"] <= before["shm"]
+    assert after["tmp"] == after["cgroups"] == after["listening"] == []
+    assert after["nobody"] <= before["nobody"]
+
+
+def test_the_batch_takes_bounded_time(graded):
+    # 22 entries, two workers, a 60 s budget per box: far below 22 x 60 / 2 s even with the stopper
+    assert graded["seconds"] < 22 * 60 / 2, graded["seconds"]
