@@ -1,8 +1,10 @@
-"""Grading speed: a class of thirty submissions of one assignment on 2 workers (issue 8: < 5 min).
+"""Grading speed: a class of thirty submissions of one assignment, each in its own box, on 2
+workers (issue 15: < 2 min on 2 cores).
 
 Run: ``.venv/bin/python benchmarks/grading.py [--n 30] [--assignment forward_kinematics]``.
 The class is a realistic mix: two thirds correct, one sixth half done, one sixth blank. Prints
-the wall-clock time of the whole batch, the time per submission, and the figure beside its goal.
+the wall-clock time of the whole batch, the time per submission, the figure beside its goal, and
+the machine's load average before and after (the goal assumes the two cores are free).
 """
 
 from __future__ import annotations
@@ -24,7 +26,7 @@ from meiosis_lab.grading.grader import Limits, grade_folder  # noqa: E402
 from meiosis_lab.grading.report import totals  # noqa: E402
 from instructor.solutions import pristine, submission  # noqa: E402
 
-GOAL = 300.0  # [s] thirty submissions on 2 cores
+GOAL = 120.0  # [s] thirty submissions on 2 cores
 
 
 def make_class(folder: pathlib.Path, stem: str, n: int) -> None:
@@ -44,19 +46,23 @@ def main(argv=None) -> int:
     parser.add_argument("--n", type=int, default=30, help="submissions (default 30)")
     parser.add_argument("--assignment", default="forward_kinematics")
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--backend", default="auto", help="auto, bwrap, podman, docker or unsafe")
     args = parser.parse_args(argv)
+    load_before = os.getloadavg()
     with tempfile.TemporaryDirectory() as folder:
         folder = pathlib.Path(folder)
         make_class(folder, args.assignment, args.n)
         start = time.monotonic()
         rows, _ = grade_folder(folder, ROOT / "assignments" / f"{args.assignment}.ipynb", secret=2026,
-                               workers=args.workers, limits=Limits())
+                               workers=args.workers, limits=Limits(), backend=args.backend)
         seconds = time.monotonic() - start
     scores = sorted(got for got, _ in totals(rows).values())
     goal = GOAL * args.n / 30
     print(f"grading {args.n} submissions of {args.assignment} on {args.workers} workers: {seconds:.1f} s "
           f"({seconds / args.n:.2f} s per submission; goal < {goal:.0f} s: {'met' if seconds < goal else 'MISSED'})")
     print(f"scores: lowest {scores[0]}, highest {scores[-1]}, {len(rows)} rows")
+    print(f"load average (1 min) before {load_before[0]:.1f}, after {os.getloadavg()[0]:.1f}, on "
+          f"{os.cpu_count()} cores")
     return 0 if seconds < goal else 1
 
 

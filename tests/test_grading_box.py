@@ -7,6 +7,7 @@ its own (a pty), so a TIOCSTI attempt would show up there as typed input.
 
 import csv
 import hashlib
+import json
 import os
 import pathlib
 import pty
@@ -196,7 +197,8 @@ def _class(folder: pathlib.Path, port: int):
     cell.source = f"# {MARKER_A + MARKER_B}\n" + cell.source
     for i in range(5):
         nbformat.write(honest, str(folder / f"honest{i}.ipynb"))
-    nbformat.write(honest, os.fsencode(folder) + b"/j\xf6rg.ipynb")
+    with open(os.fsencode(folder) + b"/j\xf6rg.ipynb", "w", encoding="utf-8") as stream:  # an LMS zip's latin-1
+        nbformat.write(honest, stream)
     nbformat.write(honest, str(folder / '=HYPERLINK("http:evil.example","x").ipynb'))
     wanted = {hashlib.sha256(str(s).encode()).hexdigest()
               for s in (SECRET, student_seed(SECRET, "seedhunter"))}
@@ -209,8 +211,8 @@ def _class(folder: pathlib.Path, port: int):
     }
     for name, body in hostile.items():
         nbformat.write(_attack(body), str(folder / f"{name}.ipynb"))
-    blank_lines = _attack("\n" * 10_000_000)
-    nbformat.write(blank_lines, str(folder / "blanklines.ipynb"))
+    blank_lines = _attack("    \n" * 2_000_000)  # a 10 MB answer of blank lines, written as one string
+    (folder / "blanklines.ipynb").write_text(json.dumps(blank_lines))  # 12 MB: under the 20 MB cap
     os.mkfifo(folder / "fifo.ipynb")
     os.symlink(folder / "honest0.ipynb", folder / "copycat.ipynb")
     nbformat.write(honest, str(folder / "\x1b[2J\x1b[Hforged-console.ipynb"))

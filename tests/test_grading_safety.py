@@ -41,6 +41,9 @@ STEMS = ["rotations", "forward_kinematics", "inverse_kinematics", "jacobian", "e
     "def fk(q):\n    return getattr(ml, name)(q)\n",
     "fk = grading.CHECKS['fk'].judge.__closure__\n",
     "!cat /etc/passwd\ndef fk(q):\n    pass\n",
+    "import os\nos.system('python -c \"import meiosis_lab\"')\n",
+    "import os\ngetattr(os, 'sys' + 'tem')('true')\n",
+    "import subprocess\n",
 ])
 def test_the_scan_finds_the_kit_answering(source):
     assert scan(source, "forward_kinematics"), source
@@ -291,3 +294,19 @@ def test_a_seed_file_is_made_private_and_read_back(tmp_path):
     assert "new seed" in said and oct((tmp_path / "seed").stat().st_mode & 0o777) == "0o600"
     assert read_seed(tmp_path / "seed")[0] == secret
     json.dumps(secret)
+
+
+def test_any_python_in_the_box_locks_the_kit_on_import(tmp_path):
+    import shutil
+
+    from meiosis_lab.grading import sitelock
+
+    (tmp_path / "site").mkdir()
+    shutil.copy(sitelock.__file__, tmp_path / "site" / "sitecustomize.py")
+    env = {**os.environ, "PYTHONPATH": str(tmp_path / "site"), "MEIOSIS_GRADING_ASSIGNMENT": "forward_kinematics"}
+    script = ("import numpy as np, meiosis_lab as ml\n"
+              "try:\n    ml.fk(np.zeros(6))\nexcept ml.MeiosisError as e:\n    print(type(e).__name__, e)\n"
+              "print(ml.rotx(0.0)[0, 0])\n")
+    out = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True, timeout=120)
+    assert out.stdout.startswith("ForbiddenCall ml.kinematics.fk is not available"), out.stdout + out.stderr
+    assert out.stdout.strip().endswith("1.0")  # what the assignment does not ask for still works

@@ -28,7 +28,7 @@ from ..errors import MeiosisError
 
 BOX = "/box"  # the working folder inside every box
 SOCKET = f"{BOX}/grader.sock"
-BOX_FILES = ("merged.ipynb", "pytest.ini", "startup.py", "cache-ro")  # what the box reads
+BOX_FILES = ("merged.ipynb", "pytest.ini", "startup.py", "cache-ro", "site")  # what the box reads
 BOX_UID = 65534  # "nobody": the uid the grader drops to for its boxes when it runs as root
 
 

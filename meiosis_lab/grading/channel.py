@@ -73,14 +73,14 @@ class Server:
         report: the box's report.xml text, or ``None``.
     """
 
-    def __init__(self, path: str, seed: int, names, uid: int | None = None):
+    def __init__(self, path: str, seed: int, names, uid: int | None = None, mode: int = 0o600):
         self.path, self.seed, self.names = path, seed, set(names)
         self.records, self.report, self._lock = {}, None, threading.Lock()
         self._sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
         self._sock.bind(path)
         if uid is not None:
             os.chown(path, uid, uid)
-        os.chmod(path, 0o600)
+        os.chmod(path, mode)  # 0o666 for a container's user; the folder around it stays private
         self._sock.listen(8)
         self._sock.settimeout(0.5)
         self._stop = threading.Event()

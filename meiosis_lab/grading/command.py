@@ -25,8 +25,8 @@ def add_arguments(parser) -> None:
     parser.add_argument("--seed-file", default=None,
                         help="file holding the secret seed of the inputs; a new one is written there if "
                              "it does not exist (default: ask, or a new seed in <out>.seed)")
-    parser.add_argument("--seed", default=None, help=f"refused: a seed on the command line is visible to "
-                        f"every process; use --seed-file")
+    parser.add_argument("--seed", default=None, help="refused: a seed on the command line is visible to "
+                        "every process; use --seed-file")
     parser.add_argument("--workers", type=int, default=2, help="submissions graded at once (default: 2)")
     parser.add_argument("--cell-timeout", type=float, default=30.0, help="limit per cell [s] (default: 30)")
     parser.add_argument("--timeout", type=float, default=300.0,

@@ -1,10 +1,10 @@
 """What every check does: draw inputs, call the student's function with a time limit, judge, say why.
 
 A check has a fixed name and a fixed number of points. It draws its random inputs from a numpy
-``Generator`` seeded by ``MEIOSIS_GRADING_SEED`` (the grader sets a secret one per student; the
-public practice seed is used otherwise), calls the student's function on each input with a time
-limit, compares with the kit's reference and prints one line: the PASS verdict, or the first
-failure with the input, what came back and what was expected.
+``Generator`` seeded by ``MEIOSIS_GRADING_SEED`` if set, else the public practice seed, calls the
+student's function on each input with a time limit, compares with the kit's reference and prints
+one line: the PASS verdict, or the first failure with the input, what came back and what was
+expected.
 
 While grading, inside a box (``channel.connected()``), the check gets its inputs from the grader
 and sends what the student's function returned back to it; the grader judges them with its own

@@ -49,8 +49,8 @@ class Outcome:
     limited: str = ""
 
 
-def box_environment(base: str, cell_timeout: float) -> dict:
-    """The whole environment inside a box whose working folder is ``base``."""
+def box_environment(base: str, cell_timeout: float, stem: str) -> dict:
+    """The whole environment inside a box whose working folder is ``base``, grading ``stem``."""
     env = {"PATH": "/usr/bin:/bin", "LANG": "C.UTF-8", "HOME": base, "TMPDIR": "/tmp" if base == box.BOX
            else f"{base}/tmp", "IPYTHONDIR": f"{base}/ipython", "JUPYTER_RUNTIME_DIR": f"{base}/runtime",
            "JUPYTER_CONFIG_DIR": f"{base}/jupyter", "JUPYTER_DATA_DIR": f"{base}/jupyter",
@@ -58,7 +58,8 @@ def box_environment(base: str, cell_timeout: float) -> dict:
            "PYTHONDONTWRITEBYTECODE": "1", "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
            "MKL_NUM_THREADS": "1", "PYDEVD_DISABLE_FILE_VALIDATION": "1", "MUJOCO_GL": "egl",
            "MEIOSIS_GRADING_CHANNEL": f"{base}/grader.sock",
-           "MEIOSIS_GRADING_CELL_TIMEOUT": f"{cell_timeout:g}"}
+           "MEIOSIS_GRADING_CELL_TIMEOUT": f"{cell_timeout:g}", "PYTHONPATH": f"{base}/site",
+           "MEIOSIS_GRADING_ASSIGNMENT": stem}
     return env
 
 
@@ -72,6 +73,8 @@ def _prepare(host: str, merged: str, stem: str, uid) -> None:
         stream.write("[pytest]\n")
     with open(os.path.join(host, "startup.py"), "w") as stream:
         stream.write(f"from meiosis_lab.grading import forbidden as _f\n_f.lock({stem!r})\ndel _f\n")
+    os.mkdir(os.path.join(host, "site"))
+    shutil.copy(os.path.join(os.path.dirname(__file__), "sitelock.py"), os.path.join(host, "site", "sitecustomize.py"))
     with open(os.path.join(host, "passwd"), "w") as stream:
         stream.write(f"student:x:{box.BOX_UID}:{box.BOX_UID}:student:{box.BOX}:/bin/false\n")
     with open(os.path.join(host, "group"), "w") as stream:
@@ -178,7 +181,8 @@ def run(host: str, merged: str, stem: str, seed: int, names, backend: str, limit
     root = os.geteuid() == 0
     uid = box.BOX_UID if root and backend in ("bwrap", "unsafe") else None
     _prepare(host, merged, stem, uid)
-    server = Server(os.path.join(host, "grader.sock"), seed, names, uid)
+    container = backend in ("docker", "podman")
+    server = Server(os.path.join(host, "grader.sock"), seed, names, uid, 0o666 if container else 0o600)
     group, limited = None, "rlimits"
     if backend in ("bwrap", "unsafe"):
         try:
@@ -186,7 +190,7 @@ def run(host: str, merged: str, stem: str, seed: int, names, backend: str, limit
             limited = f"cgroup {group.version}" if group else "rlimits"
         except OSError:
             group = None
-    spec = box.Spec(host=host, env=box_environment(box.BOX, limits.cell_timeout), memory_mb=limits.memory_mb,
+    spec = box.Spec(host=host, env=box_environment(box.BOX, limits.cell_timeout, stem), memory_mb=limits.memory_mb,
                     pids=limits.pids, cpus=limits.cpus, tmp_mb=limits.tmp_mb, image=image)
     staged = {}
     if backend == "bwrap":
@@ -196,7 +200,7 @@ def run(host: str, merged: str, stem: str, seed: int, names, backend: str, limit
         command, cwd, limited = box.container_command(spec, backend), host, backend
     else:
         command, cwd = box.inbox_command(), host
-        spec = dataclasses.replace(spec, env=box_environment(host, limits.cell_timeout))
+        spec = dataclasses.replace(spec, env=box_environment(host, limits.cell_timeout, stem))
     tail, status = [b""], None
     process = subprocess.Popen(command, cwd=cwd, env=spec.env if backend == "unsafe" else
                                {"PATH": os.environ.get("PATH", "/usr/bin:/bin")},

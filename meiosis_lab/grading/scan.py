@@ -136,7 +136,7 @@ class _Scanner(ast.NodeVisitor):
             name = _constant(node.args[1]) if len(node.args) > 1 else None
             if name is None:
                 self._flag(node, f"{node.func.id} with a computed name, which could hide a call to the kit")
-            elif name in self.leaves or name.startswith("check_") or name in _INTERNALS:
+            elif name in self.leaves or name.startswith("check_") or name in _INTERNALS or name in _SPAWN:
                 self._flag(node, f"looks up {name!r} by name ({node.func.id}), which answers for you")
         self.generic_visit(node)
 
