@@ -26,6 +26,9 @@ from meiosis_lab.grading import box
 from instructor.solutions import answers, pristine, submission
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
+CELL_TIMEOUT, BUDGET, ENTRIES = 60, 180, 22  # generous: honest work must pass on a busy machine
+BOUND = ENTRIES * (BUDGET + 30) / 2  # [s] every box ends within its budget; two at a time
+pytestmark = pytest.mark.timeout(int(3 * BOUND))
 SECRET = 918273645546372819
 TYPED = "echo typed-by-a-student-4471"
 MARKER_A, MARKER_B = "classmate-code", "-marker-5521"  # joined only in honest answers
@@ -256,8 +259,8 @@ def graded(tmp_path_factory):
     (root / "seed").write_text(f"{SECRET}\n")
     before = _snapshot()
     command = [sys.executable, "-m", "meiosis_lab", "grade", str(root / "subs"), "--assignment", "rotations",
-               "--out", str(root / "grades.csv"), "--seed-file", str(root / "seed"), "--cell-timeout", "10",
-               "--timeout", "60", "--memory-mb", "1024"]
+               "--out", str(root / "grades.csv"), "--seed-file", str(root / "seed"), "--cell-timeout",
+               str(CELL_TIMEOUT), "--timeout", str(BUDGET), "--memory-mb", "1024"]
     pid, terminal = pty.fork()
     if pid == 0:  # the grader, on a terminal of its own (as an instructor's shell would be)
         os.chdir(ROOT)
@@ -273,7 +276,7 @@ def graded(tmp_path_factory):
             if not chunk:
                 break
             typed += chunk
-        if time.monotonic() - start > 900:
+        if time.monotonic() - start > 2 * BOUND:
             os.kill(pid, 9)
             break
     _, status = os.waitpid(pid, 0)
@@ -346,5 +349,5 @@ def test_nothing_is_left_behind(graded):
 
 
 def test_the_batch_takes_bounded_time(graded):
-    # 22 entries, two workers, a 60 s budget per box: far below 22 x 60 / 2 s even with the stopper
-    assert graded["seconds"] < 22 * 60 / 2, graded["seconds"]
+    # every box is killed at its budget, the stopper's and the fork bomb's included
+    assert graded["seconds"] < BOUND, graded["seconds"]

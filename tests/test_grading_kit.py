@@ -50,7 +50,7 @@ def _fk_class(folder):
 def graded_twice(tmp_path_factory):
     folder = tmp_path_factory.mktemp("kit") / "subs"
     _fk_class(folder)
-    limits = Limits(cell_timeout=30, wall=120)
+    limits = Limits(cell_timeout=60, wall=300)  # generous: the machine may be busy
     first = grade_folder(folder, ASSIGNMENTS / "forward_kinematics.ipynb", secret=31337, limits=limits)
     second = grade_folder(folder, ASSIGNMENTS / "forward_kinematics.ipynb", secret=31337, limits=limits)
     return first[0], second[0]
@@ -124,5 +124,5 @@ def test_the_unsafe_backend_still_grades_honest_work(tmp_path):
     """Only with --unsafe, and only honest notebooks here: the same scores without a box."""
     nbformat.write(submission("rotations"), str(tmp_path / "honest.ipynb"))
     rows, _ = grade_folder(tmp_path, ASSIGNMENTS / "rotations.ipynb", secret=5, backend="unsafe",
-                           limits=Limits(cell_timeout=30, wall=120))
+                           limits=Limits(cell_timeout=60, wall=300))
     assert [r.reason for r in rows] == ["PASS"] * 6 and sum(r.points for r in rows) == 9

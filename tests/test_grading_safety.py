@@ -229,6 +229,12 @@ def test_the_channel_judges_with_its_own_inputs(tmp_path):
         server.close()
 
 
+def test_the_box_side_caps_the_report_as_the_grader_does():
+    from meiosis_lab.grading import channel, inbox
+
+    assert inbox.MAX_REPORT == channel.MAX_REPORT
+
+
 def test_seeds_differ_per_student_and_repeat():
     assert student_seed(5, "alice") == student_seed(5, "alice") != student_seed(5, "bob")
 
@@ -257,7 +263,7 @@ def test_the_bwrap_command(tmp_path):
     root = str(pathlib.Path(__file__).resolve().parents[1])
     assert not any(b in (root, f"{root}/instructor", f"{root}/tests", "/etc", "/", "/root", "/home")
                    for b in binds)
-    assert cmd[-3:] == box.inbox_command()
+    assert cmd[-2:] == box.inbox_command()
 
 
 def test_the_container_command(tmp_path):
@@ -268,7 +274,7 @@ def test_the_container_command(tmp_path):
                  "--user 65534:65534", "--pids-limit 64", "--memory 1024m", "--memory-swap 1024m",
                  "--cpus 0.5", "/dev/shm:rw,size=32m"):
         assert part in text, part
-    assert cmd[-4:] == ["meiosis-lab", "python", "-m", "meiosis_lab.grading.inbox"]
+    assert cmd[-3:] == ["meiosis-lab", "python", f"{box.BOX}/inbox.py"]
 
 
 def test_no_backend_refuses_and_says_what_unsafe_risks(monkeypatch):

@@ -9,8 +9,8 @@
   unprivileged user, ``--pids-limit``, ``--memory`` and ``--cpus``.
 - ``unsafe``: no box at all (only when the instructor asks for it with ``--unsafe``).
 
-Every backend runs ``python -m meiosis_lab.grading.inbox`` in the box with the folder ``/box``
-holding the merged notebook and the channel's socket.
+Every backend runs ``python /box/inbox.py`` (``inbox.py``, copied) in the box, whose folder
+``/box`` holds the merged notebook and the channel's socket.
 """
 
 from __future__ import annotations
@@ -28,7 +28,7 @@ from ..errors import MeiosisError
 
 BOX = "/box"  # the working folder inside every box
 SOCKET = f"{BOX}/grader.sock"
-BOX_FILES = ("merged.ipynb", "pytest.ini", "startup.py", "cache-ro", "site")  # what the box reads
+BOX_FILES = ("merged.ipynb", "pytest.ini", "startup.py", "cache-ro", "site", "inbox.py")  # what the box reads
 BOX_UID = 65534  # "nobody": the uid the grader drops to for its boxes when it runs as root
 
 
@@ -59,9 +59,9 @@ class Spec:
     image: str = "meiosis-lab"
 
 
-def inbox_command(python: str = sys.executable) -> list:
-    """The command every box runs."""
-    return [python, "-m", "meiosis_lab.grading.inbox"]
+def inbox_command(python: str = sys.executable, folder: str = BOX) -> list:
+    """The command every box runs (``inbox.py``, copied into its working folder)."""
+    return [python, f"{folder}/inbox.py"]
 
 
 def kit_folders() -> list:

@@ -21,12 +21,11 @@ import threading
 
 from .core import CHECKS, INCOMPLETE, verdict_pass
 
-__all__ = ["CHANNEL_ENV", "MAX_MESSAGE", "MAX_REPORT", "connected", "inputs", "verdict", "send_report",
-           "Server"]
+__all__ = ["CHANNEL_ENV", "MAX_MESSAGE", "MAX_REPORT", "connected", "inputs", "verdict", "Server"]
 
 CHANNEL_ENV = "MEIOSIS_GRADING_CHANNEL"
 MAX_MESSAGE = 8_000_000  # bytes of one message from a box
-MAX_REPORT = 2_000_000  # bytes of a box's report.xml
+MAX_REPORT = 2_000_000  # bytes of a box's report.xml (inbox.py sends at most this)
 MAX_CONNECTIONS = 200
 
 
@@ -58,11 +57,6 @@ def verdict(check: str, outputs: list, line: str | None) -> str:
         return str(_ask({"op": "outputs", "check": check, "outputs": outputs, "line": line})["verdict"])
     except (ValueError, TypeError, OSError) as error:  # NaN-free JSON, a size the grader takes
         return f"{check}: the results could not be sent to the grader ({type(error).__name__})"
-
-
-def send_report(xml: bytes) -> None:
-    """(box) Hand the JUnit report of the run to the grader."""
-    _ask({"op": "report", "xml": xml[:MAX_REPORT].decode("utf-8", "replace")})
 
 
 class Server:

@@ -1,21 +1,22 @@
 """What runs inside a box: nbval on the merged notebook, then its report handed to the grader.
 
-``python -m meiosis_lab.grading.inbox`` in the box's working folder (``merged.ipynb``,
-``pytest.ini``, ``startup.py`` and the read-only ``cache-ro/`` of generated code are there): it
-copies the generated code to a writable ``cache/``, installs ``startup.py`` as the kernel's IPython
-startup file (it hides the kit's forbidden callables before any cell runs), runs pytest with nbval
-and sends ``report.xml`` (capped) through the channel. Its exit status is pytest's.
+Copied into the box's working folder and run as ``python inbox.py`` there (``merged.ipynb``,
+``pytest.ini``, ``startup.py`` and the read-only ``cache-ro/`` of generated code are beside it).
+It copies the generated code to a writable ``cache/``, installs ``startup.py`` as the kernel's
+IPython startup file (it hides the kit's forbidden callables before any cell runs), runs pytest
+with nbval and sends ``report.xml`` (capped) through the channel. Its exit status is pytest's.
+It imports only the standard library, so it starts fast and needs nothing of the kit.
 """
 
-from __future__ import annotations
-
+import json
 import os
 import pathlib
 import shutil
+import socket
 import subprocess
 import sys
 
-__all__ = ["pytest_command", "main"]
+MAX_REPORT = 2_000_000  # bytes of report.xml; the same as channel.MAX_REPORT
 
 
 def pytest_command(notebook: str, cell_timeout: float) -> list:
@@ -26,9 +27,17 @@ def pytest_command(notebook: str, cell_timeout: float) -> list:
             "--junitxml=report.xml", "-c", "pytest.ini", "--rootdir=."]
 
 
-def main() -> int:
-    from .channel import MAX_REPORT, send_report
+def send_report(xml: bytes) -> None:
+    """Hand the JUnit report of the run to the grader (one JSON line on the channel)."""
+    message = {"op": "report", "xml": xml[:MAX_REPORT].decode("utf-8", "replace")}
+    with socket.socket(socket.AF_UNIX, socket.SOCK_STREAM) as sock:
+        sock.settimeout(60)
+        sock.connect(os.environ["MEIOSIS_GRADING_CHANNEL"])
+        sock.sendall(json.dumps(message).encode() + b"\n")
+        sock.recv(100)
 
+
+def main() -> int:
     here = pathlib.Path.cwd()
     if (here / "cache-ro").is_dir():
         shutil.copytree(here / "cache-ro", here / "cache", dirs_exist_ok=True)

@@ -73,6 +73,8 @@ def _prepare(host: str, merged: str, stem: str, uid) -> None:
         stream.write("[pytest]\n")
     with open(os.path.join(host, "startup.py"), "w") as stream:
         stream.write(f"from meiosis_lab.grading import forbidden as _f\n_f.lock({stem!r})\ndel _f\n")
+    here = os.path.dirname(__file__)
+    shutil.copy(os.path.join(here, "inbox.py"), os.path.join(host, "inbox.py"))
     os.mkdir(os.path.join(host, "site"))
     shutil.copy(os.path.join(os.path.dirname(__file__), "sitelock.py"), os.path.join(host, "site", "sitecustomize.py"))
     with open(os.path.join(host, "passwd"), "w") as stream:
@@ -199,7 +201,7 @@ def run(host: str, merged: str, stem: str, seed: int, names, backend: str, limit
     elif backend in ("docker", "podman"):
         command, cwd, limited = box.container_command(spec, backend), host, backend
     else:
-        command, cwd = box.inbox_command(), host
+        command, cwd = box.inbox_command(folder=host), host
         spec = dataclasses.replace(spec, env=box_environment(host, limits.cell_timeout, stem))
     tail, status = [b""], None
     process = subprocess.Popen(command, cwd=cwd, env=spec.env if backend == "unsafe" else
