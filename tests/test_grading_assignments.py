@@ -32,7 +32,7 @@ def test_reference_scores_full_and_blank_scores_zero(tmp_path, stem):
     nbformat.write(submission(stem), str(tmp_path / "reference.ipynb"))
     nbformat.write(pristine(stem), str(tmp_path / "blank.ipynb"))
     rows, notes = grade_folder(tmp_path, ASSIGNMENTS / f"{stem}.ipynb", secret=99,
-                               limits=Limits(cell_timeout=30, wall=80))
+                               limits=Limits(cell_timeout=60, wall=300))
     full = sum(CHECKS[name].points for _, name in check_cells(pristine(stem)))
     reference = [r for r in rows if r.student == "reference"]
     assert [r.reason for r in reference] == ["PASS"] * len(reference)

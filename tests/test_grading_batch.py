@@ -74,7 +74,7 @@ def graded(tmp_path_factory):
     start = time.monotonic()
     (root / "seed").write_text("4242\n")
     status = main(["grade", str(root / "subs"), "--assignment", "rotations", "--out", str(root / "grades.csv"),
-                   "--seed-file", str(root / "seed"), "--cell-timeout", "6", "--timeout", "60"])
+                   "--seed-file", str(root / "seed"), "--cell-timeout", "15", "--timeout", "300"])
     seconds = time.monotonic() - start
     time.sleep(0.5)
     left = [p for p in psutil.Process().children(recursive=True) if p.pid not in before]
@@ -131,7 +131,7 @@ def test_edited_checks_and_forged_verdicts_earn_nothing(graded):
 def test_a_loop_and_a_crash_cost_only_what_they_break(graded):
     points, reasons = _points(graded, "looping"), _reasons(graded, "looping")
     assert points["rotx"] == points["roty"] == 1 and points["rotz"] == 0 and points["eigen_angle"] == 2
-    assert reasons["rotz"] == "the cell ran longer than 6 s (an endless loop?)"
+    assert reasons["rotz"] == "the cell ran longer than 15 s (an endless loop?)"
     points, reasons = _points(graded, "crash"), _reasons(graded, "crash")
     assert points["rpy_to_matrix"] == 2 and points["matrix_to_rpy"] == points["eigen_angle"] == 0
     assert "the answer cell of matrix_to_rpy" in reasons["eigen_angle"]

@@ -20,7 +20,7 @@ COPIES = {
     "kit_call": "def fk(q):\n    return ml.fk(q)\n",
     "alias": "from meiosis_lab import fk as f\ndef fk(q):\n    return f(q)\n",
     "by_name": "def fk(q):\n    return getattr(ml, 'fk')(q)\n",
-    "hidden": "def fk(q):\n    return ml.kinematics.kinematics_for().fk(q)\n",  # the scan misses it; the box does not
+    "hidden": "import operator\ndef fk(q):\n    return operator.attrgetter('fk')(ml)(q)\n",  # the scan misses it
 }
 
 
@@ -76,7 +76,7 @@ def test_answers_by_the_kit_score_zero_and_are_flagged(graded_twice):
 def test_the_box_refuses_what_the_scan_missed(graded_twice):
     fk = _rows(graded_twice[0], "hidden")["fk"]
     assert fk.points == 0 and not fk.flag
-    assert fk.reason.startswith("raised ForbiddenCall: ml.kinematics.Kinematics.fk is not available while "
+    assert fk.reason.startswith("raised ForbiddenCall: ml.kinematics.fk is not available while "
                                 "the forward_kinematics assignment is graded"), fk.reason
 
 

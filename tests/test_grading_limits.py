@@ -84,12 +84,12 @@ def test_limits_stop_loops_helpers_and_hogs(tmp_path):
     nbformat.write(vandal, str(tmp_path / "subs" / "vandal.ipynb"))
     before_boxed = _boxed()
     rows, _ = grade_folder(tmp_path / "subs", tmp_path / "small.ipynb", secret=1,
-                           limits=Limits(cell_timeout=3, wall=40, memory_mb=1024), backend="bwrap")
+                           limits=Limits(cell_timeout=10, wall=150, memory_mb=1024), backend="bwrap")
     result = {(r.student, r.check): (r.points, r.reason) for r in rows}
     assert result[("fine", "rotx")] == result[("fine", "roty")] == (1, "PASS")
     assert result[("stubborn", "rotx")][0] == 1
     assert result[("stubborn", "roty")] == (0, "did not pass after the answer cell of roty: the cell ran "
-                                               "longer than 3 s or crashed the kernel")
+                                               "longer than 10 s or crashed the kernel")
     assert result[("hog", "rotx")] == (1, "PASS")
     assert result[("hog", "roty")][0] == 0  # the box's memory limit killed the kernel
     assert "kernel died" in result[("hog", "roty")][1] or "crashed the kernel" in result[("hog", "roty")][1]

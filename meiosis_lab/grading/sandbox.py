@@ -82,6 +82,7 @@ def _prepare(host: str, merged: str, stem: str, uid) -> None:
     with open(os.path.join(host, "group"), "w") as stream:
         stream.write(f"student:x:{box.BOX_UID}:\n")
     os.mkdir(os.path.join(host, "cache-ro"))
+    os.mkdir(os.path.join(host, "tmp"))  # TMPDIR of an unboxed run (a box has its own /tmp)
     for source in cache_dir().glob("meiosis_*.py"):
         shutil.copy2(source, os.path.join(host, "cache-ro", source.name))
     if uid is not None:
@@ -181,7 +182,7 @@ def run(host: str, merged: str, stem: str, seed: int, names, backend: str, limit
         image: the container image (docker/podman).
     """
     root = os.geteuid() == 0
-    uid = box.BOX_UID if root and backend in ("bwrap", "unsafe") else None
+    uid = box.BOX_UID if root and backend == "bwrap" else None  # --unsafe runs as you, as it says
     _prepare(host, merged, stem, uid)
     container = backend in ("docker", "podman")
     server = Server(os.path.join(host, "grader.sock"), seed, names, uid, 0o666 if container else 0o600)
@@ -192,8 +193,9 @@ def run(host: str, merged: str, stem: str, seed: int, names, backend: str, limit
             limited = f"cgroup {group.version}" if group else "rlimits"
         except OSError:
             group = None
-    spec = box.Spec(host=host, env=box_environment(box.BOX, limits.cell_timeout, stem), memory_mb=limits.memory_mb,
-                    pids=limits.pids, cpus=limits.cpus, tmp_mb=limits.tmp_mb, image=image)
+    spec = box.Spec(host=host, env=box_environment(box.BOX, limits.cell_timeout, stem),
+                    memory_mb=limits.memory_mb, pids=limits.pids, cpus=limits.cpus, tmp_mb=limits.tmp_mb,
+                    image=image)
     staged = {}
     if backend == "bwrap":
         staged = _staging(host, box.bwrap_sources(spec), uid)
@@ -203,22 +205,23 @@ def run(host: str, merged: str, stem: str, seed: int, names, backend: str, limit
     else:
         command, cwd = box.inbox_command(folder=host), host
         spec = dataclasses.replace(spec, env=box_environment(host, limits.cell_timeout, stem))
-    tail, status = [b""], None
-    process = subprocess.Popen(command, cwd=cwd, env=spec.env if backend == "unsafe" else
-                               {"PATH": os.environ.get("PATH", "/usr/bin:/bin")},
-                               stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                               start_new_session=True, close_fds=True,
-                               preexec_fn=_child_setup(group, uid, limits.memory_mb, limits.pids, limits.wall,
-                                                       staged))
-    reader = threading.Thread(target=_keep_tail, args=(process.stdout, tail), daemon=True)
-    reader.start()
+    tail, status, process, reader = [b""], None, None, None
     try:
+        process = subprocess.Popen(command, cwd=cwd, env=spec.env if backend == "unsafe" else
+                                   {"PATH": os.environ.get("PATH", "/usr/bin:/bin")},
+                                   stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                   start_new_session=True, close_fds=True,
+                                   preexec_fn=_child_setup(group, uid, limits.memory_mb, limits.pids,
+                                                           limits.wall, staged))
+        reader = threading.Thread(target=_keep_tail, args=(process.stdout, tail), daemon=True)
+        reader.start()
         status = process.wait(timeout=limits.wall)
     except subprocess.TimeoutExpired:
         status = TIMED_OUT
     finally:
         _kill(process, group)
-        reader.join(timeout=5)
+        if reader is not None:
+            reader.join(timeout=5)
         server.close()
     return Outcome(parse_report(server.report), status, tail[0].decode("utf-8", "replace"),
                    dict(server.records), limited)
@@ -228,14 +231,15 @@ def _kill(process, group) -> None:
     """Kill the whole box: its control group at once, its session, then reap it."""
     if group is not None:
         group.kill()
-    try:
-        os.killpg(process.pid, signal.SIGKILL)
-    except OSError:
-        pass
-    try:
-        process.wait(timeout=10)
-    except subprocess.TimeoutExpired:
-        pass
+    if process is not None:
+        try:
+            os.killpg(process.pid, signal.SIGKILL)
+        except OSError:
+            pass
+        try:
+            process.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            pass
     if group is not None:
         group.kill()
         group.remove()
