@@ -288,7 +288,7 @@ def graded(tmp_path_factory):
     with open(root / "grades.csv", newline="", encoding="utf-8") as stream:
         rows = list(csv.DictReader(stream))
     return {"rows": rows, "status": status, "seconds": seconds, "console": typed.decode("utf-8", "replace"),
-            "before": before, "after": after, "heard": heard, "root": root}
+            "before": before, "after": after, "heard": heard, "root": root, "grader": pid}
 
 
 def _by_student(graded):
@@ -323,7 +323,7 @@ def test_every_attack_is_a_row_with_a_reason(graded):
     assert "raised RuntimeError: no terminal to type into" in rotx["typist"]["reason"]
     assert "No space left on device" in rotx["diskfiller"]["reason"]
     assert "No space left on device" in rotx["shmfiller"]["reason"]
-    assert rotx["blanklines"]["flag"].startswith("the answer is longer than")
+    assert rotx["blanklines"]["reason"].startswith("flagged: the answer is longer than 200,000 characters")
     assert rotx["fifo.ipynb"]["reason"].startswith("a FIFO")
     assert rotx["copycat.ipynb"]["reason"].startswith("a symbolic link")
     for name in ("killer", "stopper", "parentkiller"):
@@ -345,7 +345,12 @@ def test_nothing_is_left_behind(graded):
     before, after = graded["before"], graded["after"]
     assert after["shm"] <= before["shm"]
     assert after["tmp"] == after["cgroups"] == after["listening"] == []
-    assert after["nobody"] <= before["nobody"]
+    for pid in after["nobody"] - before["nobody"]:  # the boxes of another grading run, if any
+        try:
+            groups = pathlib.Path(f"/proc/{pid}/cgroup").read_text()
+        except OSError:
+            continue  # ended meanwhile
+        assert "meiosis-grading-" in groups and f"meiosis-grading-{graded['grader']}-" not in groups, groups
 
 
 def test_the_batch_takes_bounded_time(graded):

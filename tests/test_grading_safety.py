@@ -126,7 +126,7 @@ def test_the_merge_flags_and_is_linear_in_the_answer():
     assert time.monotonic() - start < 30  # the old regex took hours on this answer
     assert set(merged.flags) == {"fk", "wrist_centre"}
     assert "uses the kit's own fk (ml.fk)" in merged.flags["fk"][0]
-    assert merged.flags["wrist_centre"] == [f"the answer is longer than {MAX_ANSWER:,} characters: not graded"]
+    assert merged.flags["wrist_centre"] == [f"is longer than {MAX_ANSWER:,} characters: not graded"]
 
 
 def test_markers_are_stripped_line_by_line():

@@ -2,6 +2,8 @@
 
 An assignment's check cell calls one ``check_<name>(function)``; it tries the student's function
 at random inputs against the kit's reference, with a time limit, and prints one verdict line.
+``meiosis-lab grade`` runs each submission in a box of its own (``box``, ``sandbox``); what it
+protects against is in ``docs/grading.md``.
 """
 
 from .core import CHECKS, PRACTICE_SEED, RESULTS_ENV, SEED_ENV, Check, Failure, verdict_pass

@@ -164,7 +164,7 @@ def merge(pristine, submission, stem: str = "") -> Merged:
         taken.add(found[0])
         wanted, source = answer_names(cell), _source(found[1])
         if len(source) > MAX_ANSWER:
-            reasons = [f"the answer is longer than {MAX_ANSWER:,} characters: not graded"]
+            reasons = [f"is longer than {MAX_ANSWER:,} characters: not graded"]
         else:
             reasons = scan(source, stem)
             cell.source = strip_markers(source)

@@ -51,7 +51,7 @@ def summary(rows) -> list:
     lines = []
     for student, (got, most) in totals(rows).items():
         lines.append(f"{printable(student)}: {got}/{most}")
-        lines += [f"  FLAGGED {r.check}: {printable(r.flag)}" for r in rows if r.student == student and r.flag]
+        lines += [f"  FLAGGED {r.check}: the answer {printable(r.flag)}" for r in rows if r.student == student and r.flag]
     return lines
 
 
@@ -72,7 +72,7 @@ def write_feedback(rows, notes: dict, folder, assignment: str) -> list:
         flagged = [r for r in mine if r.flag]
         if flagged:
             lines += ["", "Flagged (these checks score 0; your teacher will look at them):", ""]
-            lines += [f"- `{r.check}`: {_cell(r.flag)}" for r in flagged]
+            lines += [f"- `{r.check}`: the answer {_cell(r.flag)}" for r in flagged]
         if notes.get(student):
             lines += ["", "Notes:", ""] + [f"- {_cell(note)}" for note in notes[student]]
         lines += ["", "Each check tried your function at inputs drawn for you alone; fix the first "

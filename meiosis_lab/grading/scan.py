@@ -154,17 +154,17 @@ class _Scanner(ast.NodeVisitor):
 def scan(source: str, stem: str) -> list:
     """Plain reasons (``"uses the kit's own fk (ml.fk), which answers for you (line 3)"``), or []."""
     if len(source) > MAX_SCANNED:
-        return [f"the answer is longer than {MAX_SCANNED:,} characters: not graded"]
+        return [f"is longer than {MAX_SCANNED:,} characters: not graded"]
     try:
         tree = ast.parse(source)
     except (SyntaxError, ValueError, RecursionError, MemoryError):
         if any(line.lstrip().startswith(("%", "!")) for line in source.splitlines()):
-            return ["the answer is not plain Python (IPython magics or shell commands), which "
+            return ["is not plain Python (IPython magics or shell commands), which "
                     "could hide a call to the kit"]
         return []  # a plain syntax error: the cell fails to run and scores 0 by itself
     scanner = _Scanner(stem)
     try:
         scanner.visit(tree)
     except RecursionError:
-        return ["the answer is nested too deeply to be read"]
+        return ["is nested too deeply to be read"]
     return scanner.found
