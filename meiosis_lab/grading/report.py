@@ -51,7 +51,8 @@ def summary(rows) -> list:
     lines = []
     for student, (got, most) in totals(rows).items():
         lines.append(f"{printable(student)}: {got}/{most}")
-        lines += [f"  FLAGGED {r.check}: the answer {printable(r.flag)}" for r in rows if r.student == student and r.flag]
+        lines += [f"  FLAGGED {r.check}: the answer {printable(r.flag)}"
+                  for r in rows if r.student == student and r.flag]
     return lines
 
 
