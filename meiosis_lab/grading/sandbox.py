@@ -76,7 +76,9 @@ def _prepare(host: str, merged: str, stem: str, uid) -> None:
     here = os.path.dirname(__file__)
     shutil.copy(os.path.join(here, "inbox.py"), os.path.join(host, "inbox.py"))
     os.mkdir(os.path.join(host, "site"))
-    shutil.copy(os.path.join(os.path.dirname(__file__), "sitelock.py"), os.path.join(host, "site", "sitecustomize.py"))
+    shutil.copy(os.path.join(here, "sitelock.py"), os.path.join(host, "site", "sitecustomize.py"))
+    with open(os.path.join(host, "site", "rfc3987_syntax.py"), "w") as stream:  # jsonschema's optional IRI
+        stream.write('raise ImportError("not needed to grade")\n')  # grammar: ~5 s of nbval's start-up
     with open(os.path.join(host, "passwd"), "w") as stream:
         stream.write(f"student:x:{box.BOX_UID}:{box.BOX_UID}:student:{box.BOX}:/bin/false\n")
     with open(os.path.join(host, "group"), "w") as stream:
