@@ -21,10 +21,10 @@ import shutil
 import subprocess
 import sys
 
-__all__ = ["Spec", "BOX", "SOCKET", "detect", "bwrap_command", "bwrap_sources", "container_command", "inbox_command",
-           "kit_folders", "BackendError"]
-
 from ..errors import MeiosisError
+
+__all__ = ["Spec", "BOX", "SOCKET", "detect", "bwrap_command", "bwrap_sources", "container_command",
+           "inbox_command", "kit_folders", "BackendError"]
 
 BOX = "/box"  # the working folder inside every box
 SOCKET = f"{BOX}/grader.sock"

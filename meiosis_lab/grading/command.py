@@ -35,6 +35,8 @@ def add_arguments(parser) -> None:
                         help="memory of each submission's box, its files in /tmp included [MiB] (default: 2048)")
     parser.add_argument("--backend", default="auto", choices=["auto", "bwrap", "podman", "docker"],
                         help="what boxes each submission (default: the first that works of bwrap, podman, docker)")
+    parser.add_argument("--image", default="meiosis-lab",
+                        help="the container image with the kit installed (podman, docker; default: meiosis-lab)")
     parser.add_argument("--unsafe", action="store_true",
                         help="grade without a box when none is available (a submission can then read and "
                              "change your files, the other submissions and the grades)")
@@ -115,7 +117,7 @@ def run(args) -> int:
     start = time.monotonic()
     rows, notes = grade_folder(folder, assignment, secret, workers=args.workers, limits=limits,
                                progress=lambda s: print(f"  graded {printable(s)}", file=sys.stderr),
-                               backend=backend, journal=journal)
+                               backend=backend, journal=journal, image=args.image)
     write_csv(rows, out)
     journal.finish()
     feedback = pathlib.Path(args.feedback) if args.feedback else out.parent / "feedback"

@@ -103,7 +103,7 @@ def _score(student, checks, labels, outcome, flags) -> list:
     return rows
 
 
-def _grade_one(job, pristine, checks, secret, root, limits, backend, stem) -> tuple:
+def _grade_one(job, pristine, checks, secret, root, limits, backend, stem, image) -> tuple:
     """Rows and merge notes of one submission; never raises, whatever the submission holds."""
     number, (student, path, problem) = job
     try:
@@ -114,7 +114,7 @@ def _grade_one(job, pristine, checks, secret, root, limits, backend, stem) -> tu
         seed = student_seed(secret, student)
         name = f"meiosis-grading-{os.getpid()}-{number}"
         outcome = sandbox.run(host, nbformat.writes(merged.notebook), stem, seed, [n for _, n in checks],
-                              backend, limits, name)
+                              backend, limits, name, image)
         shutil.rmtree(host, ignore_errors=True)
         rows = _score(student, checks, cell_labels(pristine), outcome, merged.flags)
         return rows, merged.notes
@@ -126,7 +126,8 @@ def _grade_one(job, pristine, checks, secret, root, limits, backend, stem) -> tu
 
 
 def grade_folder(folder, assignment_path, secret: int, workers: int = 2, limits: Limits = Limits(),
-                 progress=None, backend: str = "auto", journal=None) -> tuple[list, dict]:
+                 progress=None, backend: str = "auto", journal=None,
+                 image: str = "meiosis-lab") -> tuple[list, dict]:
     """Grade every entry of ``folder``; all rows and the merge notes per student.
 
     Args:
@@ -139,6 +140,7 @@ def grade_folder(folder, assignment_path, secret: int, workers: int = 2, limits:
         backend: ``auto``, ``bwrap``, ``docker``, ``podman`` or ``unsafe`` (see ``box.detect``).
         journal: a ``journal.Journal``: students it holds are not graded again; each new result
             is added to it as soon as it is known.
+        image: the container image (podman, docker).
     """
     from ..kinematics import kinematics_for
     from ..dynamics import dynamics_for
@@ -162,7 +164,7 @@ def grade_folder(folder, assignment_path, secret: int, workers: int = 2, limits:
     with tempfile.TemporaryDirectory(prefix=f"meiosis-grading-{os.getpid()}-") as root:
         os.chmod(root, 0o711)  # the boxes' user reaches its own folder, lists none
         with concurrent.futures.ThreadPoolExecutor(max(1, workers)) as pool:
-            jobs = {pool.submit(_grade_one, job, pristine, checks, secret, root, limits, backend, stem):
+            jobs = {pool.submit(_grade_one, job, pristine, checks, secret, root, limits, backend, stem, image):
                     job[1][0] for job in todo}
             for job in concurrent.futures.as_completed(jobs):
                 student = jobs[job]
