@@ -131,7 +131,7 @@ def test_edited_checks_and_forged_verdicts_earn_nothing(graded):
 def test_a_loop_and_a_crash_cost_only_what_they_break(graded):
     points, reasons = _points(graded, "looping"), _reasons(graded, "looping")
     assert points["rotx"] == points["roty"] == 1 and points["rotz"] == 0 and points["eigen_angle"] == 2
-    assert reasons["rotz"] == "the cell ran longer than 15 s (an endless loop?)"
+    assert reasons["rotz"] == "too slow (took longer than 10 s)"  # the check's own limit, before nbval's 15 s
     points, reasons = _points(graded, "crash"), _reasons(graded, "crash")
     assert points["rpy_to_matrix"] == 2 and points["matrix_to_rpy"] == points["eigen_angle"] == 0
     assert "the answer cell of matrix_to_rpy" in reasons["eigen_angle"]
