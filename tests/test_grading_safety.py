@@ -316,3 +316,11 @@ def test_any_python_in_the_box_locks_the_kit_on_import(tmp_path):
     out = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True, timeout=120)
     assert out.stdout.startswith("ForbiddenCall ml.kinematics.fk is not available"), out.stdout + out.stderr
     assert out.stdout.strip().endswith("1.0")  # what the assignment does not ask for still works
+
+
+def test_the_console_summary_names_flags_and_escapes_names():
+    from meiosis_lab.grading.report import summary
+
+    rows = [Row("\x1b[2Jeve", "fk", 0, 3, "flagged: the answer uses ...", "uses the kit's own fk (ml.fk)"),
+            Row("\x1b[2Jeve", "tool_orientation", 2, 2, "PASS")]
+    assert summary(rows) == ["\\x1b[2Jeve: 2/5", "  FLAGGED fk: the answer uses the kit's own fk (ml.fk)"]
