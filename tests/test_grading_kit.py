@@ -118,6 +118,9 @@ def test_a_killed_grader_resumes_where_it_stopped(tmp_path):
         totals[row["student"]] = totals.get(row["student"], 0) + int(row["points"])
     assert totals == {"ann": 9, "ben": 0, "cat": 9, "dan": 9}
     assert not journal.exists()
+    left = [f for c in ("pids", "memory", "cpu", "freezer") if os.path.isdir(f"/sys/fs/cgroup/{c}")
+            for f in os.listdir(f"/sys/fs/cgroup/{c}") if f.startswith(f"meiosis-grading-{grader.pid}-")]
+    assert left == []  # the killed grader's groups were swept by the next run
 
 
 def test_the_unsafe_backend_still_grades_honest_work(tmp_path):

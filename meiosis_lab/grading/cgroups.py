@@ -18,7 +18,7 @@ import pathlib
 import signal
 import time
 
-__all__ = ["Group", "ROOT", "available"]
+__all__ = ["Group", "ROOT", "available", "sweep"]
 
 ROOT = pathlib.Path("/sys/fs/cgroup")
 _V1 = ("pids", "memory", "cpu", "freezer")
@@ -41,6 +41,26 @@ def _v1_ok() -> bool:
 def available() -> str:
     """``"v2"``, ``"v1"`` or ``""``: which hierarchy this process can make groups in."""
     return "v2" if _v2_ok() else "v1" if _v1_ok() else ""
+
+
+def sweep(prefix: str = "meiosis-grading-") -> list:
+    """Remove the empty groups ``<prefix><pid>-<n>`` of graders that are gone (killed before they
+    could clean up); the folders removed."""
+    removed = []
+    for hierarchy in [ROOT, *(ROOT / c for c in _V1)]:
+        try:
+            folders = [f for f in hierarchy.iterdir() if f.name.startswith(prefix)]
+        except OSError:
+            continue
+        for folder in folders:
+            pid = folder.name[len(prefix):].split("-")[0]
+            if pid.isdigit() and not os.path.exists(f"/proc/{pid}"):
+                try:
+                    folder.rmdir()  # refused while a process is still inside
+                    removed.append(str(folder))
+                except OSError:
+                    continue
+    return removed
 
 
 def _write(path: pathlib.Path, value) -> None:

@@ -19,7 +19,7 @@ import tempfile
 
 import nbformat
 
-from . import box, sandbox
+from . import box, cgroups, sandbox
 from .core import CHECKS, INCOMPLETE as _INCOMPLETE
 from .entries import find_submissions
 from .merge import SubmissionError, cell_labels, check_cells, merge, read_submission
@@ -146,6 +146,7 @@ def grade_folder(folder, assignment_path, secret: int, workers: int = 2, limits:
     from ..dynamics import dynamics_for
 
     backend = box.detect(backend)
+    cgroups.sweep()  # what a killed grader could not remove
     kinematics_for()  # warm the generated code once, before any submission runs
     dynamics_for()
     pristine = nbformat.read(str(assignment_path), as_version=4)
