@@ -20,7 +20,17 @@ STEMS = ["rotations", "forward_kinematics", "inverse_kinematics", "jacobian", "e
 def _limits(stem) -> Limits:
     """The run's limits: drawing a shape simulates the marker's ink (seconds per check, more on a
     busy machine)."""
-    return Limits(cell_timeout=180, wall=600) if stem == "draw_a_shape" else Limits(cell_timeout=30, wall=80)
+    return Limits(cell_timeout=180, wall=600) if stem == "draw_a_shape" else Limits(cell_timeout=60, wall=300)
+
+
+@pytest.fixture(autouse=True, scope="module")
+def _needs_a_box():
+    from meiosis_lab.grading import box
+
+    try:
+        box.detect("auto")
+    except box.BackendError:
+        pytest.skip("no box (bubblewrap, podman, docker) to grade in here")
 
 
 @pytest.mark.parametrize("stem", STEMS)

@@ -1,14 +1,16 @@
 """What every check does: draw inputs, call the student's function with a time limit, judge, say why.
 
 A check has a fixed name and a fixed number of points. It draws its random inputs from a numpy
-``Generator`` seeded by ``MEIOSIS_GRADING_SEED`` (the grader sets a secret one per student; the
-public practice seed is used otherwise), calls the student's function on each input with a time
-limit, compares with the kit's reference and prints one line: the PASS verdict, or the first
-failure with the input, what came back and what was expected.
+``Generator`` seeded by ``MEIOSIS_GRADING_SEED`` if set, else the public practice seed, calls the
+student's function on each input with a time limit, compares with the kit's reference and prints
+one line: the PASS verdict, or the first failure with the input, what came back and what was
+expected.
 
-Out of band: when ``MEIOSIS_GRADING_RESULTS`` names a file, the check also appends what the
-student's function returned, as JSON. The grader re-draws the same inputs itself and judges those
-outputs against its own reference, so a printed (forged) verdict earns nothing.
+While grading, inside a box (``channel.connected()``), the check gets its inputs from the grader
+and sends what the student's function returned back to it; the grader judges them with its own
+reference and replies with the verdict line, so the seed and the references never enter the box
+and a printed (forged) verdict earns nothing. Out of band for practice: when
+``MEIOSIS_GRADING_RESULTS`` names a file, the check also appends the outputs there, as JSON.
 
 Partial credit: a judge may raise ``Partial(reason, points)`` for an answer that is partly right
 (x right but y wrong, one of two branches). The check keeps judging the other inputs and earns
@@ -130,9 +132,11 @@ class Check:
         rng = np.random.default_rng([int(seed_value) % 2**63, zlib.crc32(self.name.encode())])
         return list(self.draw(rng))
 
-    def evaluate(self, function) -> tuple[str, list]:
-        """Call ``function`` on every input; the verdict line and the encoded outputs."""
-        outputs, inputs, worst = [], self.inputs(seed()), None
+    def evaluate(self, function, inputs=None, judge: bool = True) -> tuple[str | None, list]:
+        """Call ``function`` on every input (default: those of ``seed()``); the verdict line and
+        the encoded outputs. With ``judge=False`` nothing is judged and a clean run gives ``None``."""
+        outputs, worst = [], None
+        inputs = self.inputs(seed()) if inputs is None else inputs
         try:
             if not callable(function):
                 raise Failure(f"{self.name} should be a function, got {type(function).__name__}")
@@ -140,7 +144,8 @@ class Check:
                 for args in inputs:
                     output = function(*args)
                     outputs.append(self._encode(output))
-                    worst = self._judged(args, output, worst)
+                    if judge:
+                        worst = self._judged(args, output, worst)
         except NotImplementedError:
             return f"{self.name}: not implemented yet: 0/{self.points} points", outputs
         except Failure as failure:
@@ -149,6 +154,8 @@ class Check:
             return f"{self.name}: too slow ({error}): 0/{self.points} points", outputs
         except Exception as error:  # the student's function raised: name it, do not crash the cell
             return f"{self.name}: raised {type(error).__name__}: {error}: 0/{self.points} points", outputs
+        if not judge:
+            return None, outputs
         if worst is not None:
             return f"{self.name}: {worst[1]}: {worst[0]}/{self.points} points", outputs
         return verdict_pass(self.name, self.points), outputs
@@ -191,6 +198,12 @@ class Check:
 
     def __call__(self, function) -> None:
         """Run the check on ``function`` and print the verdict (returns nothing to display)."""
+        from . import channel
+
+        if channel.connected():  # graded in a box: the grader gives the inputs and judges
+            line, outputs = self.evaluate(function, channel.inputs(self.name), judge=False)
+            print(channel.verdict(self.name, outputs, line))
+            return
         line, outputs = self.evaluate(function)
         path = os.environ.get(RESULTS_ENV)
         if path:
