@@ -6,6 +6,7 @@ the report's pose vector and the gripper width are millimetres and degrees.
 
 from .arm import Arm
 from .errors import InputError, JointLimitError, MeiosisError, ModelError, UnreachableError
+from .errors import ArrivalError, SpeedLimitError, TorqueLimitError  # arm.py's contract
 from .kinematics import check_joint_limits, fk, fk_frames, ik, ik_batch, ik_nearest, jacobian
 from .model import ArmModel, load_model
 from .orientation import orientation_words, pointing
@@ -34,6 +35,7 @@ def __getattr__(name):
     raise AttributeError(f"module 'meiosis_lab' has no attribute {name!r}")
 
 __all__ = [
+    "ArrivalError", "SpeedLimitError", "TorqueLimitError",
     "Arm",
     "ArmModel",
     "InputError",

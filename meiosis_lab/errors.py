@@ -10,6 +10,9 @@ __all__ = [
     "JointLimitError",
     "ModelError",
     "HardwareError",
+    "ArrivalError",
+    "TorqueLimitError",
+    "SpeedLimitError",
 ]
 
 
@@ -35,3 +38,27 @@ class ModelError(MeiosisError):
 
 class HardwareError(MeiosisError):
     """A servo, the bus or the serial port failed."""
+
+
+class ArrivalError(MeiosisError):
+    """A move ended with a joint outside the arrival tolerance (the arm holds where it is).
+
+    Attributes:
+        joint: the joint's name (``joint1`` .. ``joint6``, ``gripper``).
+        error: how far it is from its goal [rad] (the gripper: [m]).
+        reason: ``"saturated servo"``, ``"friction band"``, ``"timeout"`` or ``"servo fault"``.
+    """
+
+    def __init__(self, message: str, joint: str = "", error: float = 0.0, reason: str = ""):
+        super().__init__(message)
+        self.joint, self.error, self.reason = joint, error, reason
+
+
+class TorqueLimitError(JointLimitError):
+    """A pose needs more static torque at a joint than its servo gives through its reduction;
+    refused before anything moves."""
+
+
+class SpeedLimitError(JointLimitError, InputError):
+    """A duration too short, or a path too fast, for the servos' speed limit; refused before
+    anything moves."""

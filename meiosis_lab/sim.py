@@ -9,7 +9,7 @@ accuracy requirement (4.3.3: +-1 mm, +-5 deg).
 
 Gravity compensation, from the derived ``G(q)`` (``meiosis_lab.dynamics``):
 
-- ``"offset"`` (what a real AX-12A can do): it has no torque input, only a goal, and it pushes
+- ``"offset"`` (the default; what a real AX-12A can do, and what ``RealArm`` does): it has no torque input, only a goal, and it pushes
   ``kp (goal - q)``. Aiming at ``q_d + G(q_d) / kp`` makes it push ``G(q_d)`` when it is at
   ``q_d``, which is the torque gravity needs there. G is evaluated at the planned ``q_d``, not
   the measured q: a feedforward that adds no feedback loop (no new instability, no encoder
@@ -22,6 +22,19 @@ Gravity compensation, from the derived ``G(q)`` (``meiosis_lab.dynamics``):
   Still plain goal positions; ``move_joints`` uses the gravity offset alone.
 - ``"torque"``: ``G(q)`` added as a joint torque, the ideal that a torque-controlled servo
   would give; for comparison only.
+- None: the bare position servo, sagging by ``G/kp`` (lab 12 shows what that does); no sag
+  correction and no arrival check either.
+
+``G`` is the gravity vector of the simulated model itself (``SimArm(model=...)``), with the held
+``payload`` [kg] at the tool point (``arm.holding_torque``).
+
+Arrival (the ``Arm`` contract in ``arm.py``): after the quintic the arm holds its goal until
+every joint is slower than ``still_speed`` for ``STILL_WINDOW`` (or ``timeout`` passes), then
+each joint at rest still off its goal is aimed past it by its error, bounded by its measured
+load over ``kp`` plus a tick (friction band, sag), and an ``ArrivalError`` names any joint still
+more than ``ARRIVAL_TICKS`` off. The quintic's duration is at least ``PERIODS`` periods of each
+joint's servo resonance (``servo.ServoParams.zeta_wn``), so the lightly damped base is not set
+ringing by a fast short move.
 
 Kinematic calibration (report 4.3.3.a, ``meiosis_lab.calibration``): ``zero_errors`` makes the
 simulated servos misreport their joints, as a real arm's do (reported = true - error), and
@@ -41,14 +54,17 @@ import time
 
 import numpy as np
 
-from .arm import Arm, check_path, resample_path
-from .errors import InputError, JointLimitError
-from .kinematics import check_joint_limits, check_q, fk, ik_nearest
+from .arm import (CORRECT_TICKS, STILL_SPEED, STILL_WINDOW, Arm, MoveRecord, Tracking,
+                  arrival_error, check_holdable, check_path, holding_torque, resample_path,
+                  tracking_of)
+from .errors import InputError, JointLimitError, SpeedLimitError
+from .kinematics import check_joint_limits, check_q, ik_nearest
 from .model import JOINTS, default_model, load_model, model_path
 from .pose import vector_to_pose
-from .rotations import eigen_angle
 
 __all__ = ["SimArm", "Record", "Tracking", "COMPENSATIONS"]
+
+PERIODS = 3.0  # a move takes at least this many natural periods of each joint it turns
 
 COMPENSATIONS = (None, "offset", "feedforward", "torque")
 
@@ -76,35 +92,6 @@ class Record:
         return t, goal[:, j], q[:, j], np.array(self.force).reshape(-1, 6)[:, j]
 
 
-@dataclasses.dataclass(frozen=True)
-class Tracking:
-    """How well the tool followed a trajectory (report 4.3.3: +-1 mm, +-5 deg).
-
-    Attributes:
-        t: [s] (n,). q_desired, q: [rad] (n, 6).
-        position_error: tool-point distance [mm] (n,). angle_error: eigen angle [deg] (n,).
-        saturated: steps at which an actuator was at its force range, or an offset goal
-            was clipped to the joint range. compensation: the mode used.
-    """
-
-    t: np.ndarray
-    q_desired: np.ndarray
-    q: np.ndarray
-    position_error: np.ndarray
-    angle_error: np.ndarray
-    saturated: int
-    compensation: str | None
-
-    max_mm = property(lambda self: float(self.position_error.max()), doc="Largest error [mm].")
-    max_deg = property(lambda self: float(self.angle_error.max()), doc="Largest error [deg].")
-    rms_mm = property(lambda self: float(np.sqrt(np.mean(self.position_error**2))),
-                      doc="Root-mean-square tool-point error [mm].")
-
-    def meets(self, mm: float = 1.0, deg: float = 5.0) -> bool:
-        """True if every sample is within ``mm`` [mm] and ``deg`` [deg] (4.3.3)."""
-        return self.max_mm <= mm and self.max_deg <= deg
-
-
 class SimArm(Arm):
     """The MEIOSIS arm simulated by MuJoCo.
 
@@ -112,9 +99,13 @@ class SimArm(Arm):
         scene: simulate the whole scene (table, sheet, marker in its stand); False: the arm alone.
         realtime: step in wall-clock time (for a viewer); False: as fast as the machine can.
         speed: fraction of the servos' no-load speed a move may use, in (0, 1].
-        settle: time [s] to hold the goal after each move, so the servos can arrive.
+        settle: extra time [s] to hold the goal after each move before the arrival wait.
         record: keep a ``Record`` of every step.
-        compensation: None, ``"offset"``, ``"feedforward"`` or ``"torque"`` (module doc).
+        compensation: ``"offset"`` (default), ``"feedforward"``, ``"torque"`` or None
+            (module doc).
+        timeout: longest wait [s] for the arm to come to rest after a move.
+        corrections: rounds of sag correction at rest (0: none).
+        payload: mass [kg] held at the tool point (for the gravity offsets and the hold check).
         model: an ``ArmModel`` to simulate instead of the kit's (for instance one whose servos
             were identified, ``servo.servo_model``); None: ``scene`` decides.
         kinematic_calibration: None, a ``calibration.Calibration`` or its TOML path: joint
@@ -124,8 +115,9 @@ class SimArm(Arm):
     """
 
     def __init__(self, scene: bool = True, realtime: bool = False, speed: float = 0.5,
-                 settle: float = 0.3, record: bool = True, compensation: str | None = None,
-                 model=None, kinematic_calibration=None, zero_errors=None):
+                 settle: float = 0.3, record: bool = True, compensation: str | None = "offset",
+                 model=None, kinematic_calibration=None, zero_errors=None, *,
+                 timeout: float = 3.0, corrections: int = 6, payload: float = 0.0):
         import mujoco
 
         if not 0 < speed <= 1:
@@ -146,12 +138,18 @@ class SimArm(Arm):
         self._ctrl_range = self.model.actuator_ctrlrange[self._act].copy()
         self._force_range = self.model.actuator_forcerange[self._act].copy()
         self.max_speed = speed * self.arm.ax12a["no_load_speed"] / self.arm.reductions  # [rad/s]
-        self.realtime, self.settle = realtime, settle
+        self.realtime, self.settle, self.timeout = realtime, settle, timeout
+        self.corrections, self.payload = int(corrections), float(payload)
         self.compensation = compensation
         self.saturated = 0
         self.record = Record() if record else None
         self.goal = self.data.ctrl[self._act] + self._shift
         self.observers = []  # callables(data) run after every physics step, e.g. an ink recorder
+        self.tick = self.arm.ax12a["resolution"] / self.arm.reductions  # [rad] a servo tick
+        self.still_speed = STILL_SPEED / self.arm.reductions  # [rad/s] at the joints
+        self._min_time = PERIODS * 2 * np.pi / self._natural_frequencies()  # [s] (6,)
+        self._trim = np.zeros(6)  # [rad] sag correction on top of the goal
+        self.last_move = None
 
     @property
     def q(self) -> np.ndarray:
@@ -171,27 +169,48 @@ class SimArm(Arm):
         return check_joint_limits(q, self.arm)
 
     def move_joints(self, q, duration: float | None = None) -> None:
-        """Move to ``q`` [rad] along a quintic in ``duration`` [s] (None: as fast as allowed)."""
+        """Move to ``q`` [rad] along a quintic in ``duration`` [s] (None: as fast as allowed),
+        then arrive (module doc).
+
+        Raises:
+            JointLimitError: a joint outside its limits; TorqueLimitError: a pose the servos
+                cannot hold; SpeedLimitError: a duration too short (nothing moved).
+            ArrivalError: a joint ended more than ``ARRIVAL_TICKS`` from its goal.
+        """
         q = self.check_limits(q)
-        start, delta = self.goal.copy(), q - self.goal
+        check_holdable(q, self.arm, self.payload)
+        delta = q - self.goal
+        turning = np.abs(delta) > 0.5 * self.tick
         fastest = float(np.max(1.875 * np.abs(delta) / self.max_speed))  # quintic peak speed
         if duration is None:
-            duration = fastest
-        elif duration < fastest:
+            duration = max(fastest, float(np.max(self._min_time * turning)))
+        elif not (np.isfinite(duration) and duration >= 0):
+            raise InputError(f"duration = {duration!r} s must be a number of seconds >= 0.")
+        elif duration < fastest * (1 - 1e-9):
             j = int(np.argmax(np.abs(delta) / self.max_speed))
             need = 1.875 * abs(delta[j]) / duration
-            raise JointLimitError(
-                f"joint {j + 1} would need {need:.2f} rad/s, {need - self.max_speed[j]:.2f} rad/s "
-                f"faster than its servo allows ({self.max_speed[j]:.2f} rad/s); take at least "
-                f"{fastest:.2f} s.")
+            raise SpeedLimitError(
+                f"duration {duration:.3f} s is too short: joint {j + 1} would need {need:.2f} "
+                f"rad/s, over its speed limit {self.max_speed[j]:.2f} rad/s; use duration >= "
+                f"{fastest:.3f} s or None; nothing moved.")
+        self._arrive(duration, self._travel(q, duration))
+
+    def _travel(self, q, duration: float) -> np.ndarray:
+        """The quintic from the present goal to ``q`` [rad] in ``duration`` [s], the last move's
+        sag correction fading out on the way. Returns which joints saturated (6,) bool."""
+        start, delta = self.goal.copy(), q - self.goal
         steps = max(1, int(np.ceil(duration / self.model.opt.timestep)))
+        trim, saturated = self._trim.copy(), np.zeros(6, bool)
         for k in range(1, steps + 1):
             s = k / steps
+            self._trim = trim * (1 - s)
             self._step(start + delta * (10 * s**3 - 15 * s**4 + 6 * s**5))
-        self._hold(self.settle)
+            saturated |= self._at_limit
+        return saturated
 
     def move_to(self, pose_vector, duration: float | None = None) -> None:
-        """Move the tool to the pose vector ``[x, y, z, roll, pitch, yaw]`` (mm, deg)."""
+        """Move the tool to the pose vector ``[x, y, z, roll, pitch, yaw]`` (mm, deg), through
+        the IK solution nearest the last commanded ``goal`` (the ``Arm`` contract)."""
         p, R = vector_to_pose(pose_vector)
         self.move_joints(ik_nearest(p, R, self.goal, model=self.kinematic_model), duration)
 
@@ -202,7 +221,7 @@ class SimArm(Arm):
             raise JointLimitError(f"gripper width {width_mm} mm is outside its range {lo:.1f} to "
                                   f"{hi:.1f} mm (report 4.3.7.a); nothing moved.")
         self.data.ctrl[self._grip] = self.arm.width_to_finger(width_mm * 1e-3)
-        self._hold(max(self.settle, 0.3))
+        self._hold(max(self.settle, 0.3))  # the fingers stop on what they hold: no arrival
 
     def home(self) -> None:
         """Move to the model's ``home`` keyframe."""
@@ -215,7 +234,9 @@ class SimArm(Arm):
         """Follow ``traj`` (a ``trajectory.Trajectory``: ``.t`` [s] at the simulator's step,
         ``.q`` [rad]) and measure the tool's error.
 
-        The arm first moves to the trajectory's start and rests there for ``lead_in`` [s];
+        The arm first travels to the trajectory's start (the quintic alone, then ``settle``:
+        tracking measures the servos as they are, without ``move_joints``' arrival and sag
+        correction) and rests there for ``lead_in`` [s];
         the error is counted from the trajectory's first sample to its end plus ``settle`` [s].
 
         Returns:
@@ -227,8 +248,11 @@ class SimArm(Arm):
                              f"step); make it with dt={dt}.")
         top = self.arm.ax12a["no_load_speed"] / self.arm.reductions  # [rad/s] servos' no-load speed
         check_path(traj.t, traj.q, self.arm.limits, top)
-        if np.abs(self.goal - traj.q[0]).max() > 1e-9:
-            self.move_joints(traj.q[0])
+        if np.abs(self.goal - traj.q[0]).max() > 1e-9:  # the servo as it is: no arrival
+            q0 = self.check_limits(traj.q[0])
+            self._travel(q0, float(np.max(1.875 * np.abs(q0 - self.goal) / self.max_speed)))
+            self._hold(self.settle)
+        self._trim = np.zeros(6)  # a path is tracked with the compensation alone
         self._hold(lead_in)
         hold = int(round(settle / dt))
         desired = np.vstack([traj.q[1:], np.repeat(traj.q[-1:], hold, axis=0)])
@@ -241,13 +265,8 @@ class SimArm(Arm):
         for goal, offset in zip(desired, offsets):
             self._step(goal, offset)
             measured.append(self.q)
-        measured = np.array(measured)
-        p_d, R_d = fk(desired, model=self.kinematic_model)
-        p, R = fk(measured, model=self.kinematic_model)
-        return Tracking(t=traj.t[1] + dt * np.arange(len(desired)), q_desired=desired,
-                        q=measured, position_error=1e3 * np.linalg.norm(p - p_d, axis=-1),
-                        angle_error=np.degrees(eigen_angle(R_d, R)),
-                        saturated=self.saturated - before, compensation=self.compensation)
+        return tracking_of(traj.t[1] + dt * np.arange(len(desired)), desired, measured,
+                           self.kinematic_model, self.saturated - before, self.compensation)
 
     def path_bounds(self):
         """Joint limits [rad] (6, 2) and this arm's speed limit ``max_speed`` [rad/s] (6,)."""
@@ -261,23 +280,32 @@ class SimArm(Arm):
         ``qd = dq/dt`` and ``qdd`` by central finite differences, and handed to ``track``.
 
         Args:
-            settle: time [s] to hold the end and keep measuring (default ``self.settle``).
+            settle: time [s] to hold the end and keep measuring (default ``self.settle``);
+                then the arm arrives as after ``move_joints``.
             lead_in: time [s] to rest at ``q[0]`` before the path starts.
 
         Returns:
             Tracking: the tool's error along the path.
+
+        Raises:
+            JointLimitError, SpeedLimitError, TorqueLimitError: before anything moves.
+            ArrivalError: the end of the path was missed (``move_joints``).
         """
         from .trajectory import Trajectory
 
         t, q = check_path(t, q, *self.path_bounds())
+        for row in q[:: max(1, len(q) // 50)].tolist() + [q[-1]]:
+            check_holdable(row, self.arm, self.payload)
         dt = self.model.opt.timestep
         times, path = resample_path(t, q, dt)
         if len(times) == 1:
             times, path = np.array([0.0, dt]), np.repeat(path, 2, axis=0)
         qd = np.gradient(path, dt, axis=0)
         traj = Trajectory(t=times, q=path, qd=qd, qdd=np.gradient(qd, dt, axis=0))
-        return self.track(traj, settle=self.settle if settle is None else settle,
-                          lead_in=lead_in)
+        tracking = self.track(traj, settle=self.settle if settle is None else settle,
+                              lead_in=lead_in)
+        self._arrive(float(t[-1] - t[0]), np.zeros(6, bool))
+        return tracking
 
     def _set_calibration(self, calibration, zero_errors) -> None:
         """``kinematic_calibration``, ``kinematic_model`` and the boundary ``_shift`` [rad]."""
@@ -294,20 +322,75 @@ class SimArm(Arm):
         self._shift = offsets - errors  # q = MuJoCo angle + shift; MuJoCo goal = goal - shift
 
     def _gravity(self, q):
+        """G(q) [N m] of this simulation's own model, with the held payload."""
+        return holding_torque(q, self.arm, self.payload)
+
+    def _natural_frequencies(self) -> np.ndarray:
+        """Each joint servo's undamped natural frequency [rad/s] (6,) at home, ``sqrt(kp / H_jj)``
+        with the arm's inertia about the joint (the slowest it gets there)."""
         from .dynamics import dynamics_for
 
-        if not hasattr(self, "_dyn"):
-            self._dyn = dynamics_for(default_model())  # the arm's masses; the scene adds none
-        return self._dyn.G(q)
+        inertia = np.diag(dynamics_for(self.arm).H(self.arm.home))
+        return np.sqrt(self.kp / inertia)
+
+    def _arrive(self, duration: float, saturated) -> None:
+        """Hold the goal until every joint is still (or ``timeout``), correct the sag of joints at
+        rest, and raise ``ArrivalError`` if one is still off (the ``Arm`` contract)."""
+        if self.settle:
+            self._hold(self.settle)
+        still = self._wait_still()
+        rounds = 0
+        check = self.compensation is not None
+        for _ in range(self.corrections if check else 0):
+            error = self.goal - self.q
+            off = np.abs(error) > CORRECT_TICKS * self.tick
+            if not (still and off.any()):
+                break
+            load = np.abs(self.data.actuator_force[self._act])
+            cap = load / self.kp + self.tick  # [rad] never aim further past than the load explains
+            self._trim = np.where(off, np.clip(self._trim + error, -cap, cap), self._trim)
+            rounds += 1
+            still = self._wait_still()
+        q = self.q
+        at_limit = self._at_limit
+        self.last_move = MoveRecord(goal=self.goal.copy(), q=q, error=q - self.goal, still=still,
+                                    saturated=tuple(n for n, s in zip(JOINTS, saturated) if s),
+                                    corrections=rounds, duration=duration)
+        if check:
+            reasons = ["saturated servo" if a else "friction band" if still else "timeout"
+                       for a in at_limit]
+            miss = arrival_error(JOINTS, q - self.goal, self.tick, reasons)
+            if miss is not None:
+                raise miss
+
+    def _wait_still(self) -> bool:
+        """Hold the goal until every joint has been slower than ``still_speed`` for
+        ``STILL_WINDOW`` [s]; False if ``timeout`` passed first."""
+        dt = self.model.opt.timestep
+        need, run = int(round(STILL_WINDOW / dt)), 0
+        for _ in range(int(round(self.timeout / dt))):
+            self._step(self.goal)
+            slow = np.all(np.abs(self.data.qvel[self.arm.dof_ids]) <= self.still_speed)
+            run = run + 1 if slow else 0
+            if run >= need:
+                return True
+        return False
+
+    @property
+    def _at_limit(self) -> np.ndarray:
+        """Which joints' actuators are at their force range now (6,) bool."""
+        force = self.data.actuator_force[self._act]
+        return np.abs(force) >= np.abs(self._force_range[:, 1]) * (1 - 1e-6)
 
     def _inverse(self, q, qd, qdd):
-        """Eq. 1's torques [N m] (n, 6), with this simulation's armature, damping, friction."""
-        self._gravity(q[:1])
-        base = default_model().mj_model.dof_armature[self.arm.dof_ids]
-        dofs = self.arm.dof_ids
-        armature, damping = self.model.dof_armature[dofs], self.model.dof_damping[dofs]
-        return (self._dyn.inverse(q, qd, qdd, friction=False) + (armature - base) * qdd
-                + damping * qd + self.model.dof_frictionloss[dofs] * np.sign(qd))
+        """Eq. 1's torques [N m] (n, 6) of this simulation's own model (its masses, armature,
+        damping and friction), with the payload's weight."""
+        from .dynamics import dynamics_for
+
+        dyn, dofs = dynamics_for(self.arm), self.arm.dof_ids
+        payload = self._gravity(q) - dyn.G(q) if self.payload else 0.0
+        return (dyn.inverse(q, qd, qdd, friction=False) + payload
+                + self.model.dof_damping[dofs] * qd + self.model.dof_frictionloss[dofs] * np.sign(qd))
 
     def _hold(self, seconds: float) -> None:
         for _ in range(int(round(seconds / self.model.opt.timestep))):
@@ -315,7 +398,7 @@ class SimArm(Arm):
 
     def _step(self, goal, offset=None) -> None:
         self.goal = np.asarray(goal, dtype=float)
-        ctrl = self.goal - self._shift
+        ctrl = self.goal - self._shift + self._trim
         if self.compensation in ("offset", "feedforward"):
             if offset is None:
                 offset = self._gravity(self.goal) / self.kp
@@ -330,8 +413,7 @@ class SimArm(Arm):
         for observe in self.observers:
             observe(self.data)
         force = self.data.actuator_force[self._act]
-        at_limit = np.abs(force) >= np.abs(self._force_range[:, 1]) * (1 - 1e-6)
-        self.saturated += int(np.any(at_limit))
+        self.saturated += int(np.any(self._at_limit))
         if self.record is not None:
             self.record.time.append(self.data.time)
             self.record.q.append(self.q)

@@ -2,6 +2,7 @@
 against the emulated bus; every sample is checked before anything moves, and the default
 implementation works on any ``Arm``."""
 
+import json
 import time
 
 import numpy as np
@@ -26,16 +27,19 @@ def plan():
     return plan_writing("ME")
 
 
-def sync_goals(packets):
-    """The goal ticks of every SYNC_WRITE to the six joints, one row (by ID 1..6) a packet."""
-    rows, lo = [], CT.GOAL_POSITION.address
-    for p in packets:
+def sync_goals(packets, stamps=None):
+    """The goal ticks of every SYNC_WRITE to the six joints, one row (by ID 1..6) a packet
+    (with ``stamps``, one time a packet: also the rows' times)."""
+    rows, times, lo = [], [], CT.GOAL_POSITION.address
+    for k, p in enumerate(packets):
         if p.code != Instruction.SYNC_WRITE:
             continue
         start, blocks = sync_write_blocks(p.params)
         if start == lo and all(i in blocks for i in range(1, 7)):
             rows.append([int.from_bytes(blocks[i][:2], "little") for i in range(1, 7)])
-    return np.array(rows).reshape(-1, 6)
+            times.append(None if stamps is None else stamps[k])
+    rows = np.array(rows).reshape(-1, 6)
+    return rows if stamps is None else (rows, np.array(times))
 
 
 # -- the checks and the resampling --------------------------------------------------------
@@ -154,20 +158,26 @@ def test_a_writing_plan_runs_on_realarm_against_the_emulated_bus(emu, plan):
         arm.move_joints(plan.q[0])
         start = len(emu.packets())
         began = time.monotonic()
-        arm.follow(plan.t, plan.q)
+        tracking = arm.follow(plan.t, plan.q)
         took = time.monotonic() - began
         final = np.array(emu.state()["coords"][:6])
-        goals = sync_goals(emu.packets()[start:])
+        stamps = [json.loads(line)["t"] for line in open(emu.log_path) if line.strip()]
+        goals, times = sync_goals(emu.packets()[start:], stamps[start:])
     _, path = resample_path(plan.t, plan.q, 0.02)
     expected = np.array([[s.ticks(x) for s, x in zip(JOINTS, row)] for row in path])
     # the streamed goals are the plan's, every 20 ms, in order (then the sag corrections)
     n = len(expected)
-    assert any(np.array_equal(goals[k:k + n], expected) for k in range(len(goals) - n + 1))
+    first = [k for k in range(len(goals) - n + 1) if np.array_equal(goals[k:k + n], expected)]
+    assert first
     for j, joint in enumerate(JOINTS[:6]):  # never outside the limits
         assert np.all(joint.angle(goals[:, j]) >= joint.lower - 1e-9)
         assert np.all(joint.angle(goals[:, j]) <= joint.upper + 1e-9)
-    assert plan.t[-1] - 0.05 < took < plan.t[-1] + 4.0  # at the plan's pace
+    # at the plan's pace: the streamed goals' span by the emulator's clock, then the arrival
+    streamed = times[first[0] + n - 1] - times[first[0]]
+    assert plan.t[-1] - 0.05 < streamed < plan.t[-1] + 1.0
+    assert took < plan.t[-1] + 1.0 + arm.timeout + plan.t[-1] * 0.5 + 2.0
+    assert isinstance(tracking, ml.arm.Tracking) and tracking.max_mm < 5.0
     error = np.abs(final - plan.q[-1]) / TICK
-    print(f"RealArm on the emulated bus, ME: {len(expected)} goals in {took:.2f} s "
+    print(f"RealArm on the emulated bus, ME: {len(expected)} goals in {streamed:.2f} s, {took:.2f} s with arrival "
           f"(plan {plan.t[-1]:.2f} s); end within {error.max():.1f} ticks")
     assert error.max() <= 3.0

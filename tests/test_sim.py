@@ -28,7 +28,7 @@ def test_moves_never_outrun_the_servos(sim):
     t, _, goal = sim.record.arrays()
     speed = np.abs(np.diff(goal, axis=0)) / np.diff(t)[:, None]
     assert np.all(speed <= sim.max_speed * (1 + 1e-6))
-    with pytest.raises(ml.JointLimitError, match="faster than its servo"):
+    with pytest.raises(ml.SpeedLimitError, match="too short: joint 1 would need"):
         sim.move_joints(sim.arm.home + np.radians([90, 0, 0, 0, 0, 0]), duration=0.1)
 
 

@@ -28,6 +28,12 @@ __all__ = ["ArmPhysics", "COOLING_TIME"]
 COOLING_TIME = 30.0  # [s] time constant of a servo's temperature excess
 _MAX_LAG = 0.25  # [s] of simulated time caught up at once; more is dropped (the host stalled)
 _SATURATED = 0.98  # fraction of the force limit counted as stalled
+_TURNING = 2  # [units of 0.111 rpm] a horn faster than this is turning (Moving stays 1) ...
+_MOVING_HOLD = 0.05  # [s] ... and for this long after, so a swing's reversal is no arrival
+# MuJoCo's friction is a soft constraint that lets a loaded joint creep (a tick in 0.3 s at
+# joint 2); a gearbox does not. A stiffer constraint (numerics only: timeconst [s], impedance):
+_FRICTION_SOLREF = (0.004, 1.0)
+_FRICTION_SOLIMP = (0.99, 0.999, 0.001)
 
 
 class ArmPhysics:
@@ -58,6 +64,9 @@ class ArmPhysics:
         jids = [self.mj.joint(n).id for n in names + ["finger_left"]]
         self.qadr = self.mj.jnt_qposadr[jids]
         self.dadr = self.mj.jnt_dofadr[jids]
+        self.mj.dof_solref[self.dadr] = _FRICTION_SOLREF
+        self.mj.dof_solimp[self.dadr, :3] = _FRICTION_SOLIMP
+        self.turned = np.full(7, -np.inf)  # [s] simulated time each horn last turned
         self.scale = self._actuator_scale()  # actuator length per servo coordinate
         self.reduction = np.array([j.reduction for j in self.joints])
         self.direction = np.array([j.direction for j in self.joints], dtype=float)
@@ -172,8 +181,11 @@ class ArmPhysics:
             servo.put(CT.PRESENT_VOLTAGE, round(self.supply * 10))
             temperature = self.ambient + self.heat[k]
             servo.put(CT.PRESENT_TEMPERATURE, round(temperature))
-            moving = self.torque[k] > 0 and abs(self.goal[k] - self.setpoint[k]) > 1e-9
-            servo.put(CT.MOVING, int(moving or abs(horn_rpm[k]) > SPEED_UNIT_RPM))
+            if abs(horn_rpm[k]) > _TURNING * SPEED_UNIT_RPM:
+                self.turned[k] = self.data.time
+            moving = self.torque[k] > 0 and (abs(self.goal[k] - self.setpoint[k]) > 1e-9
+                                             or self.data.time - self.turned[k] < _MOVING_HOLD)
+            servo.put(CT.MOVING, int(moving))
             if temperature > servo.get(CT.TEMPERATURE_LIMIT):
                 servo.raise_alarm(ErrorBit.OVERHEATING)
             else:

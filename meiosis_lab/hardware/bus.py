@@ -152,6 +152,37 @@ class Bus:
 
         return self._transact(call, servo_id, register, "reading", tolerate, late=late)
 
+    def read_span(self, servo_id: int, registers: Sequence[Register], *,
+                  tolerate: int = 0) -> list[int]:
+        """Read several registers of one servo in one READ, from the first register's address
+        to the end of the last (registers in address order; gaps between them are read and
+        dropped). Returns one value per register (unsigned, as on the wire)."""
+        _check_id(servo_id, broadcast=False)
+        regs = tuple(registers)
+        first = regs[0].address
+        length = regs[-1].address + regs[-1].size - first
+        if any(b.address < a.address + a.size for a, b in zip(regs, regs[1:])) or length > 60:
+            raise InputError(f"read_span takes registers in address order within 60 bytes; got "
+                             f"{[r.name for r in regs]}.")
+
+        def parse(data):
+            return [r.from_bytes(bytes(data[r.address - first:r.address - first + r.size]))
+                    for r in regs]
+
+        def call():
+            data, comm, error = self._ph.readTxRx(self._port, servo_id, first, length)
+            if comm == _sdk().COMM_SUCCESS and len(data) != length:
+                return (None, comm, error) if error else (None, _sdk().COMM_RX_CORRUPT, 0)
+            return (parse(data) if comm == _sdk().COMM_SUCCESS else None), comm, error
+
+        def late(status):
+            data, error = bytes(status[5:-1]), status[4]
+            if len(data) != length:
+                return (None, error) if error else None
+            return parse(data), error
+
+        return self._transact(call, servo_id, regs[0], "reading", tolerate, late=late)
+
     def read_each(self, servo_ids: Sequence[int], register: Register) -> list[int]:
         """Read one register of several servos, one READ each (the AX-12A has no SYNC_READ)."""
         return [self.read(i, register) for i in servo_ids]

@@ -7,6 +7,9 @@ goals, so that a lightly damped joint is not set swinging by a sudden stop. Its 
 ``PEAK = 15/8`` times the mean, so a duration ``T`` needs ``PEAK * travel_k / T`` at most from
 each servo; without a duration, ``T`` is the shortest that keeps every servo within its limit.
 A plain constant-speed goal (``speeds``, ``travel_k / T`` each) serves moves too short to stream.
+
+Arrival is judged from the servos' own state (``wait_until_still``): the Moving flag and the
+present speed, not the spread of positions, which a busy host's stall can fake.
 """
 
 from __future__ import annotations
@@ -15,16 +18,16 @@ import dataclasses
 import math
 import time
 
-from ..errors import InputError
+from ..arm import MIN_READINGS, STILL_WINDOW
+from ..errors import SpeedLimitError
 from .units import speed_to_units
 
-__all__ = ["MovePlan", "plan_move", "quintic", "PEAK", "wait_until_settled"]
+__all__ = ["MovePlan", "plan_move", "quintic", "PEAK", "Sample", "still", "wait_until_still"]
 
 PEAK = 15 / 8  # peak / mean speed of the quintic profile
 
-_POLL = 0.01  # [s] between position reads while waiting
-_SETTLED_TICKS = 1  # a servo whose readings spread at most this much over _STILL_WINDOW ...
-_STILL_WINDOW = 0.25  # [s] ... has stopped
+_POLL = 0.01  # [s] between readings while waiting
+STILL_SPEED = 2  # [units of 0.111 rpm at the horn] "not turning" (arm.STILL_SPEED)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -51,54 +54,68 @@ def plan_move(travel, limit: float, duration: float | None, names) -> MovePlan:
         names: servo names, for messages.
 
     Raises:
-        InputError: the duration is not positive, or too short for ``limit``.
+        SpeedLimitError: the duration is not positive, or too short for ``limit`` (an
+            ``InputError`` too).
     """
     travel = [float(t) for t in travel]
     fastest = PEAK * max(travel) / limit
     if duration is None:
         duration = fastest
     elif not (math.isfinite(duration) and duration > 0):
-        raise InputError(f"duration = {duration!r} s must be a positive number of seconds.")
+        raise SpeedLimitError(f"duration = {duration!r} s must be a positive number of seconds.")
     elif duration < fastest * (1 - 1e-9):
         k = max(range(len(travel)), key=travel.__getitem__)
-        raise InputError(f"duration {duration:.3f} s is too short: {names[k]} would need "
+        raise SpeedLimitError(f"duration {duration:.3f} s is too short: {names[k]} would need "
                          f"{PEAK * travel[k] / duration:.2f} rad/s at its servo, over the speed "
                          f"limit "
                          f"{limit:.2f} rad/s; use duration >= {fastest:.3f} s or None.")
+    # a servo with nothing to travel gets the limit, not a crawl: its goal register may still
+    # hold a sag correction's aim, a few ticks away, that it must leave promptly
     if duration <= 0:  # nothing to travel
-        return MovePlan(tuple(1 for _ in travel), 0.0)
-    return MovePlan(tuple(speed_to_units(max(t / duration, 1e-6)) for t in travel), duration)
+        return MovePlan(tuple(speed_to_units(limit) for _ in travel), 0.0)
+    return MovePlan(tuple(speed_to_units(t / duration if t > 0 else limit) for t in travel),
+                    duration)
 
 
-def wait_until_settled(read_ticks, goals, duration: float, tolerance: int,
-                       timeout: float) -> list[int]:
-    """Poll positions until every servo is within ``tolerance`` ticks of its goal, or has
-    stopped after ``duration`` [s] (a load it cannot lift, an obstacle: its readings stay
-    within a tick for a quarter second), or ``timeout`` [s].
+@dataclasses.dataclass(frozen=True)
+class Sample:
+    """One servo's motion registers, read at ``time`` [s, monotonic; taken after the read]."""
+
+    position: int   # [ticks]
+    speed: int      # signed present speed [units of SPEED_UNIT_RPM]
+    load: int       # signed present load [units of LOAD_UNIT]
+    moving: bool    # the Moving register (46)
+
+
+def still(samples) -> bool:
+    """True if every servo of one reading is still: Moving = 0 and ``|speed| <= STILL_SPEED``."""
+    return all(not s.moving and abs(s.speed) <= STILL_SPEED for s in samples)
+
+
+def wait_until_still(read, timeout: float, window: float = STILL_WINDOW):
+    """Poll ``read()`` until every servo is still, or ``timeout`` [s] passes.
+
+    Still, as a servo engineer means it: the last ``MIN_READINGS`` (or more) readings in a row
+    say Moving = 0 and present speed ~0 on every servo, and they span at least ``window`` [s],
+    each reading timestamped after it returned. A host that stalls between two polls leaves
+    too few readings in the window, so it cannot pass for a stop.
 
     Args:
-        read_ticks: a callable returning the present ticks, in the order of ``goals``.
-        goals: goal ticks.
-        duration: expected travel time [s].
-        tolerance: ticks from the goal that count as arrived.
-        timeout: give up waiting after this long [s].
+        read: a callable returning one ``Sample`` per servo.
+        timeout: give up after this long [s].
+        window: the span [s] the still readings must cover.
 
     Returns:
-        The last ticks read.
+        ``(samples, is_still)``: the last reading, and False if the timeout ended the wait.
     """
     start = time.monotonic()
-    history = [(start, read_ticks())]
+    run: list[float] = []  # times of the readings in the present run of still ones
     while True:
-        now, ticks = history[-1]
-        if all(abs(p - g) <= tolerance for _, t in history[-2:] for p, g in zip(t, goals)) \
-                and len(history) >= 2:
-            return ticks  # there, two readings running (not swinging through)
+        samples = read()
+        now = time.monotonic()
+        run = run + [now] if still(samples) else []
+        if len(run) >= MIN_READINGS and run[-1] - run[0] >= window:
+            return samples, True
         if now - start >= timeout:
-            return ticks
-        window = [t for when, t in history if now - when <= _STILL_WINDOW]
-        if now - start >= duration and now - history[0][0] >= _STILL_WINDOW and all(
-                max(column) - min(column) <= _SETTLED_TICKS for column in zip(*window)):
-            return ticks  # stopped short (sag, an obstacle), and not swinging through
+            return samples, False
         time.sleep(_POLL)
-        history = [h for h in history if now - h[0] <= 2 * _STILL_WINDOW]
-        history.append((time.monotonic(), read_ticks()))

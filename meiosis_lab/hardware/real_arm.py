@@ -37,20 +37,21 @@ import time
 
 import numpy as np
 
-from ..arm import Arm, check_path, resample_path
-from ..errors import HardwareError, InputError, JointLimitError
+from ..arm import (JOINT_NAMES, Arm, MoveRecord, arrival_error, check_holdable, check_path,
+                   resample_path, tracking_of)
+from ..errors import ArrivalError, HardwareError, InputError, JointLimitError
 from .bus import Bus
 from .bus_errors import CorruptReplyError, NoReplyError, ServoError
 from .calibration import SERVOS, Calibration, load_calibration
-from .control_table import MODEL_NUMBER_AX12A, ControlTable as CT
-from .motion import plan_move, quintic, wait_until_settled
+from .control_table import LOAD_UNIT, MODEL_NUMBER_AX12A, ControlTable as CT
+from .motion import Sample, plan_move, quintic, wait_until_still
 from .protocol import BROADCAST_ID
 from .status import ServoStatus, read_status
-from .units import speed_to_units
+from .units import signed_from_register, speed_to_units
 
 __all__ = ["RealArm"]
 
-_TOLERANCE = 2  # [ticks] from the goal that count as arrived
+_SATURATED_LOAD = 0.95  # fraction of the maximum torque a servo at its limit reads
 _HOLD_SLACK = 10  # [ticks] a present reading may lie past a limit (soft stop) when holding it
 _STREAM_PERIOD = 0.02  # [s] between the goals of a streamed move
 
@@ -63,23 +64,28 @@ class RealArm(Arm):
         baudrate: bus speed [bit/s].
         calibration: a ``Calibration``, a TOML path, or None for ``Calibration.default``.
         model: an ``ArmModel`` (default: the kit's model).
-        speed_limit: fraction (0, 1] of the AX-12A's no-load speed a servo may use.
+        speed: fraction (0, 1] of the AX-12A's no-load speed a servo may use (``SimArm``'s
+            ``speed``; ``speed_limit`` is the same, its older name).
         torque: switch torque on at start (holding the present pose).
         configure: set angle limits and return delay in the servos' EEPROM where they differ.
         return_delay: return delay to configure [s] (AX-12A default 500 us; 0 is fastest).
-        corrections: rounds of correcting compliance sag after a move (0: none).
+        corrections: rounds of correcting compliance sag at rest after a move (0: none).
+        timeout: longest wait [s] for the servos to come to rest after a move.
+        payload: mass [kg] held at the tool point (for the hold check).
         kinematic_calibration: None, a ``meiosis_lab.calibration.Calibration`` or its TOML
             path: joint zero offsets [rad] applied at the boundary, link lengths for ``move_to``.
         **bus_options: passed to ``Bus`` (``retries``, ``latency_ms``).
     """
 
     def __init__(self, port: str, baudrate: int = 1_000_000, calibration=None, *, model=None,
-                 speed_limit: float = 0.5, torque: bool = True, configure: bool = True,
-                 return_delay: float = 0.0, corrections: int = 2, kinematic_calibration=None,
+                 speed: float = 0.5, speed_limit: float | None = None, torque: bool = True,
+                 configure: bool = True, return_delay: float = 0.0, corrections: int = 6,
+                 timeout: float = 3.0, payload: float = 0.0, kinematic_calibration=None,
                  **bus_options) -> None:
         from ..calibration import for_arm
         from ..model import default_model
 
+        speed_limit = speed if speed_limit is None else speed_limit
         if not 0 < speed_limit <= 1:
             raise InputError(f"speed_limit = {speed_limit!r}; it is a fraction of the no-load "
                              f"speed in (0, 1].")
@@ -94,7 +100,11 @@ class RealArm(Arm):
         self.servos = _with_zero_offsets(calibration.joints(self.model), offsets)
         self.ids = calibration.ids
         self.speed_limit = speed_limit * float(self.model.ax12a["no_load_speed"])  # [rad/s]
-        self.corrections = int(corrections)
+        self.max_speed = self.speed_limit / np.asarray(self.model.reductions)  # [rad/s] joints
+        self.corrections, self.timeout, self.payload = int(corrections), timeout, float(payload)
+        self.tick = np.array([s.resolution / s.reduction for s in self.servos[:6]])  # [rad]
+        self.goal = None  # [rad] (6,) the last commanded joint angles
+        self.last_move = None
         self.stopped = False
         self.bus = Bus(port, baudrate, **bus_options)
         try:
@@ -131,29 +141,40 @@ class RealArm(Arm):
 
         Raises:
             JointLimitError: a joint is outside its limits (nothing is sent).
-            InputError: wrong shape, NaN, or a duration too short for the speed limit.
+            TorqueLimitError: a servo could not hold the pose (nothing is sent).
+            SpeedLimitError: a duration too short for the speed limit (nothing is sent).
+            InputError: wrong shape or NaN.
+            ArrivalError: a joint ended more than ``ARRIVAL_TICKS`` from its goal.
         """
         q = np.asarray(q, dtype=float)
         if q.shape != (6,):
             raise InputError(f"q must be six joint angles [rad], got shape {q.shape}.")
         goals = [s.ticks(x) for s, x in zip(self.servos, q)]
-        self._move(list(range(6)), goals, duration, wait)
+        check_holdable(q, self.model, self.payload)
+        try:
+            self._move(list(range(6)), goals, duration, wait)
+        except ArrivalError:
+            self.goal = q.copy()  # it was sent: the next move starts from it
+            raise
+        self.goal = q.copy()
 
     def move_to(self, pose_vector, duration: float | None = None, wait: bool = True) -> None:
         """Move the tool to the pose vector ``[x, y, z] mm, [roll, pitch, yaw] deg`` (report
-        4.4.2.a) through the IK solution nearest the present ``q``."""
+        4.4.2.a) through the IK solution nearest the last commanded ``goal`` (the ``Arm``
+        contract; the measured ``q`` before the first move)."""
         from ..kinematics import ik_nearest
         from ..pose import vector_to_pose
 
         p, R = vector_to_pose(pose_vector)
-        self.move_joints(ik_nearest(p, R, self.q, model=self.kinematic_model), duration, wait)
+        seed = self.q if self.goal is None else self.goal
+        self.move_joints(ik_nearest(p, R, seed, model=self.kinematic_model), duration, wait)
 
     def grip(self, width_mm: float, duration: float | None = None, wait: bool = True) -> None:
         """Open or close the gripper to a finger gap of ``width_mm`` [mm]."""
         lo, hi = np.asarray(self.model.gripper_width_range) * 1e3
         if not np.isfinite(width_mm) or not lo <= width_mm <= hi:
-            raise InputError(f"gripper width {width_mm!r} mm is outside the gripper's range "
-                             f"{lo:.1f}..{hi:.1f} mm.")
+            raise JointLimitError(f"gripper width {width_mm!r} mm is outside its range "
+                                  f"{lo:.1f} to {hi:.1f} mm (report 4.3.7.a); nothing moved.")
         finger = float(self.model.width_to_finger(width_mm * 1e-3))
         # no sag correction: a gripper stopped by the object it holds must not squeeze harder
         self._move([6], [self.servos[6].ticks(finger)], duration, wait, correct=False)
@@ -166,7 +187,7 @@ class RealArm(Arm):
         """Joint limits [rad] (6, 2) and ``speed_limit`` at the joints [rad/s] (6,)."""
         return self.model.limits, self.speed_limit / np.asarray(self.model.reductions)
 
-    def follow(self, t, q) -> None:
+    def follow(self, t, q):
         """Track the timed joint path ``t`` [s] (n,), ``q`` [rad] (n, 6).
 
         Every sample is checked against the limits and the speed limit (``arm.check_path``)
@@ -175,16 +196,28 @@ class RealArm(Arm):
         and the goals are sync-written at their times; at the end it waits for the servos to
         arrive and corrects their sag as ``move_joints`` does.
 
+        Returns:
+            Tracking: the tool's error where the driver measures it, once the arm has arrived
+            at the path's end (a servo bus cannot read six positions every 20 ms and keep the
+            stream on time).
+
         Raises:
-            JointLimitError, InputError: a sample outside the limits or too fast (nothing sent).
+            JointLimitError, SpeedLimitError, TorqueLimitError: before anything is sent.
             HardwareError: the emergency stop is (or gets) engaged.
+            ArrivalError: the end of the path was missed.
         """
         t, q = check_path(t, q, *self.path_bounds())
+        for row in q[:: max(1, len(q) // 50)].tolist() + [q[-1]]:
+            check_holdable(row, self.model, self.payload)
         _, path = resample_path(t, q, _STREAM_PERIOD)
         rows = [[s.ticks(x) for s, x in zip(self.servos, row)] for row in path]
         self.move_joints(q[0])
+        began = time.monotonic()
         self._send_timed(self.ids[:6], rows, _STREAM_PERIOD)
-        self._arrive(list(range(6)), rows[-1], 0.0, True)
+        self.goal = q[-1].copy()
+        self._arrive(list(range(6)), rows[-1], float(t[-1] - t[0]), True)
+        return tracking_of([time.monotonic() - began], q[-1], self.q, self.kinematic_model,
+                           len(self.last_move.saturated), "offset")
 
     def _move(self, index, goals, duration, wait, correct: bool = True) -> None:
         if self.stopped:
@@ -203,13 +236,47 @@ class RealArm(Arm):
         self._arrive(index, goals, plan.duration, correct)
 
     def _arrive(self, index, goals, duration: float, correct: bool) -> None:
-        """Wait for the servos ``index`` to reach ``goals`` [ticks] (or stop short), then
-        correct their sag ``corrections`` times if ``correct``."""
-        ticks = wait_until_settled(lambda: self._read_ticks(index), goals, 0.0, _TOLERANCE,
-                                   1.0 + 0.5 * duration)
-        aims = list(goals)
+        """Wait until the servos ``index`` are still (Moving = 0, speed ~0; ``motion``), aim
+        each one at rest still off its goal [ticks] past it by its error, bounded by what its
+        load explains, up to ``corrections`` rounds, then judge the arrival (the ``Arm``
+        contract). The gripper (``correct`` False) stops on what it holds: no correction, no
+        judgement."""
+        timeout = self.timeout + 0.5 * duration
+        samples, still = wait_until_still(lambda: self._read_motion(index), timeout)
+        aims, rounds = list(goals), 0
         for _ in range(self.corrections if correct else 0):
-            ticks = self._correct(index, goals, aims, ticks)
+            if not still or not self._correct(index, goals, aims, samples):
+                break
+            rounds += 1
+            samples, still = wait_until_still(lambda: self._read_motion(index), self.timeout)
+        ticks = np.array([s.position for s in samples])
+        tick = np.array([self.servos[k].resolution / self.servos[k].reduction for k in index])
+        sign = np.array([self.servos[k].direction for k in index])
+        error = sign * (ticks - np.asarray(goals)) * tick  # [rad] (gripper: servo rad)
+        loads = [abs(s.load) * LOAD_UNIT for s in samples]
+        names = [SERVOS[k] for k in index]
+        self.last_move = MoveRecord(
+            goal=np.array([self.servos[k].angle(g) for k, g in zip(index, goals)]),
+            q=np.array([self.servos[k].angle(s.position) for k, s in zip(index, samples)]),
+            error=error, still=still, corrections=rounds, duration=duration,
+            saturated=tuple(n for n, x in zip(names, loads) if x >= _SATURATED_LOAD))
+        if correct:
+            reasons = ["saturated servo" if x >= _SATURATED_LOAD else "friction band" if still
+                       else "timeout" for x in loads]
+            miss = arrival_error(names, error, tick, reasons)
+            if miss is not None:
+                raise miss
+
+    def _read_motion(self, index) -> list[Sample]:
+        """Position, speed, load and Moving of the servos ``index``, one READ each."""
+        out = []
+        for k in index:
+            position, speed, load, moving = self._named(SERVOS[k], lambda: self.bus.read_span(
+                self.ids[k], (CT.PRESENT_POSITION, CT.PRESENT_SPEED, CT.PRESENT_LOAD,
+                              CT.MOVING)))
+            out.append(Sample(position, signed_from_register(speed),
+                              signed_from_register(load), bool(moving)))
+        return out
 
     def _stream(self, ids, start, goals, duration: float) -> None:
         """Send the quintic path from ``start`` to ``goals`` [ticks] as a goal about every
@@ -234,19 +301,27 @@ class RealArm(Arm):
             self.bus.sync_write((CT.GOAL_POSITION, CT.MOVING_SPEED),
                                 {i: (g, units) for i, g in zip(ids, row)})
 
-    def _correct(self, index, goals, aims, ticks):
-        """Aim past each goal by the sag its loaded servo shows (its compliance slope), by
-        integrating the remaining error; an aim never passes the joint's limits."""
-        changed = {}
-        for n, (k, g, t) in enumerate(zip(index, goals, ticks)):
-            if abs(g - t) > _TOLERANCE:
+    def _correct(self, index, goals, aims, samples) -> bool:
+        """Aim each servo at rest that reads a tick or more off its goal past the goal by its
+        remaining error (integrating it over the rounds). The over-aim never passes what the
+        servo's load explains through its compliance, ``|load| x slope + margin + 1`` ticks
+        (the servo pushes ``load`` of its maximum torque at ``slope`` ticks of error past its
+        ``margin``), nor the joint's limits. Returns whether any aim changed."""
+        changed, units = {}, speed_to_units(self.speed_limit)
+        for n, (k, g, s) in enumerate(zip(index, goals, samples)):
+            if abs(g - s.position) >= 1:
+                cap = abs(s.load) * LOAD_UNIT * self._compliance_slope + 1 + 1  # [ticks]
                 lo, hi = self.servos[k].tick_limits()
-                aims[n] = min(max(aims[n] + g - t, lo), hi)
-                changed[self.ids[k]] = aims[n]
-        if not changed:
-            return ticks
-        self.bus.sync_write(CT.GOAL_POSITION, changed)
-        return wait_until_settled(lambda: self._read_ticks(index), goals, 0.0, _TOLERANCE, 1.0)
+                aim = min(max(aims[n] + g - s.position, g - cap), g + cap)
+                aim = int(round(min(max(aim, lo), hi)))
+                if aim != aims[n]:
+                    aims[n] = aim
+                    changed[self.ids[k]] = (aim, units)
+        if changed:  # at the speed limit: a move's own speed may be a crawl for a short one
+            self.bus.sync_write((CT.GOAL_POSITION, CT.MOVING_SPEED), changed)
+        return bool(changed)
+
+    _compliance_slope = 32  # [ticks] CW/CCW compliance slope RealArm leaves at its default
 
     # -- torque ----------------------------------------------------------------------------
     def torque_on(self) -> None:
@@ -265,6 +340,7 @@ class RealArm(Arm):
             hold[self.ids[k]] = min(max(t, lo), hi)
         self.bus.sync_write(CT.GOAL_POSITION, hold)
         self.bus.sync_write(CT.TORQUE_ENABLE, {i: 1 for i in self.ids})
+        self.goal = np.array([s.angle(hold[i]) for s, i in zip(self.servos[:6], self.ids)])
         self.stopped = False
 
     def torque_off(self) -> None:
