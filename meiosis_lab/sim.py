@@ -150,6 +150,9 @@ class SimArm(Arm):
         self._min_time = PERIODS * 2 * np.pi / self._natural_frequencies()  # [s] (6,)
         self._trim = np.zeros(6)  # [rad] sag correction on top of the goal
         self.last_move = None
+        if compensation in ("offset", "feedforward"):  # it starts holding home, at rest
+            aimed = self.goal - self._shift + self._gravity(self.goal) / self.kp
+            self.data.ctrl[self._act] = np.clip(aimed, *self._ctrl_range.T)
 
     @property
     def q(self) -> np.ndarray:
@@ -193,7 +196,11 @@ class SimArm(Arm):
                 f"duration {duration:.3f} s is too short: joint {j + 1} would need {need:.2f} "
                 f"rad/s, over its speed limit {self.max_speed[j]:.2f} rad/s; use duration >= "
                 f"{fastest:.3f} s or None; nothing moved.")
-        self._arrive(duration, self._travel(q, duration))
+        saturated = self._travel(q, duration)
+        if not turning.any():  # already there (within half a tick): hold, nothing to arrive
+            self._hold(self.settle)
+            return
+        self._arrive(duration, saturated)
 
     def _travel(self, q, duration: float) -> np.ndarray:
         """The quintic from the present goal to ``q`` [rad] in ``duration`` [s], the last move's
@@ -252,8 +259,11 @@ class SimArm(Arm):
             q0 = self.check_limits(traj.q[0])
             self._travel(q0, float(np.max(1.875 * np.abs(q0 - self.goal) / self.max_speed)))
             self._hold(self.settle)
-        self._trim = np.zeros(6)  # a path is tracked with the compensation alone
-        self._hold(lead_in)
+        trim, steps = self._trim.copy(), int(round(lead_in / dt))
+        for k in range(1, steps + 1):  # a path is tracked with the compensation alone: the
+            self._trim = trim * (1 - k / steps)  # last move's sag correction fades out
+            self._step(self.goal)
+        self._trim = np.zeros(6)
         hold = int(round(settle / dt))
         desired = np.vstack([traj.q[1:], np.repeat(traj.q[-1:], hold, axis=0)])
         offsets = [None] * len(desired)
@@ -348,7 +358,7 @@ class SimArm(Arm):
                 break
             load = np.abs(self.data.actuator_force[self._act])
             cap = load / self.kp + self.tick  # [rad] never aim further past than the load explains
-            self._trim = np.where(off, np.clip(self._trim + error, -cap, cap), self._trim)
+            self._ramp_trim(np.where(off, np.clip(self._trim + error, -cap, cap), self._trim))
             rounds += 1
             still = self._wait_still()
         q = self.q
@@ -362,6 +372,17 @@ class SimArm(Arm):
             miss = arrival_error(JOINTS, q - self.goal, self.tick, reasons)
             if miss is not None:
                 raise miss
+
+    def _ramp_trim(self, trim) -> None:
+        """Change the sag correction to ``trim`` [rad] (6,) along a quintic over one natural
+        period of the slowest joint: a step would set the lightly damped base ringing, and it
+        would stop anywhere in its friction band."""
+        start, delta = self._trim.copy(), trim - self._trim
+        steps = max(1, int(np.ceil(self._min_time.max() / PERIODS / self.model.opt.timestep)))
+        for k in range(1, steps + 1):
+            s = k / steps
+            self._trim = start + delta * (10 * s**3 - 15 * s**4 + 6 * s**5)
+            self._step(self.goal)
 
     def _wait_still(self) -> bool:
         """Hold the goal until every joint has been slower than ``still_speed`` for

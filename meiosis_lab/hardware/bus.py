@@ -16,6 +16,7 @@ dynamixel-sdk is imported when a ``Bus`` opens, never at ``import meiosis_lab``.
 
 from __future__ import annotations
 
+import termios
 import threading
 from collections.abc import Mapping, Sequence
 
@@ -96,10 +97,13 @@ class Bus:
         return self._port is not None and self._port.is_open
 
     def close(self) -> None:
-        """Close the port (idempotent)."""
+        """Close the port (idempotent; never raises, even with the adapter gone)."""
         with self._lock:
             if self.is_open:
-                self._port.closePort()
+                try:
+                    self._port.closePort()
+                except (OSError, termios.error):
+                    self._port.is_open = False
 
     def __enter__(self) -> "Bus":
         return self
@@ -279,10 +283,11 @@ class Bus:
                     value, comm, error = call()
                 except IndexError:  # read*ByteTxRx on an error status without data
                     value, comm, error = None, sdk.COMM_RX_CORRUPT, 0
-                except OSError as exc:
+                except (OSError, termios.error) as exc:  # serial.SerialException is an OSError
                     raise PortError(f"{self.port_name} failed while {action} servo "
-                                    f"{servo_id}: {exc}; is the adapter still plugged in?") \
-                        from exc
+                                    f"{servo_id}: the adapter was unplugged or lost power "
+                                    f"({exc}); plug it in, power the servos, and open the "
+                                    f"arm again.") from exc
                 finally:
                     self._port.is_using = False
             if comm == sdk.COMM_SUCCESS:
@@ -302,7 +307,12 @@ class Bus:
                     return self._checked(*taken, servo_id, register, action, tolerate)
                 pause = 0.0  # late_status has waited already
             with self._lock:
-                flush(self._port, pause)
+                try:
+                    flush(self._port, pause)
+                except termios.error as exc:
+                    raise PortError(f"{self.port_name} failed while {action} servo "
+                                    f"{servo_id}: the adapter was unplugged or lost power "
+                                    f"({exc}).") from exc
         cls = CorruptReplyError if failure == sdk.COMM_RX_CORRUPT else NoReplyError
         raise cls(servo_id, register, action, self.retries)
 

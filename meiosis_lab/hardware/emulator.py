@@ -36,6 +36,7 @@ __all__ = ["Emulator", "main"]
 
 _IDLE = 0.005  # [s] longest wait between physics updates
 _BUSY_STEPS = 2  # physics steps at most before answering a packet (the rest catch up later)
+_NICE = -10  # scheduling priority the emulator asks for (lower runs first)
 _STALE = 0.05  # [s] a partial packet older than this is dropped (the servo's receive timeout)
 _SPEEDS = {getattr(termios, n): int(n[1:]) for n in dir(termios)
            if n.startswith("B") and n[1:].isdigit()}
@@ -220,6 +221,15 @@ def _sleep(seconds: float) -> None:
             time.sleep(min(left, 0.001) if left > 0.0015 else 0)
 
 
+def _raise_priority() -> None:
+    """Run ahead of ordinary programs where the system allows it (a real servo does not slow
+    down when the laptop is busy): nice -10 (root or CAP_SYS_NICE), else nothing changes."""
+    try:
+        os.setpriority(os.PRIO_PROCESS, 0, _NICE)
+    except (PermissionError, OSError):
+        pass
+
+
 def main(argv=None) -> int:
     """Start the emulated bus, print ``port: /dev/pts/N``, serve until stopped."""
     parser = argparse.ArgumentParser(prog="python -m meiosis_lab.hardware.emulator",
@@ -233,6 +243,7 @@ def main(argv=None) -> int:
 
     signal.signal(signal.SIGTERM, stop)
     signal.signal(signal.SIGINT, stop)
+    _raise_priority()
     print(f"port: {emulator.port}", flush=True)
     try:
         emulator.serve()

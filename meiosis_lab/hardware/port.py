@@ -22,6 +22,20 @@ def quiet_port_handler(port: str):
     from dynamixel_sdk import PortHandler
 
     class QuietPortHandler(PortHandler):
+        def setupPort(self, cflag_baud):
+            """The SDK's ``setupPort``, with the port opened exclusively (a second program
+            gets a clear error instead of half of the replies)."""
+            import serial
+
+            if self.is_open:
+                self.closePort()
+            self.ser = serial.Serial(port=self.port_name, baudrate=self.baudrate,
+                                     bytesize=serial.EIGHTBITS, timeout=0, exclusive=True)
+            self.is_open = True
+            self.ser.reset_input_buffer()
+            self.tx_time_per_byte = (1000.0 / self.baudrate) * 10.0
+            return True
+
         def readPort(self, length):
             if self.ser.in_waiting == 0:
                 select.select([self.ser.fileno()], [], [], _READ_WAIT)
@@ -72,6 +86,9 @@ def open_hint(port: str, exc: Exception) -> str:
     if "ermission" in text:
         return (f"cannot open {port}: permission denied. Add yourself to the serial group "
                 f"(`sudo usermod -aG dialout $USER`, then log out and in).")
+    if "exclusively lock" in text or "Resource temporarily unavailable" in text:
+        return (f"cannot open {port}: another program has it open (a notebook kernel, `hw "
+                f"scan`, a second RealArm). Close that one (arm.close()) and try again.")
     if "No such file" in text or "could not open" in text:
         return (f"cannot open {port}: no such device. Is the adapter plugged in? Ports: "
                 f"`python -m serial.tools.list_ports`.")

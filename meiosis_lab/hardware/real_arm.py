@@ -12,7 +12,9 @@ Safety rules, in the order a command meets them:
 3. Before torque comes on, each goal is set to the present position, so nothing jumps.
 4. ``emergency_stop`` switches torque off on every servo with one broadcast packet and refuses
    motion until ``resume``. ``close`` (and leaving a ``with`` block, by exception or not)
-   switches torque off and closes the port.
+   parks the arm slowly on its rest pose, then switches torque off and closes the port; a
+   Ctrl-C inside a move or ``follow`` first sets every goal to the present position, so the
+   arm holds where it is, torque on.
 5. An overload or overheating shutdown shows as ``OverloadError`` / ``OverheatingError`` naming
    the joint; ``restore_torque`` writes the torque limits back once the cause is gone.
 
@@ -33,13 +35,14 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import termios
 import time
 
 import numpy as np
 
 from ..arm import (JOINT_NAMES, Arm, MoveRecord, arrival_error, check_holdable, check_path,
                    resample_path, tracking_of)
-from ..errors import ArrivalError, HardwareError, InputError, JointLimitError
+from ..errors import ArrivalError, HardwareError, InputError, JointLimitError, MeiosisError
 from .bus import Bus
 from .bus_errors import CorruptReplyError, NoReplyError, ServoError
 from .calibration import SERVOS, Calibration, load_calibration
@@ -52,6 +55,7 @@ from .units import signed_from_register, speed_to_units
 __all__ = ["RealArm"]
 
 _SATURATED_LOAD = 0.95  # fraction of the maximum torque a servo at its limit reads
+_PARK_SPEED = 0.25  # fraction of ``max_speed`` a park uses
 _HOLD_SLACK = 10  # [ticks] a present reading may lie past a limit (soft stop) when holding it
 _STREAM_PERIOD = 0.02  # [s] between the goals of a streamed move
 
@@ -293,13 +297,24 @@ class RealArm(Arm):
         engaged meanwhile."""
         units = speed_to_units(self.speed_limit)
         t0 = time.monotonic()
-        for k, row in enumerate(rows):
-            if self.stopped:
-                raise HardwareError("the emergency stop was engaged during the move; call "
-                                    "resume() first.")
-            time.sleep(max(0.0, t0 + k * period - time.monotonic()))
-            self.bus.sync_write((CT.GOAL_POSITION, CT.MOVING_SPEED),
-                                {i: (g, units) for i, g in zip(ids, row)})
+        try:
+            for k, row in enumerate(rows):
+                if self.stopped:
+                    raise HardwareError("the emergency stop was engaged during the move; call "
+                                        "resume() first.")
+                time.sleep(max(0.0, t0 + k * period - time.monotonic()))
+                self.bus.sync_write((CT.GOAL_POSITION, CT.MOVING_SPEED),
+                                    {i: (g, units) for i, g in zip(ids, row)})
+        except KeyboardInterrupt:
+            self.hold()
+            raise
+
+    def hold(self) -> None:
+        """Stop where the arm is, torque on: every joint's goal to its present position (after
+        Ctrl-C in a move; the servos would otherwise finish the last goal sent)."""
+        here = self._read_ticks(range(6))
+        self.bus.sync_write(CT.GOAL_POSITION, dict(zip(self.ids[:6], here)))
+        self.goal = np.array([s.angle(t) for s, t in zip(self.servos[:6], here)])
 
     def _correct(self, index, goals, aims, samples) -> bool:
         """Aim each servo at rest that reads a tick or more off its goal past the goal by its
@@ -367,16 +382,38 @@ class RealArm(Arm):
             limit = self._read(servo_id, CT.MAX_TORQUE, tolerate=0x7F)
             self._named(name, lambda: self.bus.write(servo_id, CT.TORQUE_LIMIT, limit))
 
+    def park(self, q=None) -> None:
+        """Move slowly (a quarter of ``speed``) to the rest pose ``q`` [rad] (default the
+        model's ``home``, the arm folded over its base) so that torque can go off safely."""
+        q = np.asarray(self.model.home if q is None else q, dtype=float)
+        present = self.q
+        slow = self.max_speed * _PARK_SPEED  # [rad/s]
+        duration = max(1.0, float(np.max(15 / 8 * np.abs(q - present) / slow)))
+        self.move_joints(q, duration)
+
     def close(self) -> None:
-        """Torque off and close the port; safe to call twice, and after any failure."""
+        """Park the arm slowly on its rest pose (``park``), then torque off and close the port.
+        Safe to call twice, after an emergency stop (no parking then), and after any failure
+        (an unplugged adapter): it never raises."""
         if not self.bus.is_open:
             return
         try:
+            if not self.stopped and self._torque_is_on():
+                try:
+                    self.park()
+                except MeiosisError:
+                    pass  # parking failed (a fault, a refusal): torque off all the same
             self.bus.write(BROADCAST_ID, CT.TORQUE_ENABLE, 0)
-        except HardwareError:
+        except (MeiosisError, OSError, termios.error):
             pass
         finally:
-            self.bus.close()
+            try:
+                self.bus.close()
+            except (MeiosisError, OSError, termios.error):
+                pass
+
+    def _torque_is_on(self) -> bool:
+        return all(self._read(i, CT.TORQUE_ENABLE) for i in self.ids[:6])
 
     # -- internals -------------------------------------------------------------------------
     def _check_servos(self) -> None:

@@ -1,0 +1,78 @@
+"""Lab 13 (the real arm, on the emulated bus) under load: how often it passes.
+
+Runs ``pytest --nbval-lax notebooks/13_real_arm.ipynb`` N times with two CPU burners running
+(plain ``while True`` loops, started here and stopped by their process IDs), then M times with
+the notebook and the burners all pinned to one core (``taskset -c 0``), and prints the counts.
+
+    python benchmarks/lab13_under_load.py [--runs 10] [--pinned 5]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import pathlib
+import shutil
+import subprocess
+import sys
+import time
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+NOTEBOOK = ROOT / "notebooks" / "13_real_arm.ipynb"
+BURN = "while True: pass"
+
+
+def burners(pin: bool, n: int = 2) -> list[subprocess.Popen]:
+    prefix = ["taskset", "-c", "0"] if pin else []
+    return [subprocess.Popen(prefix + [sys.executable, "-c", BURN]) for _ in range(n)]
+
+
+def run_lab(pin: bool) -> tuple[bool, float, str]:
+    """One nbval run of lab 13: (passed, seconds, last line of pytest's output)."""
+    prefix = ["taskset", "-c", "0"] if pin else []
+    env = dict(os.environ, MUJOCO_GL="egl")
+    began = time.monotonic()
+    done = subprocess.run(prefix + [sys.executable, "-m", "pytest", "--nbval-lax", str(NOTEBOOK),
+                                    "-p", "no:cacheprovider", "-q"], cwd=ROOT, env=env,
+                          capture_output=True, text=True)
+    lines = [x for x in done.stdout.splitlines() if x.strip()]
+    return done.returncode == 0, time.monotonic() - began, lines[-1] if lines else ""
+
+
+def series(runs: int, pin: bool) -> int:
+    passed = 0
+    hogs = burners(pin)
+    try:
+        for k in range(runs):
+            ok, took, last = run_lab(pin)
+            passed += ok
+            print(f"  run {k + 1}: {'pass' if ok else 'FAIL'} in {took:.0f} s ({last})", flush=True)
+    finally:
+        for hog in hogs:
+            hog.kill()
+            hog.wait()
+    return passed
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--runs", type=int, default=10, help="runs with two burners")
+    parser.add_argument("--pinned", type=int, default=5, help="runs pinned to core 0")
+    args = parser.parse_args(argv)
+    results = []
+    if args.runs:
+        print(f"lab 13, two CPU burners, {args.runs} runs:", flush=True)
+        results.append(("two burners", series(args.runs, False), args.runs))
+    if args.pinned:
+        if shutil.which("taskset") is None:
+            print("taskset is not installed: the pinned series is skipped")
+        else:
+            print(f"lab 13, pinned to core 0 with two burners, {args.pinned} runs:", flush=True)
+            results.append(("one core, two burners", series(args.pinned, True), args.pinned))
+    for name, passed, runs in results:
+        print(f"{name}: {passed} of {runs} passed")
+    return 0 if all(p == r for _, p, r in results) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
