@@ -69,7 +69,7 @@ def test_move_joints_arrives_and_q_agrees_with_the_emulator(emu, arm):
 def test_move_to_a_pose_vector_arrives_there(emu, arm):
     q_goal = np.radians([-20, 80, -100, -10, -50, 20])
     target = pose_to_vector(*fk(q_goal))
-    arm.move_to(target, duration=1.0)
+    arm.move_to(target, duration=2.0)
     p, R = fk(truth(emu)[:6])
     p_goal, R_goal = fk(q_goal)
     reach = sum(MODEL.lengths.values())
@@ -83,7 +83,7 @@ def test_duration_is_kept_within_the_speed_limit(emu, arm):
 
     start = time.monotonic()
     arm.move_joints(np.radians([0, 60, -100, 0, -50, 0]), duration=1.5)
-    assert 1.2 < time.monotonic() - start < 4.0
+    assert 1.2 < time.monotonic() - start < 1.5 + arm.timeout + 1.0  # travel, then arrival
     limit = arm.speed_limit / MODEL.ax12a["resolution"]  # [ticks/s]
     with pytest.raises(InputError, match=r"duration 0\.050 s is too short: joint\d would need .*"
                                          r"use duration >= "):

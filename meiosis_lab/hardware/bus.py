@@ -51,11 +51,13 @@ class Bus:
         sysfs_root: sysfs folder of USB serial devices (for the FTDI latency check).
         handler: a ``dynamixel_sdk.PortHandler`` (or subclass) to use instead of opening
             ``port``; tests pass one that speaks bytes to emulated servos in memory.
+        exclusive: lock the port, so that another program opening it gets a clear error
+            (``RealArm`` does; bring-up tools such as ``scan`` share it).
     """
 
     def __init__(self, port: str, baudrate: int = 1_000_000, *, retries: int = 3,
                  latency_ms: int | None = None, status_return_level: int = 2,
-                 sysfs_root=SYSFS_USB_SERIAL, handler=None) -> None:
+                 sysfs_root=SYSFS_USB_SERIAL, handler=None, exclusive: bool = False) -> None:
         if retries < 1:
             raise InputError(f"retries = {retries}; it must be at least 1.")
         self.port_name = port
@@ -65,6 +67,7 @@ class Bus:
         self._lock = threading.RLock()
         self._port = handler
         self._ph = None
+        self.exclusive = exclusive
         self.open(baudrate)
 
     # -- port ------------------------------------------------------------------------------
@@ -73,7 +76,7 @@ class Bus:
         sdk = _sdk()
         set_sdk_latency(self.latency_ms)
         if self._port is None:
-            self._port = quiet_port_handler(self.port_name)
+            self._port = quiet_port_handler(self.port_name, self.exclusive)
         self._ph = sdk.Protocol1PacketHandler()
         self.set_baudrate(baudrate)
 

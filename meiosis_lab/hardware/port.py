@@ -3,6 +3,7 @@ replies that come late, and the hints a failed open gets."""
 
 from __future__ import annotations
 
+import fcntl
 import select
 import time
 
@@ -11,7 +12,7 @@ __all__ = ["quiet_port_handler", "late_status", "flush", "open_hint"]
 _READ_WAIT = 0.0005  # [s] longest wait for bytes inside one poll of the SDK's receive loop
 
 
-def quiet_port_handler(port: str):
+def quiet_port_handler(port: str, exclusive: bool = False):
     """A ``PortHandler`` whose reads wait on the descriptor instead of spinning.
 
     dynamixel-sdk's receive loop polls ``readPort`` without pause, keeping a core busy while
@@ -23,14 +24,22 @@ def quiet_port_handler(port: str):
 
     class QuietPortHandler(PortHandler):
         def setupPort(self, cflag_baud):
-            """The SDK's ``setupPort``, with the port opened exclusively (a second program
-            gets a clear error instead of half of the replies)."""
+            """The SDK's ``setupPort``, with a lock on the port: ``exclusive`` (``RealArm``)
+            takes it alone, so a second program gets a clear error instead of half of the
+            replies; a shared one (``scan``, bring-up) coexists with other shared ones."""
             import serial
 
             if self.is_open:
                 self.closePort()
             self.ser = serial.Serial(port=self.port_name, baudrate=self.baudrate,
-                                     bytesize=serial.EIGHTBITS, timeout=0, exclusive=True)
+                                     bytesize=serial.EIGHTBITS, timeout=0)
+            try:  # exclusive: no one else; shared: any number of shared ones, no exclusive
+                fcntl.flock(self.ser.fileno(), (fcntl.LOCK_EX if exclusive else fcntl.LOCK_SH)
+                            | fcntl.LOCK_NB)
+            except OSError as exc:
+                self.ser.close()
+                raise serial.SerialException(f"Could not exclusively lock port "
+                                             f"{self.port_name}: {exc}") from exc
             self.is_open = True
             self.ser.reset_input_buffer()
             self.tx_time_per_byte = (1000.0 / self.baudrate) * 10.0

@@ -52,10 +52,15 @@ from .protocol import BROADCAST_ID
 from .status import ServoStatus, read_status
 from .units import signed_from_register, speed_to_units
 
-__all__ = ["RealArm"]
+__all__ = ["RealArm", "REST"]
 
 _SATURATED_LOAD = 0.95  # fraction of the maximum torque a servo at its limit reads
 _PARK_SPEED = 0.25  # fraction of ``max_speed`` a park uses
+# The rest pose (chosen): upper arm leaning back, elbow folded onto its stop. There gravity
+# presses the elbow into its stop and needs less torque at joints 2 and 5 than their gearbox
+# friction holds (0.024 and 0.017 N m against 0.056 N m; arm.holding_torque), so with torque
+# off the arm stays put instead of falling onto the table.
+REST = np.radians([0.0, 130.0, -150.0, 0.0, -80.0, 0.0])
 _HOLD_SLACK = 10  # [ticks] a present reading may lie past a limit (soft stop) when holding it
 _STREAM_PERIOD = 0.02  # [s] between the goals of a streamed move
 
@@ -78,7 +83,8 @@ class RealArm(Arm):
         payload: mass [kg] held at the tool point (for the hold check).
         kinematic_calibration: None, a ``meiosis_lab.calibration.Calibration`` or its TOML
             path: joint zero offsets [rad] applied at the boundary, link lengths for ``move_to``.
-        **bus_options: passed to ``Bus`` (``retries``, ``latency_ms``).
+        **bus_options: passed to ``Bus`` (``retries``, ``latency_ms``; ``exclusive`` is True:
+            a second program opening the port gets a clear error).
     """
 
     def __init__(self, port: str, baudrate: int = 1_000_000, calibration=None, *, model=None,
@@ -110,7 +116,7 @@ class RealArm(Arm):
         self.goal = None  # [rad] (6,) the last commanded joint angles
         self.last_move = None
         self.stopped = False
-        self.bus = Bus(port, baudrate, **bus_options)
+        self.bus = Bus(port, baudrate, **{"exclusive": True, **bus_options})
         try:
             self._check_servos()
             if configure:
@@ -286,6 +292,8 @@ class RealArm(Arm):
         """Send the quintic path from ``start`` to ``goals`` [ticks] as a goal about every
         ``_STREAM_PERIOD``; each goal lies between start and end, so inside the limits."""
         n = max(1, math.ceil(duration / _STREAM_PERIOD))
+        limits = [self.servos[self.ids.index(i)].tick_limits() for i in ids]
+        start = [min(max(a, lo), hi) for a, (lo, hi) in zip(start, limits)]  # a sag past a stop
         rows = [[round(a + (b - a) * quintic(k / n)) for a, b in zip(start, goals)]
                 for k in range(n + 1)]
         self._send_timed(ids, rows, duration / n)
@@ -383,9 +391,9 @@ class RealArm(Arm):
             self._named(name, lambda: self.bus.write(servo_id, CT.TORQUE_LIMIT, limit))
 
     def park(self, q=None) -> None:
-        """Move slowly (a quarter of ``speed``) to the rest pose ``q`` [rad] (default the
-        model's ``home``, the arm folded over its base) so that torque can go off safely."""
-        q = np.asarray(self.model.home if q is None else q, dtype=float)
+        """Move slowly (a quarter of ``speed``) to the rest pose ``q`` [rad] (default
+        ``REST``) so that torque can go off safely."""
+        q = np.asarray(REST if q is None else q, dtype=float)
         present = self.q
         slow = self.max_speed * _PARK_SPEED  # [rad/s]
         duration = max(1.0, float(np.max(15 / 8 * np.abs(q - present) / slow)))
