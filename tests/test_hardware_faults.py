@@ -94,7 +94,7 @@ def test_a_missing_servo(emu, bus):
     assert [h.id for h in scan(emu.port, baudrates=[1_000_000], ids=range(1, 9))] == [
         1, 2, 3, 4, 5, 7]
     with pytest.raises(NoReplyError, match="joint6: servo 6"):
-        RealArm(emu.port)
+        RealArm(emu.port, exclusive=False)  # the test keeps its own Bus open beside it
     emu.inject(missing=[])
     bus.set_baudrate(1_000_000)
     still_usable(bus)
@@ -124,7 +124,7 @@ def test_overheating_raises_until_the_servo_cools(emu, bus):
 
 
 def test_real_arm_reports_overload_by_joint_and_restores_torque(emu, bus):
-    with RealArm(emu.port) as arm:
+    with RealArm(emu.port, exclusive=False) as arm:  # beside the test's own Bus
         emu.command("overload", id=3)
         with pytest.raises(OverloadError, match="joint3: servo 3.*overload"):
             arm.move_joints(arm.q)
