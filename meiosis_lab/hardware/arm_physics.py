@@ -30,10 +30,6 @@ _MAX_LAG = 0.25  # [s] of simulated time caught up at once; more is dropped (the
 _SATURATED = 0.98  # fraction of the force limit counted as stalled
 _TURNING = 2  # [units of 0.111 rpm] a horn faster than this is turning (Moving stays 1) ...
 _MOVING_HOLD = 0.05  # [s] ... and for this long after, so a swing's reversal is no arrival
-# MuJoCo's friction is a soft constraint that lets a loaded joint creep (a tick in 0.3 s at
-# joint 2); a gearbox does not. A stiffer constraint (numerics only: timeconst [s], impedance):
-_FRICTION_SOLREF = (0.004, 1.0)
-_FRICTION_SOLIMP = (0.99, 0.999, 0.001)
 
 
 class ArmPhysics:
@@ -64,8 +60,6 @@ class ArmPhysics:
         jids = [self.mj.joint(n).id for n in names + ["finger_left"]]
         self.qadr = self.mj.jnt_qposadr[jids]
         self.dadr = self.mj.jnt_dofadr[jids]
-        self.mj.dof_solref[self.dadr] = _FRICTION_SOLREF
-        self.mj.dof_solimp[self.dadr, :3] = _FRICTION_SOLIMP
         self.turned = np.full(7, -np.inf)  # [s] simulated time each horn last turned
         self.scale = self._actuator_scale()  # actuator length per servo coordinate
         self.reduction = np.array([j.reduction for j in self.joints])
