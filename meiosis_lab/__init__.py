@@ -52,6 +52,9 @@ API = {
     "ModelError": (".errors", "ModelError"),
     "HardwareError": (".errors", "HardwareError"),
     "MeiosisWarning": (".errors", "MeiosisWarning"),
+    "ArrivalError": (".errors", "ArrivalError"),
+    "SpeedLimitError": (".errors", "SpeedLimitError"),
+    "TorqueLimitError": (".errors", "TorqueLimitError"),
     # subpackages and modules the labs use
     "accuracy": (".accuracy", None),
     "calibration": (".calibration", None),

@@ -16,6 +16,7 @@ dynamixel-sdk is imported when a ``Bus`` opens, never at ``import meiosis_lab``.
 
 from __future__ import annotations
 
+import termios
 import threading
 from collections.abc import Mapping, Sequence
 
@@ -50,11 +51,13 @@ class Bus:
         sysfs_root: sysfs folder of USB serial devices (for the FTDI latency check).
         handler: a ``dynamixel_sdk.PortHandler`` (or subclass) to use instead of opening
             ``port``; tests pass one that speaks bytes to emulated servos in memory.
+        exclusive: lock the port, so that another program opening it gets a clear error
+            (``RealArm`` does; bring-up tools such as ``scan`` share it).
     """
 
     def __init__(self, port: str, baudrate: int = 1_000_000, *, retries: int = 3,
                  latency_ms: int | None = None, status_return_level: int = 2,
-                 sysfs_root=SYSFS_USB_SERIAL, handler=None) -> None:
+                 sysfs_root=SYSFS_USB_SERIAL, handler=None, exclusive: bool = False) -> None:
         if retries < 1:
             raise InputError(f"retries = {retries}; it must be at least 1.")
         self.port_name = port
@@ -64,6 +67,7 @@ class Bus:
         self._lock = threading.RLock()
         self._port = handler
         self._ph = None
+        self.exclusive = exclusive
         self.open(baudrate)
 
     # -- port ------------------------------------------------------------------------------
@@ -72,7 +76,7 @@ class Bus:
         sdk = _sdk()
         set_sdk_latency(self.latency_ms)
         if self._port is None:
-            self._port = quiet_port_handler(self.port_name)
+            self._port = quiet_port_handler(self.port_name, self.exclusive)
         self._ph = sdk.Protocol1PacketHandler()
         self.set_baudrate(baudrate)
 
@@ -96,10 +100,13 @@ class Bus:
         return self._port is not None and self._port.is_open
 
     def close(self) -> None:
-        """Close the port (idempotent)."""
+        """Close the port (idempotent; never raises, even with the adapter gone)."""
         with self._lock:
             if self.is_open:
-                self._port.closePort()
+                try:
+                    self._port.closePort()
+                except (OSError, termios.error):
+                    self._port.is_open = False
 
     def __enter__(self) -> "Bus":
         return self
@@ -151,6 +158,37 @@ class Bus:
             return register.from_bytes(data), error
 
         return self._transact(call, servo_id, register, "reading", tolerate, late=late)
+
+    def read_span(self, servo_id: int, registers: Sequence[Register], *,
+                  tolerate: int = 0) -> list[int]:
+        """Read several registers of one servo in one READ, from the first register's address
+        to the end of the last (registers in address order; gaps between them are read and
+        dropped). Returns one value per register (unsigned, as on the wire)."""
+        _check_id(servo_id, broadcast=False)
+        regs = tuple(registers)
+        first = regs[0].address
+        length = regs[-1].address + regs[-1].size - first
+        if any(b.address < a.address + a.size for a, b in zip(regs, regs[1:])) or length > 60:
+            raise InputError(f"read_span takes registers in address order within 60 bytes; got "
+                             f"{[r.name for r in regs]}.")
+
+        def parse(data):
+            return [r.from_bytes(bytes(data[r.address - first:r.address - first + r.size]))
+                    for r in regs]
+
+        def call():
+            data, comm, error = self._ph.readTxRx(self._port, servo_id, first, length)
+            if comm == _sdk().COMM_SUCCESS and len(data) != length:
+                return (None, comm, error) if error else (None, _sdk().COMM_RX_CORRUPT, 0)
+            return (parse(data) if comm == _sdk().COMM_SUCCESS else None), comm, error
+
+        def late(status):
+            data, error = bytes(status[5:-1]), status[4]
+            if len(data) != length:
+                return (None, error) if error else None
+            return parse(data), error
+
+        return self._transact(call, servo_id, regs[0], "reading", tolerate, late=late)
 
     def read_each(self, servo_ids: Sequence[int], register: Register) -> list[int]:
         """Read one register of several servos, one READ each (the AX-12A has no SYNC_READ)."""
@@ -248,10 +286,11 @@ class Bus:
                     value, comm, error = call()
                 except IndexError:  # read*ByteTxRx on an error status without data
                     value, comm, error = None, sdk.COMM_RX_CORRUPT, 0
-                except OSError as exc:
+                except (OSError, termios.error) as exc:  # serial.SerialException is an OSError
                     raise PortError(f"{self.port_name} failed while {action} servo "
-                                    f"{servo_id}: {exc}; is the adapter still plugged in?") \
-                        from exc
+                                    f"{servo_id}: the adapter was unplugged or lost power "
+                                    f"({exc}); plug it in, power the servos, and open the "
+                                    f"arm again.") from exc
                 finally:
                     self._port.is_using = False
             if comm == sdk.COMM_SUCCESS:
@@ -271,7 +310,12 @@ class Bus:
                     return self._checked(*taken, servo_id, register, action, tolerate)
                 pause = 0.0  # late_status has waited already
             with self._lock:
-                flush(self._port, pause)
+                try:
+                    flush(self._port, pause)
+                except termios.error as exc:
+                    raise PortError(f"{self.port_name} failed while {action} servo "
+                                    f"{servo_id}: the adapter was unplugged or lost power "
+                                    f"({exc}).") from exc
         cls = CorruptReplyError if failure == sdk.COMM_RX_CORRUPT else NoReplyError
         raise cls(servo_id, register, action, self.retries)
 
