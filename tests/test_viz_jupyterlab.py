@@ -134,8 +134,11 @@ def test_run_all_keeps_the_out_of_reach_message_and_the_sliders_match_the_view(l
     assert "out of reach" in box.inner_text()  # lab 00's unreachable pose, after Run All
     n, _, _, message, q = state(page)
     assert "cannot go to" in message
-    shown = [float(s.replace("−", "-")) for s in
-             box.locator(".widget-slider .widget-readout").all_inner_texts()[:6]]
+    readouts = box.locator(".widget-slider .widget-readout")
+    deadline = time.monotonic() + 30  # a busy machine draws the readouts late
+    while time.monotonic() < deadline and not all(t.strip() for t in readouts.all_inner_texts()[:6]):
+        time.sleep(0.2)
+    shown = [float(s.replace("−", "-")) for s in readouts.all_inner_texts()[:6]]
     np.testing.assert_allclose(shown, q, atol=0.051)  # after animate: the sliders show the view
 
 
