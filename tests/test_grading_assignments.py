@@ -76,16 +76,15 @@ def test_half_right_answer_earns_part_of_the_points(tmp_path, stem, name, answer
 
 
 def test_forbidden_names_of_the_high_school_assignments_are_kit_callables_the_solutions_avoid():
-    import importlib
     import re
 
-    from meiosis_lab.grading.forbidden import FORBIDDEN
+    from meiosis_lab.grading.forbidden import FORBIDDEN, resolve
     from instructor.solutions import answers
 
     for stem in ("two_link_fk", "two_link_ik", "pose_vectors", "draw_a_shape"):
         assert FORBIDDEN[stem], stem
         for dotted in FORBIDDEN[stem]:
-            module, _, name = dotted.rpartition(".")
-            assert callable(getattr(importlib.import_module(module), name)), dotted
+            owner, name = resolve(dotted)  # a module's function or a class's method
+            assert callable(getattr(owner, name)), dotted
             short = re.escape(name)
             assert not any(re.search(rf"\b(ml|meiosis_lab)\.{short}\(", block) for block in answers(stem)), dotted
