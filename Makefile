@@ -1,30 +1,50 @@
-# MEIOSIS Lab: `make test` and `make lab` set everything up from scratch on a machine with Python.
+# MEIOSIS Lab: `make lab` and `make test` set everything up from scratch on a machine with Python 3.11.
+# make lab   the classroom set (environment.txt) and the kit, then JupyterLab on lab 00 in work/
+# make test  adds the development set (environment-dev.txt, the kit editable), then every test
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
-STAMP  := $(VENV)/.installed
+PIP    := $(BIN)/python -m pip install --no-compile --progress-bar on
+# the files the installed (non-editable) kit is built from: a change reinstalls it for `make lab`
+KIT    := $(shell find meiosis_lab models notebooks assignments -type f -not -path '*/__pycache__/*' \
+                 -not -path '*/.ipynb_checkpoints/*' 2>/dev/null)
 
-.PHONY: setup test lab bench demo clean
+.PHONY: setup lab-setup test lab bench demo clean
 
-setup: $(STAMP)
+setup: $(VENV)/.dev
+lab-setup: $(VENV)/.kit
 
-$(STAMP): environment.txt pyproject.toml setup.py
+$(VENV)/.lab: environment.txt
+	@echo "== 1/2 the classroom set (environment.txt) into $(VENV)"
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -r environment.txt
-	$(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -e .
-	touch $(STAMP)
+	$(PIP) --upgrade pip
+	$(PIP) -r environment.txt
+	touch $@
 
-test: $(STAMP)
+# the kit itself, for the classroom: a plain install (the course's copy of the package); skipped
+# where `make test` installed it editable
+$(VENV)/.kit: $(VENV)/.lab pyproject.toml setup.py $(KIT)
+	@echo "== 2/2 the kit (meiosis-lab)"
+	if [ -f $(VENV)/.dev ]; then echo "the kit is installed editable (make test): nothing to do"; \
+	else $(PIP) --no-deps --no-build-isolation . && rm -rf build; fi
+	touch $@
+
+$(VENV)/.dev: $(VENV)/.lab environment-dev.txt pyproject.toml setup.py
+	@echo "== the development set (environment-dev.txt) and the kit, editable"
+	$(PIP) -r environment-dev.txt
+	$(PIP) --no-deps --no-build-isolation -e .
+	touch $@ $(VENV)/.kit
+
+test: $(VENV)/.dev
 	MUJOCO_GL=egl $(BIN)/python -m pytest tests notebooks $(wildcard assignments) --nbval-lax -p no:cacheprovider
 
-lab: $(STAMP)
-	MUJOCO_GL=egl $(BIN)/jupyter lab --notebook-dir=notebooks $$([ "$$(id -u)" = 0 ] && echo --allow-root)
+lab: $(VENV)/.kit
+	MUJOCO_GL=egl $(BIN)/python -m meiosis_lab lab --folder work
 
-demo: $(STAMP)
+demo: $(VENV)/.kit
 	MUJOCO_GL=egl $(BIN)/python -m meiosis_lab demo --out out/demo
 
-bench: $(STAMP)
+bench: $(VENV)/.dev
 	for script in benchmarks/*.py; do MUJOCO_GL=egl $(BIN)/python $$script || exit 1; done
 
 clean:

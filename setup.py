@@ -1,4 +1,9 @@
-"""Ship ``models/`` inside the wheel, so ``pip install .`` carries the arm's MJCF with it."""
+"""Ship the arm's model and the course inside the wheel.
+
+``pip install .`` carries ``models/`` (the MJCF) as ``meiosis_lab/models`` and the course
+(``notebooks/`` with ``notebooks/img``, and ``assignments/``) as ``meiosis_lab/course``, so
+``meiosis-lab lab`` works from a plain pip install with no checkout.
+"""
 
 import pathlib
 import shutil
@@ -6,13 +11,21 @@ import shutil
 from setuptools import setup
 from setuptools.command.build_py import build_py
 
+ROOT = pathlib.Path(__file__).parent
+# source folder -> folder inside the package, and what is left out
+SHIPPED = {
+    "models": ("models", ("*.md",)),
+    "notebooks": ("course/notebooks", (".ipynb_checkpoints", "__pycache__")),
+    "assignments": ("course/assignments", (".ipynb_checkpoints", "__pycache__")),
+}
 
-class BuildWithModels(build_py):
+
+class BuildWithData(build_py):
     def run(self):
         super().run()
-        source = pathlib.Path(__file__).parent / "models"
-        target = pathlib.Path(self.build_lib) / "meiosis_lab" / "models"
-        shutil.copytree(source, target, dirs_exist_ok=True, ignore=shutil.ignore_patterns("*.md"))
+        for source, (inside, ignore) in SHIPPED.items():
+            target = pathlib.Path(self.build_lib) / "meiosis_lab" / inside
+            shutil.copytree(ROOT / source, target, dirs_exist_ok=True, ignore=shutil.ignore_patterns(*ignore))
 
 
-setup(cmdclass={"build_py": BuildWithModels})
+setup(cmdclass={"build_py": BuildWithData})

@@ -9,9 +9,6 @@ from __future__ import annotations
 
 import argparse
 import importlib
-import os
-import pathlib
-import subprocess
 import sys
 
 from .errors import MeiosisError
@@ -20,28 +17,16 @@ __all__ = ["main", "build_parser"]
 
 # command -> module that provides ``add_arguments(parser)`` and ``run(args) -> int``
 COMMANDS = {
+    "lab": ("meiosis_lab.course", "copy the course to a working folder and open lab 00 in JupyterLab"),
     "demo": ("meiosis_lab.demo", "write MEIOSIS in simulation; save a PNG and an HTML animation"),
     "grade": ("meiosis_lab.grading.command", "grade a folder of submitted notebooks with nbval"),
     "hw": ("meiosis_lab.hardware.command", "bring up the real arm: scan, set-id, calibrate, emulate"),
 }
 
 
-def _lab(args) -> int:
-    folder = pathlib.Path(args.folder)
-    if not folder.is_dir():
-        raise MeiosisError(f"no course folder at {folder}; run from the repository or give --folder.")
-    command = [sys.executable, "-m", "jupyter", "lab", f"--notebook-dir={folder}"]
-    if hasattr(os, "geteuid") and os.geteuid() == 0:
-        command.append("--allow-root")  # JupyterLab refuses root without it (containers, CI boxes)
-    return subprocess.call(command)
-
-
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="meiosis-lab", description=__doc__.splitlines()[0])
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    lab = commands.add_parser("lab", help="open the course in JupyterLab")
-    lab.add_argument("--folder", default="notebooks", help="the course folder (default: notebooks)")
-    lab.set_defaults(run=_lab)
     for name, (module, help_text) in COMMANDS.items():
         try:
             target = importlib.import_module(module)

@@ -32,16 +32,20 @@ def add_arguments(parser) -> None:
 
 
 def find_assignment(name: str) -> pathlib.Path:
-    """The assignment notebook ``name`` names: a path, or ``assignments/<name>.ipynb``."""
+    """The assignment notebook ``name`` names: a path, or ``<name>.ipynb`` in ``assignments/`` of the
+    current folder, of the checkout, or of the installed package (the wheel carries them)."""
     path = pathlib.Path(name)
     if path.is_file():
         return path
     stem = path.stem if path.suffix == ".ipynb" else path.name
-    for folder in (pathlib.Path.cwd() / "assignments", pathlib.Path(__file__).resolve().parents[2] / "assignments"):
+    package = pathlib.Path(__file__).resolve().parents[1]
+    folders = [pathlib.Path.cwd() / "assignments", package.parent / "assignments", package / "course" / "assignments"]
+    for folder in folders:
         if (folder / f"{stem}.ipynb").is_file():
             return folder / f"{stem}.ipynb"
-    raise MeiosisError(f"no assignment {name!r}: give a notebook path or a name in assignments/ "
-                       f"(rotations, forward_kinematics, inverse_kinematics, jacobian).")
+    known = sorted({p.stem for folder in folders if folder.is_dir() for p in folder.glob("*.ipynb")})
+    raise MeiosisError(f"no assignment {name!r}: give a notebook path or one of the assignments "
+                       f"({', '.join(known) or 'none found: reinstall meiosis-lab'}).")
 
 
 def run(args) -> int:

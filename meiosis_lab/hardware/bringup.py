@@ -13,7 +13,6 @@ Calibration is two steps per servo, with torque off so the joints move by hand:
 from __future__ import annotations
 
 import dataclasses
-import termios
 from collections.abc import Callable, Iterable
 
 from ..errors import HardwareError, InputError
@@ -50,23 +49,33 @@ class ScanProgress:
     found: tuple
 
 
+# Bus speeds [bit/s] an AX-12A can be set to that every serial adapter driver offers; used where
+# the termios module (Linux and macOS) is not there to list the system's speeds (Windows).
+_COMMON_BAUDRATES = (1_000_000, 500_000, 400_000, 250_000, 200_000, 115_200, 57_600, 19_200, 9_600)
+
+
 def scan_baudrates() -> tuple[int, ...]:
     """Bus speeds [bit/s] both an AX-12A (2 Mbps / (n + 1), at most 1 Mbps, within 3 %) and
-    dynamixel-sdk accept, fastest first."""
+    dynamixel-sdk accept, fastest first (on Windows: the common ones, ``_COMMON_BAUDRATES``)."""
+    try:
+        import termios  # Linux and macOS only; imported here so the package imports on Windows
+    except ImportError:
+        return tuple(r for r in _COMMON_BAUDRATES if _ax12_accepts(r))
     from dynamixel_sdk import PortHandler
 
     handler = PortHandler("")
     rates = sorted({int(n[1:]) for n in dir(termios) if n.startswith("B") and n[1:].isdigit()},
                    reverse=True)
-    usable = []
-    for bps in (r for r in rates if 9600 <= r <= 1_000_000):
-        try:
-            baud_register_for(bps)
-        except InputError:
-            continue
-        if handler.getCFlagBaud(bps) > 0:
-            usable.append(bps)
-    return tuple(usable)
+    return tuple(bps for bps in rates
+                 if 9600 <= bps <= 1_000_000 and _ax12_accepts(bps) and handler.getCFlagBaud(bps) > 0)
+
+
+def _ax12_accepts(bps: int) -> bool:
+    try:
+        baud_register_for(bps)
+    except InputError:
+        return False
+    return True
 
 
 def scan(port: str, baudrates: Iterable[int] | None = None, ids: Iterable[int] = range(254),

@@ -41,7 +41,8 @@ class Bus:
     """A serial port with AX-12A servos on it.
 
     Args:
-        port: serial device, e.g. ``/dev/ttyUSB0`` or an emulated bus's ``/dev/pts/N``.
+        port: serial device, e.g. ``/dev/ttyUSB0`` (Linux), ``COM3`` (Windows),
+                ``/dev/tty.usbserial-*`` (macOS), or an emulated bus's ``/dev/pts/N``.
         baudrate: bus speed [bit/s]; one dynamixel-sdk accepts (AX-12A default 1 000 000).
         retries: attempts per transaction on a missing or corrupt reply (at least 1).
         latency_ms: dynamixel-sdk's ``LATENCY_TIMER`` [ms]; None chooses from the adapter.

@@ -18,7 +18,7 @@ def add_arguments(parser) -> None:
     """The sub-commands and options of ``meiosis-lab hw``."""
     hw = parser.add_subparsers(dest="hw", required=True, metavar="ACTION")
     scan = hw.add_parser("scan", help="ping IDs 0-253 at every bus speed")
-    scan.add_argument("port", help="serial device, e.g. /dev/ttyUSB0")
+    scan.add_argument("port", help="serial device: /dev/ttyUSB0 (Linux), COM3 (Windows), /dev/tty.usbserial-* (macOS)")
     scan.add_argument("--baudrate", type=int, action="append",
                       help="bus speed to try [bit/s] (repeatable; default: all an AX-12A has)")
     set_id = hw.add_parser("set-id", help="give one servo a new ID (plug in that servo alone)")

@@ -73,6 +73,7 @@ def open_hint(port: str, exc: Exception) -> str:
         return (f"cannot open {port}: permission denied. Add yourself to the serial group "
                 f"(`sudo usermod -aG dialout $USER`, then log out and in).")
     if "No such file" in text or "could not open" in text:
-        return (f"cannot open {port}: no such device. Is the adapter plugged in? Ports: "
-                f"`python -m serial.tools.list_ports`.")
+        return (f"cannot open {port}: no such device. Is the adapter plugged in? The port is named "
+                f"/dev/ttyUSB0 on Linux, COM3 (or another COM number) on Windows and "
+                f"/dev/tty.usbserial-* on macOS; list them: `python -m serial.tools.list_ports`.")
     return f"cannot open {port}: {exc}"

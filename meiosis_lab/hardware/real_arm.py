@@ -59,7 +59,8 @@ class RealArm(Arm):
     """The MEIOSIS arm on a serial port.
 
     Args:
-        port: serial device (``/dev/ttyUSB0``) or an emulated bus's ``/dev/pts/N``.
+        port: serial device (``/dev/ttyUSB0`` on Linux, ``COM3`` on Windows,
+                ``/dev/tty.usbserial-*`` on macOS) or an emulated bus's ``/dev/pts/N``.
         baudrate: bus speed [bit/s].
         calibration: a ``Calibration``, a TOML path, or None for ``Calibration.default``.
         model: an ``ArmModel`` (default: the kit's model).
