@@ -33,6 +33,10 @@ $(VENV)/.dev: $(VENV)/.lab environment-dev.txt pyproject.toml setup.py
 	@echo "== the development set (environment-dev.txt) and the kit, editable"
 	$(PIP) -r environment-dev.txt
 	$(PIP) --no-deps --no-build-isolation -e .
+	@# an editable install skips the wheel's data files: the Jupyter settings of meiosis_lab/jupyter/
+	install -D -m 644 meiosis_lab/jupyter/overrides.json $(VENV)/share/jupyter/lab/settings/overrides.json
+	install -D -m 644 meiosis_lab/jupyter/meiosis_lab.json \
+		$(VENV)/etc/jupyter/jupyter_server_config.d/meiosis_lab.json
 	touch $@ $(VENV)/.kit
 
 test: $(VENV)/.dev

@@ -28,4 +28,10 @@ class BuildWithData(build_py):
             shutil.copytree(ROOT / source, target, dirs_exist_ok=True, ignore=shutil.ignore_patterns(*ignore))
 
 
-setup(cmdclass={"build_py": BuildWithData})
+# JupyterLab and Jupyter server settings for every server in the environment (meiosis_lab/jupyter/README.md)
+DATA_FILES = [
+    ("share/jupyter/lab/settings", ["meiosis_lab/jupyter/overrides.json"]),
+    ("etc/jupyter/jupyter_server_config.d", ["meiosis_lab/jupyter/meiosis_lab.json"]),
+]
+
+setup(cmdclass={"build_py": BuildWithData}, data_files=DATA_FILES)

@@ -144,6 +144,11 @@ def test_fresh_pip_install_opens_lab_00_with_no_checkout(fresh_install, tmp_path
         assert status == 200
         save_through_server(base, token, "notebooks/reopened.ipynb")
         assert "run this cell again" in (folder / "notebooks" / "reopened.ipynb").read_text()
+        prefix = fresh_install.parent.parent
+        settings = json.loads((prefix / "share/jupyter/lab/settings/overrides.json").read_text())
+        assert settings["@jupyterlab/notebook-extension:tracker"]["autoStartDefaultKernel"] is True
+        server = json.loads((prefix / "etc/jupyter/jupyter_server_config.d/meiosis_lab.json").read_text())
+        assert server["FileContentsManager"]["pre_save_hook"] == "meiosis_lab.course.forget_live_views"
     finally:
         os.killpg(server.pid, signal.SIGTERM)
         server.wait(timeout=30)
@@ -168,6 +173,22 @@ def test_binder_and_the_hub_image_install_the_classroom_set():
     requirements = (ROOT / "binder" / "requirements.txt").read_text()
     assert "-r ../environment.txt" in requirements
     post_build = (ROOT / "binder" / "postBuild").read_text()
-    assert "pip install" in post_build and "forget_live_views" in post_build
+    assert "pip install" in post_build and " ." in post_build
     assert os.access(ROOT / "binder" / "postBuild", os.X_OK)
     assert (ROOT / "binder" / "runtime.txt").read_text().strip().startswith("python-3.11")
+
+
+def test_the_z2jh_config_copies_the_course_with_our_command_and_opens_lab_00():
+    import yaml
+
+    from meiosis_lab.cli import build_parser
+    from meiosis_lab.course import FIRST_LAB
+
+    values = yaml.safe_load((ROOT / "deploy" / "config.yaml").read_text())
+    single = values["singleuser"]
+    command = single["lifecycleHooks"]["postStart"]["exec"]["command"]
+    assert command[0] == "meiosis-lab"
+    args = build_parser().parse_args(command[1:])
+    assert args.copy_only and args.folder == "/home/jovyan/meiosis-lab"
+    assert single["defaultUrl"] == f"/lab/tree/meiosis-lab/{FIRST_LAB}"
+    assert single["memory"]["limit"] and single["cpu"]["limit"]
