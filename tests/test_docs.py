@@ -115,4 +115,4 @@ def test_the_guide_has_its_diagrams_and_links():
 
 def test_the_kit_is_open_source_under_mit():
     assert (ROOT / "LICENSE").read_text().startswith("MIT License")
-    assert 'license = { text = "MIT" }' in (ROOT / "pyproject.toml").read_text()
+    assert 'license = "MIT"' in (ROOT / "pyproject.toml").read_text()  # SPDX expression (PEP 639)
