@@ -3,7 +3,7 @@
 # The single-user image is built from this repository by repo2docker (binder/ holds its files):
 #   jupyter-repo2docker --no-run --user-name jovyan --image-name registry.example.org/meiosis-lab:0.1.0 .
 # Sizes come from measurement (docs/jupyterhub.md, "Sizing", benchmarks/classroom_sizing.py): one
-# student with lab 00, lab 11 and lab 13 open, each at its peak, uses 0.68 GiB (PSS); a lab costs
+# student with lab 00, lab 11 and lab 13 open, each at its peak, uses 0.78 GiB (PSS); a lab costs
 # 1-17 CPU seconds to run top to bottom and 0.001-0.002 of a core while the student reads.
 hub:
   config:
@@ -26,7 +26,7 @@ singleuser:
     guarantee: 0.1       # a class mostly reads and types (0.002 of a core idle); labs run in bursts
     limit: 1
   memory:
-    guarantee: 700M      # three labs open at their peaks: 0.68 GiB measured
+    guarantee: 800M      # three labs open at their peaks: 0.78 GiB measured
     limit: 2G            # headroom for lab 09's workspace cloud and a restarted kernel
   storage:
     capacity: 1Gi        # the course copy is a few MB; students' notebooks stay small (no widget state)

@@ -10,6 +10,7 @@ import socket
 import subprocess
 import sys
 import time
+import urllib.parse
 import urllib.request
 
 import nbformat
@@ -173,6 +174,8 @@ def test_meiosis_lab_lab_serves_lab_00_on_loopback_and_saves_without_live_views(
         base = f"http://127.0.0.1:{port}"
         status, model = _wait_for(f"{base}/api/contents/{course.FIRST_LAB}?content=0", token)
         assert status == 200 and model["name"] == "00_welcome.ipynb"
+        with urllib.request.urlopen(f"{base}/?token={token}", timeout=30) as reply:  # JupyterLab opens on lab 00
+            assert urllib.parse.urlparse(reply.url).path == f"/lab/tree/{course.FIRST_LAB}"
         save_through_server(base, token, "notebooks/saved.ipynb")
         saved = json.loads((folder / "notebooks" / "saved.ipynb").read_text())
         assert course.RERUN_NOTE in json.dumps(saved) and course.WIDGET_VIEW not in json.dumps(saved)

@@ -147,8 +147,8 @@ def test_fresh_pip_install_opens_lab_00_with_no_checkout(fresh_install, tmp_path
         prefix = fresh_install.parent.parent
         settings = json.loads((prefix / "share/jupyter/lab/settings/overrides.json").read_text())
         assert settings["@jupyterlab/notebook-extension:tracker"]["autoStartDefaultKernel"] is True
-        server = json.loads((prefix / "etc/jupyter/jupyter_server_config.d/meiosis_lab.json").read_text())
-        assert server["FileContentsManager"]["pre_save_hook"] == "meiosis_lab.course.forget_live_views"
+        hook = json.loads((prefix / "etc/jupyter/jupyter_server_config.d/meiosis_lab.json").read_text())
+        assert hook["FileContentsManager"]["pre_save_hook"] == "meiosis_lab.course.forget_live_views"
     finally:
         os.killpg(server.pid, signal.SIGTERM)
         server.wait(timeout=30)
