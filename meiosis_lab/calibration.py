@@ -31,6 +31,7 @@ import numpy as np
 
 from .atomic import write_atomic
 from .chain_table import CHAIN
+from .checks import as_array, as_instance, as_number, as_path
 from .errors import InputError, ModelError
 from .kinematics import check_q, kinematics_for
 from .model import LENGTHS, load_model
@@ -55,7 +56,9 @@ def chain(q, lengths, tip):
     """Marker tip (..., 3) [m], rotation (..., 3, 3) and parameter Jacobian (..., 3, 13) of
     the chain ``T1 = Rz(q1) ... T6 = T5 Ry(q6)`` with ``lengths`` (6,) [m] and a tip ``tip`` [m]
     along the tool's y axis, at true angles ``q`` (..., 6) [rad]."""
-    q = np.asarray(q, dtype=float)
+    q = check_q(q)
+    lengths = as_array("lengths", lengths, (6,), "link lengths lb..l5 [m]", largest=100.0)
+    tip = as_number("tip", tip, "the marker tip along the tool's y axis [m]", -100.0, 100.0)
     vectors = [np.array(CHAIN.link_vector(i, float(v)), float) for i, v in enumerate(lengths)]
     T = np.broadcast_to(np.eye(3), q.shape[:-1] + (3, 3))
     frames, origins, p = [], [], np.zeros(q.shape[:-1] + (3,)) + vectors[0]   # r1
@@ -136,7 +139,16 @@ def calibrate(q, points, rotations=None, model=None, params=ARM, sigma_p: float 
         rcond: relative singular value below which a combination counts as undetermined.
     """
     q = check_q(q)
-    points = np.asarray(points, dtype=float)
+    points = as_array("points", points, None, "measured marker-tip points (K, 3) [m]")
+    if not isinstance(params, (list, tuple)) or not all(isinstance(p, str) for p in params):
+        raise InputError(f"params must be a list of names from {PARAMETERS}, got {params!r}.")
+    sigma_p = as_number("sigma_p", sigma_p, "a position noise [m]", 0.0, 1.0, above=True)
+    sigma_r = as_number("sigma_r", sigma_r, "a rotation noise [rad]", 0.0, 10.0)
+    rcond = as_number("rcond", rcond, "a relative singular value", 0.0, 1.0, above=True)
+    iterations = int(as_number("iterations", iterations, "a number of iterations", 1, 1000))
+    if rotations is not None and not sigma_r > 0:
+        raise InputError("sigma_r must be a positive rotation noise [rad] to weight the "
+                         "rotations; got 0.")
     if q.ndim != 2 or points.shape != (len(q), 3) or not np.isfinite(points).all() or \
             (rotations is not None and check_rotation(rotations).shape != (len(q), 3, 3)):
         raise InputError(f"give K reported configurations q (K, 6) [rad], K measured points "
@@ -214,10 +226,21 @@ def validate(calibration: Calibration, q, points, rotations=None) -> dict:
     and, with rotations, ``orientation`` eigen angles [rad] (K,), and their maxima."""
     from .rotations import eigen_angle
 
+    calibration = _calibration(calibration)
     point, R = calibration.tool(q)
-    out = {"position": np.linalg.norm(np.asarray(points, float) - point, axis=-1)}
+    points = as_array("points", points, (None, 3), "measured marker-tip points (K, 3) [m]")
+    if points.shape != point.reshape(-1, 3).shape:
+        raise InputError(f"points must be one measured point a configuration: {len(points)} "
+                         f"points for q of shape {np.shape(point)[:-1]}.")
+    out = {"position": np.linalg.norm(points - point.reshape(-1, 3), axis=-1)}
     if rotations is not None:
-        out["orientation"] = eigen_angle(np.asarray(rotations, float), R)
+        rotations = check_rotation(rotations, "rotations")
+        if rotations.shape != (len(points), 3, 3):
+            raise InputError(f"rotations must be one rotation a point, shape "
+                             f"({len(points)}, 3, 3); got {rotations.shape}.")
+        out["orientation"] = eigen_angle(rotations, R.reshape(-1, 3, 3))
+    if not len(points):
+        raise InputError("validate needs at least one measurement; got none.")
     out.update({f"max_{k}": float(v.max()) for k, v in list(out.items())})
     return out
 
@@ -236,6 +259,7 @@ def apply_calibration(calibration: Calibration, model=None):
     are not lengths: add ``calibration.offsets`` to reported angles (``Calibration.tool``)."""
     import mujoco
 
+    calibration = _calibration(calibration)
     arm = kinematics_for(model).model
     spec = mujoco.MjSpec.from_file(str(arm.path))
     L0, tip0 = _nominal(model)
@@ -258,7 +282,8 @@ def save(calibration: Calibration, path) -> pathlib.Path:
     atomically (``atomic.write_atomic``)."""
     import tomli_w
 
-    path = pathlib.Path(path)
+    calibration = _calibration(calibration)
+    path = as_path("path", path)
     doc = {"offsets": {f"joint{i + 1}": float(v) for i, v in enumerate(calibration.offsets)},
            "lengths": {**{k: float(v) for k, v in calibration.lengths.items()},
                        "marker_tip": float(calibration.tip)},
@@ -276,21 +301,41 @@ def load(path) -> Calibration:
         import tomllib
     except ImportError:  # Python < 3.11
         import tomli as tomllib  # type: ignore[no-redef]
-    path = pathlib.Path(path)
+    path = as_path("path", path)
     try:
         doc = tomllib.loads(path.read_text())
         offsets = np.array([float(doc["offsets"][f"joint{i}"]) for i in range(1, 7)])
         lengths = {n: float(doc["lengths"][n]) for n in LENGTHS}
         tip = float(doc["lengths"]["marker_tip"])
-    except (OSError, KeyError, ValueError, TypeError) as exc:
+        fit = doc.get("fit", {})
+        calibration = Calibration(
+            offsets, lengths, tip, float(doc.get("frame", {}).get("base_yaw", 0.0)),
+            std=np.array(fit.get("std", [0.0] * len(PARAMETERS)), float),
+            residual=float(fit.get("residual_m", 0.0)), rank=int(fit.get("rank", 13)),
+            condition=float(fit.get("condition", 1.0)),
+            unidentifiable=list(fit.get("unidentifiable", [])))
+    except (OSError, KeyError, ValueError, TypeError, AttributeError) as exc:
         raise InputError(f"{path} is not a calibration file ([offsets] joint1..joint6 in rad, "
                          f"[lengths] lb..l5 and marker_tip in m): {exc!r}.") from exc
-    fit = doc.get("fit", {})
-    return Calibration(offsets, lengths, tip, float(doc.get("frame", {}).get("base_yaw", 0.0)),
-                       std=np.array(fit.get("std", [0.0] * len(PARAMETERS)), float),
-                       residual=float(fit.get("residual_m", 0.0)), rank=int(fit.get("rank", 13)),
-                       condition=float(fit.get("condition", 1.0)),
-                       unidentifiable=list(fit.get("unidentifiable", [])))
+    return _calibration(calibration, path)
+
+
+def _calibration(calibration, where=None) -> Calibration:
+    """``calibration`` if it is a ``Calibration`` of finite offsets (6,) [rad], lengths lb..l5
+    and tip [m], else ``InputError`` (``where``: the file it was read from)."""
+    calibration = as_instance("calibration", calibration, Calibration,
+                              "a Calibration (from calibrate or load)")
+    source = f" read from {where}" if where is not None else ""
+    as_array(f"the calibration's offsets{source}", calibration.offsets, (6,),
+             "six joint offsets [rad]")
+    if not isinstance(calibration.lengths, dict) or set(calibration.lengths) != set(LENGTHS):
+        raise InputError(f"the calibration's lengths{source} must be a dict of {LENGTHS} [m]; "
+                         f"got {calibration.lengths!r}.")
+    as_array(f"the calibration's lengths{source}", [calibration.lengths[n] for n in LENGTHS],
+             (6,), "link lengths [m]", largest=100.0)
+    as_number(f"the calibration's tip{source}", calibration.tip, "a marker tip [m]", -100, 100)
+    as_number(f"the calibration's base_yaw{source}", calibration.base_yaw, "an angle [rad]")
+    return calibration
 
 
 def for_arm(calibration, model=None):
@@ -320,6 +365,7 @@ def for_arm(calibration, model=None):
             raise InputError(f"kinematic_calibration must be None, a Calibration or the path of "
                              f"a calibration TOML file, got {type(calibration).__name__}.")
         calibration = load(calibration)
+    calibration = _calibration(calibration)
     offsets = np.asarray(calibration.offsets, dtype=float)
     if offsets.shape != (6,) or not np.isfinite(offsets).all():
         raise InputError(f"the calibration's offsets must be six finite angles [rad], got "

@@ -13,6 +13,7 @@ library takes radians, and a tool point typed in millimetres where it takes metr
 from __future__ import annotations
 
 import math
+import os
 import pathlib
 import sys
 import warnings
@@ -21,7 +22,8 @@ import numpy as np
 
 from .errors import InputError, MeiosisWarning
 
-__all__ = ["as_array", "as_number", "as_flag", "LARGEST", "degrees_hint", "millimetres_hint",
+__all__ = ["as_array", "as_number", "as_flag", "as_text", "as_choice", "as_path", "as_instance",
+           "LARGEST", "degrees_hint", "millimetres_hint",
            "warn_if_degrees", "warn_if_millimetres"]
 
 LARGEST = 1e9  # [any unit] largest magnitude accepted: far past any arm; its square stays finite
@@ -102,11 +104,15 @@ def as_array(name: str, value, shape: tuple | None = None, expects: str = "numbe
 
 
 def as_number(name: str, value, expects: str = "a number", low: float = -LARGEST,
-              high: float = LARGEST) -> float:
-    """``value`` as one finite float in [``low``, ``high``], or ``InputError`` naming ``name``."""
+              high: float = LARGEST, above: bool = False) -> float:
+    """``value`` as one finite float in [``low``, ``high``], or ``InputError`` naming ``name``.
+
+    With ``above``, ``low`` itself is excluded: (``low``, ``high``] (a positive duration).
+    """
     number = float(as_array(name, value, (), expects))
-    if not low <= number <= high:
-        raise InputError(f"{name} must be {expects} in [{low:g}, {high:g}]; got {number:g}.")
+    if not (low < number if above else low <= number) or not number <= high:
+        raise InputError(f"{name} must be {expects} in {'(' if above else '['}{low:g}, "
+                         f"{high:g}]; got {number:g}.")
     return number
 
 
@@ -115,6 +121,38 @@ def as_flag(name: str, value) -> bool:
     if not isinstance(value, (bool, np.bool_)):
         raise InputError(f"{name} must be True or False, got {_describe(value)}.")
     return bool(value)
+
+
+def as_text(name: str, value, expects: str = "a text") -> str:
+    """``value`` as a ``str``, or ``InputError`` naming ``name`` (no numbers, no bytes)."""
+    if not isinstance(value, str):
+        raise InputError(f"{name} must be {expects}, got {_describe(value)}.")
+    return value
+
+
+def as_choice(name: str, value, choices) -> str:
+    """``value`` if it is one of the texts ``choices``, or ``InputError`` listing them."""
+    if not isinstance(value, str) or value not in choices:
+        raise InputError(f"{name} must be one of {sorted(choices)}, got {_describe(value)}.")
+    return value
+
+
+def as_path(name: str, value) -> pathlib.Path:
+    """``value`` (a text or ``os.PathLike``) as a ``pathlib.Path``, or ``InputError``."""
+    if isinstance(value, str) and value and "\0" not in value:
+        return pathlib.Path(value)
+    if isinstance(value, os.PathLike):
+        return pathlib.Path(value)
+    raise InputError(f"{name} must be the path of a file (a text such as 'run.csv' or a "
+                     f"pathlib.Path), got {_describe(value)}.")
+
+
+def as_instance(name: str, value, kind, expects: str, allow_none: bool = False):
+    """``value`` if it is an instance of ``kind`` (or None with ``allow_none``), else
+    ``InputError`` saying what ``name`` expects (``"a Trajectory (from joint_trajectory)"``)."""
+    if (allow_none and value is None) or isinstance(value, kind):
+        return value
+    raise InputError(f"{name} must be {expects}, got {_describe(value)}.")
 
 
 def _caller_level() -> int:

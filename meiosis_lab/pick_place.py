@@ -12,9 +12,11 @@ import dataclasses
 
 import numpy as np
 
-from .errors import MeiosisError
-from .kinematics import fk, ik_nearest
-from .model import load_model, model_path
+from .arm import Arm
+from .checks import as_array, as_instance
+from .errors import InputError, MeiosisError
+from .kinematics import check_q, fk, ik_nearest
+from .model import ArmModel, load_model, model_path
 from .writing import marker_orientation
 
 __all__ = ["Step", "plan_pick_place", "run_plan", "scene_places"]
@@ -43,7 +45,9 @@ def scene_places(scene=None):
     """
     import mujoco
 
-    scene = scene or load_model(model_path("scene.xml"))
+    scene = as_instance("scene", scene, ArmModel, "the scene's ArmModel "
+                        "(load_model(model_path('scene.xml'))) or None",
+                        allow_none=True) or load_model(model_path("scene.xml"))
     m, d = scene.mj_model, None
     d = mujoco.MjData(m)
     mujoco.mj_forward(m, d)
@@ -59,10 +63,18 @@ def plan_pick_place(q_start, grasp=None, place=None, model=None) -> list:
         MeiosisError (UnreachableError, JointLimitError): a waypoint cannot be reached; the
             message names the waypoint.
     """
+    q_start = check_q(q_start, "q_start")
+    if q_start.shape != (6,):
+        raise InputError(f"q_start must be one configuration, shape (6,); got "
+                         f"{q_start.shape}.")
+    if grasp is not None:
+        grasp = as_array("grasp", grasp, (3,), "a tool point [m]")
+    if place is not None:
+        place = as_array("place", place, (3,), "a tool point [m]")
     if grasp is None or place is None:
         g, p = scene_places()
-        grasp = g if grasp is None else np.asarray(grasp, float)
-        place = p if place is None else np.asarray(place, float)
+        grasp = g if grasp is None else grasp
+        place = p if place is None else place
     up = np.array([0.0, 0.0, CLEARANCE])
     start, _ = fk(q_start, model=model)
     risen = np.array([start[0], start[1], max(start[2], SAFE_HEIGHT)])
@@ -90,6 +102,10 @@ def plan_pick_place(q_start, grasp=None, place=None, model=None) -> list:
 
 def run_plan(arm, steps) -> None:
     """Carry out ``steps`` on an ``Arm`` (simulated or real)."""
+    arm = as_instance("arm", arm, Arm, "an Arm (SimArm or RealArm)")
+    if not isinstance(steps, (list, tuple)) or not all(isinstance(s, Step) for s in steps):
+        raise InputError(f"steps must be the list of Step that plan_pick_place returns, got "
+                         f"{steps!r:.60}.")
     for step in steps:
         if step.kind == "grip":
             arm.grip(step.value)

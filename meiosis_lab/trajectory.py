@@ -24,9 +24,11 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from .arm import check_path
+from .checks import as_array, as_choice, as_instance, as_number
 from .errors import InputError, JointLimitError
 from .kinematics import check_q, ik_nearest
 from .model import ArmModel, default_model
+from .rotations import check_rotation
 
 __all__ = ["Trajectory", "servo_speed", "joint_trajectory", "line", "arc", "check_trajectory"]
 
@@ -61,21 +63,44 @@ class Trajectory:
 
 def servo_speed(model: ArmModel | None = None, fraction: float = 1.0) -> np.ndarray:
     """Fastest joint speeds [rad/s], shape (6,): ``fraction`` x no-load speed / reduction."""
-    model = model or default_model()
-    if not 0 < fraction <= 1:
-        raise InputError(f"speed fraction {fraction} must be in (0, 1] of the no-load speed.")
+    model = _model(model)
+    fraction = as_number("fraction", fraction, "a fraction of the no-load speed", 0.0, 1.0,
+                         above=True)
     return fraction * model.joint_speed_limit
 
 
+def _model(model):
+    return as_instance("model", model, ArmModel, "an ArmModel (ml.load_model())",
+                       allow_none=True) or default_model()
+
+
+def _vmax(vmax, model, name="vmax", what="joint speed limits [rad/s]"):
+    """Joint limits (6,) of speed (None: the servos') or acceleration, each > 0."""
+    if vmax is None:
+        return servo_speed(model)
+    v = as_array(name, vmax, None, what + ", one number or six")
+    if v.shape not in ((), (1,), (6,)):
+        raise InputError(f"{name} must be {what}, one number or six; got shape {v.shape}.")
+    if not np.all(v > 0):
+        raise InputError(f"{name} must be positive {what}; got {v.tolist()}.")
+    return np.broadcast_to(v, (6,))
+
+
+def _duration(duration):
+    if duration is None:
+        return None
+    return as_number("duration", duration, "a duration [s]", 0.0, 1e4, above=True)
+
+
 def _scaling(kind):
-    if kind not in _SCALINGS:
-        raise InputError(f"time scaling '{kind}' is not one of {sorted(_SCALINGS)}.")
-    return _SCALINGS[kind]
+    return _SCALINGS[as_choice("the time scaling kind", kind, _SCALINGS)]
 
 
 def _times(duration, dt):
-    if not (math.isfinite(dt) and dt > 0):
-        raise InputError(f"dt = {dt} s must be a positive time step.")
+    dt = as_number("dt", dt, "a time step [s]", 0.0, 1.0, above=True)
+    if duration / dt > 1e6:
+        raise InputError(f"duration {duration:g} s at dt = {dt:g} s gives "
+                         f"{duration / dt:.3g} samples, more than 1e6; take a larger dt.")
     n = max(2, int(math.ceil(duration / dt)) + 1)
     return np.linspace(0.0, (n - 1) * dt, n), (n - 1) * dt
 
@@ -87,8 +112,11 @@ def check_trajectory(traj: Trajectory, vmax=None, model: ArmModel | None = None,
     Raises:
         JointLimitError: naming the joint, the value and by how much it is over.
     """
-    model = model or default_model()
-    vmax = servo_speed(model) if vmax is None else np.broadcast_to(np.asarray(vmax, float), (6,))
+    traj = as_instance("traj", traj, Trajectory, "a Trajectory (from joint_trajectory, line or "
+                       "arc)")
+    model = _model(model)
+    vmax = _vmax(vmax, model)
+    rtol = as_number("rtol", rtol, "a relative tolerance", 0.0, 1.0)
     check_path(traj.t, traj.q, model.limits, np.inf)  # the limits, with the kit's one message
     ratio = np.abs(traj.qd) / vmax
     if np.any(ratio > 1 + rtol):
@@ -116,14 +144,19 @@ def joint_trajectory(q0, q1, duration: float | None = None, kind: str = "quintic
     Raises:
         JointLimitError: an end outside the limits, or a duration too short for vmax or amax.
     """
-    model = model or default_model()
+    model = _model(model)
     s, sd, sdd, peak_v, peak_a = _scaling(kind)
-    q0, q1 = check_q(q0).reshape(6), check_q(q1).reshape(6)
-    vmax = servo_speed(model) if vmax is None else np.broadcast_to(np.asarray(vmax, float), (6,))
+    q0 = check_q(q0, "q0", limits=model.limits).reshape(-1)
+    q1 = check_q(q1, "q1", limits=model.limits).reshape(-1)
+    if q0.shape != (6,) or q1.shape != (6,):
+        raise InputError(f"q0 and q1 must be one configuration each, shape (6,); got "
+                         f"{q0.size // 6} and {q1.size // 6} configurations.")
+    vmax = _vmax(vmax, model)
+    duration = _duration(duration)
     delta = q1 - q0
     need = peak_v * np.abs(delta) / vmax
     if amax is not None:
-        amax = np.broadcast_to(np.asarray(amax, float), (6,))
+        amax = _vmax(amax, model, "amax", "joint acceleration limits [rad/s^2]")
         need = np.maximum(need, np.sqrt(peak_a * np.abs(delta) / amax))
     if duration is None:
         duration = max(float(need.max()), dt)
@@ -145,13 +178,22 @@ def _slerp(R0, R1):
 
 
 def _cartesian(point, R0, R1, q_ref, duration, kind, vmax, dt, model):
-    model = model or default_model()
+    model = _model(model)
     s_of, sd_of, sdd_of, _, _ = _scaling(kind)
-    vmax = servo_speed(model) if vmax is None else np.broadcast_to(np.asarray(vmax, float), (6,))
-    orient = _slerp(np.asarray(R0, float), np.asarray(R1, float))
+    vmax = _vmax(vmax, model)
+    duration = _duration(duration)
+    R0, R1 = check_rotation(R0, "R0"), check_rotation(R1, "R1")
+    if R0.shape != (3, 3) or R1.shape != (3, 3):
+        raise InputError(f"R0 and R1 must be one rotation matrix each, shape (3, 3); got "
+                         f"{R0.shape} and {R1.shape}.")
+    q_ref = check_q(q_ref, "q_ref", limits=model.limits)
+    if q_ref.shape != (6,):
+        raise InputError(f"q_ref must be one configuration, shape (6,); got {q_ref.shape}.")
+    orient = _slerp(R0, R1)
+    dt = as_number("dt", dt, "a time step [s]", 0.0, 1.0, above=True)
 
     def solve(s):
-        q, out = np.asarray(q_ref, float), []
+        q, out = q_ref, []
         for p, R in zip(point(s), orient(s)):
             q_new = ik_nearest(p, R, q, model=model)
             out.append(q_new)
@@ -188,7 +230,8 @@ def line(p0, R0, p1, R1, q_ref, duration: float | None = None, kind: str = "quin
         UnreachableError, JointLimitError: a pose on the way, a branch change, the limits,
             or a ``duration`` [s] too short for the servos' speed.
     """
-    p0, p1 = np.asarray(p0, float), np.asarray(p1, float)
+    p0 = as_array("p0", p0, (3,), "a tool point [m]")
+    p1 = as_array("p1", p1, (3,), "a tool point [m]")
     return _cartesian(lambda s: p0 + np.outer(s, p1 - p0), R0, R1, q_ref, duration, kind,
                       vmax, dt, model)
 
@@ -201,10 +244,12 @@ def arc(center, axis, p0, angle: float, R0, R1, q_ref, duration: float | None = 
 
     ``p(s) = c + Rot(axis, s angle) (p0 - c)``. Other arguments as ``line``.
     """
-    c, p0 = np.asarray(center, float), np.asarray(p0, float)
-    axis = np.asarray(axis, float)
-    if not (np.all(np.isfinite(axis)) and np.linalg.norm(axis) > 0 and math.isfinite(angle)):
-        raise InputError(f"arc needs a non-zero finite axis and angle, got {axis}, {angle}.")
+    c = as_array("center", center, (3,), "a point on the arc's axis [m]")
+    p0 = as_array("p0", p0, (3,), "a tool point [m]")
+    axis = as_array("axis", axis, (3,), "the arc's axis direction")
+    angle = as_number("angle", angle, "the arc's angle [rad]", -4 * math.pi, 4 * math.pi)
+    if not np.linalg.norm(axis) > 1e-12:
+        raise InputError(f"axis must be a non-zero direction; got {axis.tolist()}.")
     axis = axis / np.linalg.norm(axis)
     return _cartesian(lambda s: c + Rotation.from_rotvec(np.outer(s * angle, axis)).apply(p0 - c),
                       R0, R1, q_ref, duration, kind, vmax, dt, model)

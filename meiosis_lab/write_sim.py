@@ -13,10 +13,12 @@ import dataclasses
 
 import numpy as np
 
+from .checks import as_instance
 from .ink import InkRecorder, distance_to_strokes, hold_marker
 from .pick_place import HOLD_WIDTH
 from .sim import SimArm
 from .trajectory import Trajectory
+from .writing import WritingPlan
 
 __all__ = ["WritingResult", "simulate_writing", "plot_ink"]
 
@@ -56,7 +58,9 @@ def simulate_writing(plan, sim: SimArm | None = None) -> WritingResult:
         plan: a ``WritingPlan``.
         sim: a ``SimArm`` on the scene (default: a new one with gravity offsets).
     """
-    sim = sim or SimArm(compensation="offset", settle=0.2)
+    plan = as_instance("plan", plan, WritingPlan, "a WritingPlan (from plan_writing)")
+    sim = as_instance("sim", sim, SimArm, "a SimArm on the scene, or None",
+                      allow_none=True) or SimArm(compensation="offset", settle=0.2)
     sim.move_joints(plan.q[0])
     hold_marker(sim.model, sim.data, sim.arm)
     sim.data.ctrl[sim.model.actuator("gripper").id] = sim.arm.width_to_finger(HOLD_WIDTH * 1e-3)
@@ -90,6 +94,8 @@ def plot_ink(result: WritingResult, ax=None):
     """Target strokes (grey) and the simulated ink (blue) on the sheet, in millimetres."""
     import matplotlib.pyplot as plt
 
+    result = as_instance("result", result, WritingResult, "a WritingResult (from "
+                         "simulate_writing)")
     if ax is None:
         _, ax = plt.subplots(figsize=(8, 3))
     for s in result.strokes:

@@ -15,8 +15,9 @@ import dataclasses
 import numpy as np
 
 from .arm import check_path
+from .checks import as_array, as_instance, as_number, as_text
 from .errors import InputError, JointLimitError, MeiosisError, UnreachableError
-from .kinematics import ik_nearest, kinematics_for
+from .kinematics import check_q, ik_nearest, kinematics_for
 from .model import ArmModel, load_model, model_path
 from .rotations import rotx, rotz
 
@@ -66,10 +67,15 @@ def text_strokes(text: str, height: float = 0.025, font: str = "futural") -> lis
     from HersheyFonts import HersheyFonts
 
     if not isinstance(text, str) or not text.strip():
-        raise InputError(f"text must be a non-empty string, got {text!r}.")
+        raise InputError(f"text must be a non-empty string, got {text!r:.60}.")
+    height = as_number("height", height, "a letter height [m]")
     if not 0.003 <= height <= 0.2:
         raise InputError(f"letter height {height * 1e3:.1f} mm is outside 3 to 200 mm.")
+    font = as_text("font", font, "the name of a Hershey font ('futural')")
     hershey = HersheyFonts()
+    if font not in hershey.default_font_names:
+        raise InputError(f"font must be one of {sorted(hershey.default_font_names)}, got "
+                         f"{font!r}.")
     hershey.load_default_font(font)
     hershey.normalize_rendering(1.0)
     strokes, cursor = [], 0.0
@@ -91,7 +97,7 @@ def marker_orientation(p) -> np.ndarray:
     The marker runs along the tool's y axis; ``Rx(-90 deg)`` turns y to -z (as at the home pose),
     and ``Rz`` turns it with the arm's azimuth ``atan2(-x, y)`` of the point ``p`` [m].
     """
-    p = np.asarray(p, dtype=float)
+    p = as_array("p", p, (..., 3), "a marker-tip point [m]")
     return rotz(np.arctan2(-p[..., 0], p[..., 1])) @ rotx(-np.pi / 2)
 
 
@@ -144,11 +150,18 @@ def plan_writing(text: str, origin=None, height: float = 0.025, speed: float = 0
         MeiosisError: a letter leaves the sheet or the reach of the arm; says which and how far.
     """
     kin = kinematics_for(model)
-    sheet = sheet or Sheet.from_model()
+    sheet = as_instance("sheet", sheet, Sheet, "a Sheet (Sheet.from_model())",
+                        allow_none=True) or Sheet.from_model()
     flat = text_strokes(text, height)
+    speed = as_number("speed", speed, "a tip speed [m/s]", 0.0, 1.0, above=True)
+    lift = as_number("lift", lift, "a pen lift [m]", 0.0, 0.1)
+    dt = as_number("dt", dt, "a sample time [s]", 1e-4, 1.0)
+    margin = as_number("margin", margin, "a margin to the sheet's edges [m]", 0.0, 0.1)
+    press = as_number("press", press, "a press depth below the paper [m]", 0.0, 0.02)
     extent = np.concatenate([p for p, _, _ in flat])
     if origin is None:
         origin = sheet.centre[:2] - (extent.min(0) + extent.max(0)) / 2
+    origin = as_array("origin", origin, (2,), "the start of the baseline on the sheet [m]")
     strokes = [Stroke(np.column_stack([p + origin, np.full(len(p), sheet.centre[2])]), i, c) for p, i, c in flat]
     for s in strokes:
         over = float(np.max(sheet.outside(s.points[:, :2]) + np.any(
@@ -157,7 +170,10 @@ def plan_writing(text: str, origin=None, height: float = 0.025, speed: float = 0
             raise MeiosisError(f"letter {s.char!r} (number {s.letter + 1} of {text!r}) leaves the sheet: "
                                f"it comes {over * 1e3:.1f} mm too close to or beyond the edge (margin "
                                f"{margin * 1e3:.0f} mm). Write smaller or move the origin.")
-    q0 = kin.model.home if q_start is None else np.asarray(q_start, float)
+    q0 = kin.model.home if q_start is None else check_q(q_start, "q_start",
+                                                                 limits=kin.limits)
+    if q0.shape != (6,):
+        raise InputError(f"q_start must be one configuration, shape (6,); got {q0.shape}.")
     start_tip = _tip(kin, q0)
     waypoints, flags, owners = _path(strokes, lift, press, start_tip)
     tips, down, owner = _resample(waypoints, flags, owners, speed * dt)

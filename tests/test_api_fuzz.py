@@ -2,11 +2,13 @@
 raises a ``MeiosisError`` (issue 17.3).
 
 The functions come from the API table (``meiosis_lab.API``), so a function added there is fuzzed
-by being listed; the table's modules whose functions are pure (``accuracy``, ``workspace``) and
-the methods of ``ml.equations()`` are walked too. Arguments are drawn from random shapes and
-dtypes and from the values that break code: NaN, +-inf, 1e300, empty arrays, strings, nested and
-ragged lists, complex numbers, booleans, None, and well-formed ones (joint angles inside the
-limits, rotations, points in reach) so that the calls also get past the checks.
+by being listed; the public functions (``__all__``) of the table's modules in ``WALKED_MODULES``
+(accuracy, workspace, trajectory, servo, writing, write_sim, pick_place, calibration) and the
+methods of ``ml.equations()`` are walked too; what is not called is in ``NOT_FUZZED``, with why.
+Arguments are drawn from random shapes and dtypes and from the values that break code: NaN,
++-inf, 1e300, empty arrays, strings, nested and ragged lists, complex numbers, booleans, None,
+and well-formed ones (joint angles inside the limits, rotations, points in reach) so that the
+calls also get past the checks.
 
 The number of examples run per function is printed at the end (``-s`` shows it) and asserted.
 """
@@ -24,7 +26,12 @@ from hypothesis.extra import numpy as hnp
 import meiosis_lab as ml
 from meiosis_lab.errors import MeiosisError
 
-EXAMPLES = 120  # per function; the whole file runs in well under a minute
+EXAMPLES = 120  # per function; the whole file runs in about a minute
+# Fewer for the modules walked through their ``__all__`` (many functions, some doing IK per
+# call), fewer still for the two planners that solve IK along a path (~0.1 s a call).
+MODULE_EXAMPLES = {"trajectory": 60, "servo": 60, "writing": 60, "write_sim": 60,
+                   "pick_place": 60, "calibration": 60}
+FUNCTION_EXAMPLES = {"writing.plan_writing": 30, "pick_place.plan_pick_place": 30}
 
 # Functions of the table (or of its pure modules) the fuzzer does not call, and why.
 NOT_FUZZED = {
@@ -33,8 +40,11 @@ NOT_FUZZED = {
     "workspace.dexterous_shell": "calls cross_section",
     "workspace.limit_study": "calls cross_section 14 times",
     "workspace.plot_cross_section": "draws with matplotlib",
+    "write_sim.simulate_writing": "runs a live MuJoCo simulation for seconds "
+                                  "(tests/test_write_sim.py tests its bad input)",
 }
-PURE_MODULES = ("accuracy", "workspace")
+WALKED_MODULES = ("accuracy", "workspace", "trajectory", "servo", "writing", "write_sim",
+                "pick_place", "calibration")
 METHODS = ("H", "bias", "d", "G", "potential", "kinetic", "energy", "friction", "inverse",
            "forward")
 
@@ -45,7 +55,7 @@ def _targets() -> dict:
         value = getattr(ml, name)
         if attribute is not None and inspect.isfunction(value):
             found[name] = value
-    for module in PURE_MODULES:
+    for module in WALKED_MODULES:
         mod = getattr(ml, module)
         for name in mod.__all__:
             value = getattr(mod, name)
@@ -109,13 +119,21 @@ def _finite(out) -> bool:
 
 
 def _parameters(function):
-    """Required parameters, and optional ones (all but ``model``), of ``function``."""
+    """Required parameters, and optional ones (all but an optional ``model``), of
+    ``function``."""
     required, optional = [], []
     for p in inspect.signature(function).parameters.values():
-        if p.kind in (p.VAR_POSITIONAL, p.VAR_KEYWORD) or p.name == "model":
+        if p.kind in (p.VAR_POSITIONAL, p.VAR_KEYWORD) or (
+                p.name == "model" and p.default is not p.empty):
             continue
         (required if p.default is p.empty else optional).append(p.name)
     return required, optional
+
+
+def _examples(name: str) -> int:
+    """Examples the fuzzer runs for the function ``name``."""
+    module = name.split(".")[0]
+    return FUNCTION_EXAMPLES.get(name, MODULE_EXAMPLES.get(module, EXAMPLES))
 
 
 @pytest.mark.parametrize("name", sorted(TARGETS))
@@ -123,7 +141,7 @@ def test_any_input_gives_finite_values_or_a_kit_error(name):
     function = TARGETS[name]
     required, optional = _parameters(function)
 
-    @settings(max_examples=EXAMPLES, deadline=None, database=None,
+    @settings(max_examples=_examples(name), deadline=None, database=None,
               suppress_health_check=list(HealthCheck))
     @given(st.fixed_dictionaries({k: values for k in required},
                                  optional={k: values for k in optional}))
@@ -149,5 +167,5 @@ def test_examples_per_function_are_reported():
     lines = [f"{name:<{width}}  {COUNTS[name]}" for name in sorted(COUNTS)]
     print(f"\nexamples per function ({len(COUNTS)} functions, {sum(COUNTS.values())} calls):\n"
           + "\n".join(lines))
-    few = {n: c for n, c in COUNTS.items() if c < EXAMPLES and any(_parameters(TARGETS[n]))}
+    few = {n: c for n, c in COUNTS.items() if c < _examples(n) and any(_parameters(TARGETS[n]))}
     assert not few, few  # (a function without parameters runs once)

@@ -122,3 +122,25 @@ def test_bad_input(tmp_path, arm, rng):
         cal.load(tmp_path / "bad.toml")
     with pytest.raises(InputError):
         cal.load(tmp_path / "missing.toml")
+
+
+def test_bad_arguments_name_what_is_wrong(tmp_path):
+    good = cal.Calibration(np.zeros(6), {n: 0.1 for n in LENGTHS}, 0.05)
+    q = np.zeros((1, 6))
+    for call, message in [
+        (lambda: cal.chain(q, [0.1] * 5, 0.05), r"lengths must be link lengths .* \(6,\)"),
+        (lambda: cal.chain(q, [0.1] * 6, "0.05"), "tip must be the marker tip"),
+        (lambda: cal.validate("cal", q, [[0.0, 0.3, 0.1]]), "calibration must be a Calibration"),
+        (lambda: cal.validate(good, q, [[0.0, 0.3]]), r"points must be .* \(None, 3\)"),
+        (lambda: cal.validate(good, q, np.zeros((2, 3))), "one measured point a configuration"),
+        (lambda: cal.apply_calibration(None), "calibration must be a Calibration"),
+        (lambda: cal.save(good, 3), "path must be the path of a file"),
+        (lambda: cal.save({"offsets": 0}, tmp_path / "c.toml"), "must be a Calibration"),
+        (lambda: cal.load(tmp_path), "is not a calibration file"),
+        (lambda: cal.calibrate(q, [[0, 0.3, 0.1]], params="dq1"), "params must be a list"),
+    ]:
+        with pytest.raises(InputError, match=message):
+            call()
+    bad = cal.Calibration(np.full(6, np.nan), {n: 0.1 for n in LENGTHS}, 0.05)
+    with pytest.raises(InputError, match="the calibration's offsets must be six"):
+        cal.validate(bad, q, [[0.0, 0.3, 0.1]])

@@ -55,3 +55,28 @@ def test_numbers_and_flags():
     assert checks.as_flag("friction", np.bool_(False)) is False
     with pytest.raises(InputError, match="friction must be True or False"):
         checks.as_flag("friction", "yes")
+
+
+def test_texts_choices_paths_and_instances(tmp_path):
+    assert checks.as_text("font", "futural") == "futural"
+    with pytest.raises(InputError, match="comment must be a text, got 3"):
+        checks.as_text("comment", 3)
+    assert checks.as_choice("kind", "cubic", {"cubic", "quintic"}) == "cubic"
+    with pytest.raises(InputError, match=r"kind must be one of \['cubic', 'quintic'\], got 'q'"):
+        checks.as_choice("kind", "q", {"cubic", "quintic"})
+    with pytest.raises(InputError, match="kind must be one of"):
+        checks.as_choice("kind", ["cubic"], {"cubic"})  # unhashable: no TypeError
+    assert checks.as_path("path", tmp_path) == tmp_path
+    assert str(checks.as_path("path", "run.csv")) == "run.csv"
+    for bad in ("", "a\0b", 3.0, None, b"run.csv"):
+        with pytest.raises(InputError, match="path must be the path of a file"):
+            checks.as_path("path", bad)
+    assert checks.as_instance("x", None, int, "an int", allow_none=True) is None
+    with pytest.raises(InputError, match="traj must be a Trajectory, got 'abc'"):
+        checks.as_instance("traj", "abc", float, "a Trajectory")
+
+
+def test_a_number_above_its_low_end():
+    assert checks.as_number("dt", 0.1, "a time step [s]", 0.0, 1.0, above=True) == 0.1
+    with pytest.raises(InputError, match=r"dt must be a time step \[s\] in \(0, 1\]; got 0"):
+        checks.as_number("dt", 0.0, "a time step [s]", 0.0, 1.0, above=True)

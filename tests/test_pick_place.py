@@ -36,3 +36,15 @@ def test_plan_steps_are_arm_calls_inside_the_limits():
     for s in steps:
         if s.kind == "move":
             ml.check_joint_limits(s.value)
+
+
+def test_bad_arguments_name_what_is_wrong():
+    home = ml.load_model().home
+    with pytest.raises(ml.InputError, match="q_start must be joint angles"):
+        plan_pick_place("home")
+    with pytest.raises(ml.InputError, match="grasp must be a tool point"):
+        plan_pick_place(home, grasp=[0.1, 0.2])
+    with pytest.raises(ml.InputError, match="scene must be the scene's ArmModel"):
+        scene_places("scene.xml")
+    with pytest.raises(ml.InputError, match="arm must be an Arm"):
+        run_plan(None, [])

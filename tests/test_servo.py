@@ -8,10 +8,12 @@ import numpy as np
 import pytest
 
 from meiosis_lab.dynamics import dynamics_for
+from meiosis_lab.errors import InputError
 from meiosis_lab.model import JOINTS, default_model
 from meiosis_lab.servo import (DataError, ServoParams, apply_servos, compliance_kp,
                                compliance_torque, fit_step, identify, overshoot_from_zeta,
-                               read_csv, step_metrics, step_response, write_csv)
+                               read_csv, step_metrics, step_response, write_csv,
+                               zeta_from_overshoot)
 
 ARM = default_model()
 TRUE = ServoParams.from_model().replace(rotor_inertia=2.0e-7, rotor_damping=2.0e-6, friction=0.0)
@@ -169,3 +171,26 @@ def test_identification_needs_two_loads_and_csv_needs_its_header(tmp_path):
     (tmp_path / "bad.csv").write_text("t,q\n0,1\n")
     with pytest.raises(DataError, match="header"):
         read_csv(tmp_path / "bad.csv")
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda: compliance_kp(1.5, 0.0051, slope=0), r"slope 0\.0 \(1-254 ticks\)"),
+    (lambda: compliance_kp(1.5, 0.0), r"resolution must be an encoder resolution"),
+    (lambda: compliance_torque("3", 1.5), "error_ticks must be position errors"),
+    (lambda: step_response(np.linspace(0, 1, 5), 0.5, 0.0), r"wn must be .* in \(0"),
+    (lambda: step_response(np.linspace(0, 1, 5), -0.5, 10.0), r"zeta must be .* in \[0"),
+    (lambda: overshoot_from_zeta(1.0), "zeta must be below 1"),
+    (lambda: overshoot_from_zeta(np.nan), "zeta must be .* no NaN"),
+    (lambda: zeta_from_overshoot(0.0), r"percent must be .* in \(0, 100\]"),
+    (lambda: zeta_from_overshoot(100.0), "percent must be below 100"),
+    (lambda: apply_servos("arm", TRUE), "model must be an ArmModel"),
+    (lambda: apply_servos(ARM, {"joint1": 3.0}), "servos must be a ServoParams or a dict"),
+    (lambda: identify(0.01, [(1.0, 2.0)]), r"loads must be inertial loads .* shape \(None,\)"),
+    (lambda: identify([0.0, 0.01], [(1.0, np.nan), (1.0, 2.0)]), "fits must be .* no NaN"),
+    (lambda: read_csv(3), "path must be the path of a file"),
+    (lambda: read_csv("/nonexistent/run.csv"), "cannot be read as a servo record"),
+    (lambda: write_csv("x.csv", "0 1 2", [0.0], [0.0]), "time must be samples"),
+])
+def test_bad_arguments_name_what_is_wrong(call, message):
+    with pytest.raises(InputError, match=message):
+        call()

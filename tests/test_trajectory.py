@@ -92,3 +92,32 @@ def test_check_trajectory_catches_a_hand_made_overspeed():
     traj = joint_trajectory(ARM.home, ARM.home + np.radians([30, 0, 0, 0, 0, 0]), model=ARM)
     with pytest.raises(ml.JointLimitError, match=r"joint 1 .* \(.* %\) faster"):
         check_trajectory(traj, vmax=servo_speed(ARM, 0.5), model=ARM)
+
+
+@pytest.mark.parametrize("change, message", [
+    ({"p0": "0, 0.3, 0.1"}, "p0 must be a tool point"),
+    ({"p1": [0.0, np.nan, 0.1]}, "p1 must be a tool point .* no NaN"),
+    ({"R0": np.eye(2)}, "R0 must be a rotation matrix"),
+    ({"q_ref": [0.0] * 5}, "q_ref must be joint angles"),
+    ({"duration": -1.0}, r"duration must be a duration \[s\] in \(0"),
+    ({"kind": ["cubic"]}, "kind must be one of"),
+    ({"vmax": [1.0, 2.0]}, "vmax must be joint speed limits"),
+    ({"dt": 0.0}, r"dt must be a time step \[s\] in \(0, 1\]"),
+])
+def test_a_line_names_its_bad_argument(change, message):
+    q = default_model().home
+    p, R = ml.fk(q)
+    args = {"p0": p, "R0": R, "p1": p + [0.0, 0.0, 0.01], "R1": R, "q_ref": q, **change}
+    with pytest.raises(ml.InputError, match=message):
+        line(**args)
+
+
+def test_an_arc_and_a_check_name_their_bad_argument():
+    q = default_model().home
+    p, R = ml.fk(q)
+    with pytest.raises(ml.InputError, match="axis must be a non-zero direction"):
+        arc(p + [0.0, 0.01, 0.0], [0.0, 0.0, 0.0], p, 1.0, R, R, q)
+    with pytest.raises(ml.InputError, match=r"angle must be the arc's angle \[rad\]"):
+        arc(p + [0.0, 0.01, 0.0], [0.0, 0.0, 1.0], p, np.inf, R, R, q)
+    with pytest.raises(ml.InputError, match="traj must be a Trajectory"):
+        check_trajectory({"t": [0.0], "q": [q]})

@@ -30,3 +30,17 @@ def test_distance_to_strokes_is_exact_on_a_square():
     square = [np.array([[0, 0], [1, 0], [1, 1], [0, 1], [0, 0]], float)]
     points = np.array([[0.5, 0.5], [0.5, -0.2], [2.0, 1.0], [1.0, 0.3]])
     np.testing.assert_allclose(distance_to_strokes(points, square), [0.5, 0.2, 1.0, 0.0], atol=1e-15)
+
+
+def test_bad_input_is_named_before_any_simulation():
+    """``simulate_writing`` is not fuzzed (a call simulates for seconds): its bad input here."""
+    from meiosis_lab.errors import InputError
+    from meiosis_lab.write_sim import plot_ink
+
+    with pytest.raises(InputError, match="plan must be a WritingPlan"):
+        simulate_writing("ME")
+    plan = plan_writing("I")
+    with pytest.raises(InputError, match="sim must be a SimArm"):
+        simulate_writing(plan, sim="sim")
+    with pytest.raises(InputError, match="result must be a WritingResult"):
+        plot_ink({"ink": []})

@@ -72,3 +72,17 @@ def test_pressing_ramps_in_with_the_pen_descent():
     dz = np.abs(np.diff(plan.tip[:, 2]))
     assert dz.max() <= 0.03 * 0.01 + 1e-12  # no step larger than one sample of travel
     assert plan.tip[plan.pen_down, 2].max() == pytest.approx(Sheet.from_model().centre[2] - 0.002)
+
+
+def test_bad_arguments_name_what_is_wrong():
+    for call, message in [
+        (lambda: marker_orientation("0, 0.3"), "p must be a marker-tip point"),
+        (lambda: marker_orientation([0.0, 0.3]), r"shape \(\.\.\., 3\)"),
+        (lambda: text_strokes("ME", height="25 mm"), "height must be a letter height"),
+        (lambda: text_strokes("ME", font="comic"), "font must be one of"),
+        (lambda: plan_writing("ME", speed=0.0), r"speed must be a tip speed \[m/s\] in \(0"),
+        (lambda: plan_writing("ME", origin=[0.0]), r"origin must be .* shape \(2,\)"),
+        (lambda: plan_writing("ME", sheet="A4"), "sheet must be a Sheet"),
+    ]:
+        with pytest.raises(ml.InputError, match=message):
+            call()

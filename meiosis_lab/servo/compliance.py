@@ -17,16 +17,26 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..checks import as_array, as_number
 from ..errors import InputError
 
 __all__ = ["compliance_torque", "compliance_kp"]
 
 
 def _check(margin, slope, punch):
+    """margin, slope, punch as numbers, or ``InputError`` naming the control table's range."""
+    values = [as_number(n, v, f"a compliance {n}") for n, v in
+              (("margin", margin), ("slope", slope), ("punch", punch))]
+    margin, slope, punch = values
     if not (0 <= margin <= 254 and 1 <= slope <= 254 and 0 <= punch <= 1023):
         raise InputError(f"compliance margin {margin} (0-254 ticks), slope {slope} (1-254 "
                          f"ticks) and punch {punch} (0-1023) are outside the control table's "
                          f"ranges (addresses 26-29, 48).")
+    return values
+
+
+def _positive(name, value, expects):
+    return as_number(name, value, expects, 0.0, above=True)
 
 
 def compliance_torque(error_ticks, stall_torque: float, margin: float = 1, slope: float = 32,
@@ -44,10 +54,10 @@ def compliance_torque(error_ticks, stall_torque: float, margin: float = 1, slope
     Returns:
         Torque [N m], the sign of the error, ``|tau| <= stall_torque * torque_limit / 1023``.
     """
-    _check(margin, slope, punch)
-    e = np.asarray(error_ticks, dtype=float)
-    if not np.all(np.isfinite(e)):
-        raise InputError("position error contains NaN or infinite values; give ticks.")
+    margin, slope, punch = _check(margin, slope, punch)
+    e = as_array("error_ticks", error_ticks, None, "position errors [ticks]")
+    stall_torque = _positive("stall_torque", stall_torque, "a stall torque [N m]")
+    torque_limit = as_number("torque_limit", torque_limit, "a torque limit of 1023", 0, 1023)
     tau_max = stall_torque * torque_limit / 1023.0
     p = punch / 1023.0
     ramp = np.minimum(1.0, p + (1.0 - p) * (np.abs(e) - margin) / slope)
@@ -59,5 +69,8 @@ def compliance_kp(stall_torque: float, resolution: float, slope: float = 32) -> 
 
     ``kp = tau_stall / (slope * resolution)``; ``resolution`` [rad/tick].
     """
-    _check(0, slope, 0)
+    slope = _check(0, slope, 0)[1]
+    stall_torque = _positive("stall_torque", stall_torque, "a stall torque [N m]")
+    resolution = as_number("resolution", resolution, "an encoder resolution [rad/tick]", 1e-9,
+                           1.0)
     return stall_torque / (slope * resolution)

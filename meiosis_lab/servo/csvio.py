@@ -13,7 +13,8 @@ import pathlib
 
 import numpy as np
 
-from .samples import DataError, StepData
+from ..checks import as_path, as_text
+from .samples import DataError, StepData, _column, check_samples
 
 __all__ = ["COLUMNS", "write_csv", "read_csv"]
 
@@ -32,18 +33,27 @@ def write_csv(path, time, goal, position, load=None, comment: str = "") -> pathl
     Raises:
         DataError: the columns fail ``check_samples`` (load may be NaN).
     """
-    load = np.full(np.shape(time), np.nan) if load is None else np.asarray(load, dtype=float)
-    data = StepData(np.asarray(time, float), np.asarray(goal, float),
-                    np.asarray(position, float), load)
-    if data.load.shape != data.time.shape:
-        raise DataError(f"load has shape {data.load.shape}, time has {data.time.shape}.")
-    path = pathlib.Path(path)
+    path = as_path("path", path)
+    comment = as_text("comment", comment)
+    time, goal, position = check_samples(time, goal, position, names=("goal", "position"))
+    if load is None:
+        load = np.full(time.shape, np.nan)
+    load = _column("load", load)  # NaN (unknown) allowed; text, complex, 1e300 are not
+    if load.shape != time.shape or np.isinf(load).any():
+        raise DataError(f"load must be one finite torque [N m] (or NaN, unknown) a sample, "
+                        f"shape {time.shape}; got shape {load.shape}"
+                        f"{' with infinite values' if load.shape == time.shape else ''}.")
+    data = StepData(time, goal, position, load)
     lines = [f"# {line}" for line in comment.splitlines()]
     lines.append("# units: s, rad, rad, N m")
     lines.append(",".join(COLUMNS))
     table = np.column_stack([data.time, data.goal, data.position, data.load])
     lines += [",".join(repr(float(v)) for v in row) for row in table]
-    path.write_text("\n".join(lines) + "\n")
+    try:
+        path.write_text("\n".join(lines) + "\n")
+    except OSError as exc:
+        raise DataError(f"{path} cannot be written ({exc}); give a path in a folder you can "
+                        f"write to.") from None
     return path
 
 
@@ -54,8 +64,13 @@ def read_csv(path) -> StepData:
         DataError: a missing or different header, a row of the wrong length, text where a
             number belongs, or samples that fail ``check_samples``.
     """
-    path = pathlib.Path(path)
-    rows = [ln.strip() for ln in path.read_text().splitlines()]
+    path = as_path("path", path)
+    try:
+        text = path.read_text()
+    except (OSError, UnicodeDecodeError) as exc:
+        raise DataError(f"{path} cannot be read as a servo record ({exc}); give the path of a "
+                        f"CSV file written by write_csv.") from None
+    rows = [ln.strip() for ln in text.splitlines()]
     rows = [ln for ln in rows if ln and not ln.startswith("#")]
     if not rows or tuple(c.strip() for c in rows[0].split(",")) != COLUMNS:
         raise DataError(f"{path}: the first row must be the header {','.join(COLUMNS)}, got "

@@ -74,7 +74,7 @@ def fit_step(t, position, goal=None) -> StepFit:
     Raises:
         DataError: as ``step_metrics``, or when the fit does not converge.
     """
-    guess = step_metrics(t, position, goal)
+    guess = step_metrics(t, position, goal)  # checks the samples
     if goal is None:
         t, position = check_samples(t, position)
     else:

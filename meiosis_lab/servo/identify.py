@@ -26,6 +26,7 @@ import dataclasses
 
 import numpy as np
 
+from ..checks import as_array
 from .fit import StepFit
 from .motor import ServoParams
 from .samples import DataError
@@ -96,14 +97,22 @@ def identify(loads, fits) -> Identification:
     Raises:
         DataError: fewer than 2 distinct loads, or a count that does not match.
     """
-    loads = np.asarray(loads, dtype=float)
-    if loads.ndim != 1 or len(loads) != len(fits):
+    loads = as_array("loads", loads, (None,), "inertial loads [kg m^2]", largest=1e3)
+    if not isinstance(fits, (list, tuple)):
+        raise DataError(f"fits must be a list of StepFit (from fit_step) or (alpha, beta) "
+                        f"pairs, one a load; got {type(fits).__name__}.")
+    if len(loads) != len(fits):
         raise DataError(f"give one load a step response: {loads.size} loads, {len(fits)} fits.")
     if len(np.unique(loads)) < 2 or not np.all(np.isfinite(loads)) or np.any(loads < 0):
         raise DataError(f"eq. 10 needs at least 2 distinct, finite, non-negative loads "
                         f"[kg m^2] to separate the rotor's inertia from the load's; got {loads}.")
     weighted = all(isinstance(f, StepFit) for f in fits)
-    ab = np.array([f.alpha_beta if isinstance(f, StepFit) else f for f in fits], dtype=float)
+    ab = as_array("fits", [f.alpha_beta if isinstance(f, StepFit) else f for f in fits],
+                  (None, 2), "StepFit results or (alpha [1/s], beta [1/s^2]) pairs",
+                  largest=1e12)
+    if not np.all(ab > 0):
+        raise DataError(f"every (alpha, beta) must be positive (a damped, stable step); got "
+                        f"{ab.tolist()}.")
     A, y = _system(ab, loads)
     x = np.linalg.lstsq(A, y, rcond=None)[0]
     W = np.eye(len(y))

@@ -6,6 +6,7 @@ import dataclasses
 
 import numpy as np
 
+from ..checks import as_array, as_number
 from ..errors import InputError
 
 __all__ = ["DataError", "StepData", "check_samples", "MIN_SAMPLES"]
@@ -49,14 +50,16 @@ def check_samples(t, *columns, minimum: int = MIN_SAMPLES, names=("position", "g
         minimum: fewest samples accepted.
         names: the columns' names, for the messages.
     """
-    t = np.asarray(t, dtype=float)
+    minimum = int(as_number("minimum", minimum, "a number of samples", 2, 1e7))
+    t = _column("time", t)
     if t.ndim != 1:
         raise DataError(f"time must be one column of samples, got shape {t.shape}.")
     if len(t) < minimum:
         raise DataError(f"too few samples: {len(t)}, at least {minimum} are needed to see a "
                         f"step response's rise, peak and settling; record longer or faster.")
-    arrays = [np.asarray(c, dtype=float) for c in columns]
-    for name, a in zip(("time",) + tuple(names), [t] + arrays):
+    names = tuple(names) + tuple(f"column {k + 1}" for k in range(len(names), len(columns)))
+    arrays = [_column(name, c) for name, c in zip(names, columns)]
+    for name, a in zip(("time",) + names, [t] + arrays):
         if a.shape != t.shape:
             raise DataError(f"{name} has shape {a.shape}, time has {t.shape}: one value a sample.")
         bad = np.flatnonzero(~np.isfinite(a))
@@ -69,3 +72,14 @@ def check_samples(t, *columns, minimum: int = MIN_SAMPLES, names=("position", "g
         raise DataError(f"time is not strictly increasing: sample {k + 1} at {t[k + 1]:.6g} s "
                         f"follows {t[k]:.6g} s; sort the samples and remove duplicates.")
     return (t, *arrays)
+
+
+def _column(name, values):
+    """A column as a float array through the one input check; NaN and inf are left for
+    ``check_samples`` to locate, any other bad input is a ``DataError``."""
+    try:
+        return as_array(name, values, None, "samples (numbers)")
+    except InputError as exc:
+        if "NaN or infinite" in str(exc):
+            return np.asarray(values, dtype=float)
+        raise DataError(str(exc)) from None

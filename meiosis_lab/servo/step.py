@@ -18,6 +18,8 @@ import math
 
 import numpy as np
 
+from ..checks import as_array, as_number
+from ..errors import InputError
 from .samples import DataError, check_samples
 
 __all__ = ["StepMetrics", "step_metrics", "step_response", "zeta_from_overshoot",
@@ -48,12 +50,20 @@ class StepMetrics:
 
 def zeta_from_overshoot(percent: float) -> float:
     """Damping ratio of a second-order step with ``percent`` overshoot [%], 0 < % < 100."""
+    percent = as_number("percent", percent, "a percent overshoot [%]", 0.0, 100.0, above=True)
+    if percent == 100.0:
+        raise InputError("percent must be below 100 %: 100 % overshoot means zeta = 0, an "
+                         "undamped oscillation that never settles; got 100.")
     x = math.log(percent / 100.0)
     return -x / math.sqrt(math.pi**2 + x * x)
 
 
 def overshoot_from_zeta(zeta: float) -> float:
     """Percent overshoot [%] of an underdamped (0 <= zeta < 1) second-order step."""
+    zeta = as_number("zeta", zeta, "a damping ratio [-] of an underdamped step", 0.0, 1.0)
+    if zeta == 1.0:
+        raise InputError("zeta must be below 1: a critically damped step (zeta = 1) has no "
+                         "overshoot; got 1.")
     return 100.0 * math.exp(-math.pi * zeta / math.sqrt(1.0 - zeta * zeta))
 
 
@@ -65,7 +75,13 @@ def step_response(t, zeta: float, wn: float, start: float = 0.0, final: float = 
     for ``zeta < 1``, ``w_d = w_n sqrt(1 - zeta^2)``; the critically and over-damped forms
     otherwise. Before ``t0`` it is ``start``.
     """
-    s = np.maximum(np.asarray(t, dtype=float) - t0, 0.0)
+    t = as_array("t", t, None, "times [s]")
+    zeta = as_number("zeta", zeta, "a damping ratio [-]", 0.0, 1e3)
+    wn = as_number("wn", wn, "a natural frequency [rad/s]", 0.0, 1e6, above=True)
+    start = as_number("start", start, "a start position [rad]")
+    final = as_number("final", final, "a final position [rad]")
+    t0 = as_number("t0", t0, "the step time [s]")
+    s = np.maximum(t - t0, 0.0)
     if zeta < 1 - 1e-9:
         wd = wn * math.sqrt(1 - zeta * zeta)
         shape = np.exp(-zeta * wn * s) * (np.cos(wd * s) + zeta * wn / wd * np.sin(wd * s))
@@ -119,6 +135,7 @@ def step_metrics(t, position, goal=None, tail: float = 0.1) -> StepMetrics:
         DataError: too few samples, NaN, unsorted time, no step, unsettled tail, or no
             overshoot (then zeta >= 1 and eq. 8 cannot be used: fit the response instead).
     """
+    tail = as_number("tail", tail, "a fraction of the samples", 0.0, 0.5, above=True)
     if goal is None:
         t, position = check_samples(t, position)
     else:
