@@ -190,6 +190,9 @@ def test_identification_needs_two_loads_and_csv_needs_its_header(tmp_path):
     (lambda: read_csv(3), "path must be the path of a file"),
     (lambda: read_csv("/nonexistent/run.csv"), "cannot be read as a servo record"),
     (lambda: write_csv("x.csv", "0 1 2", [0.0], [0.0]), "time must be samples"),
+    (lambda: step_metrics(np.arange(50) * 1e-300, np.r_[0.0, np.ones(49)]),
+     "closer than 1e-09 s"),
+    (lambda: identify([0.0, 1e-300], [(1e-300, 1e-300)] * 2), "give no solution of eq. 10"),
 ])
 def test_bad_arguments_name_what_is_wrong(call, message):
     with pytest.raises(InputError, match=message):

@@ -113,6 +113,17 @@ def identify(loads, fits) -> Identification:
     if not np.all(ab > 0):
         raise DataError(f"every (alpha, beta) must be positive (a damped, stable step); got "
                         f"{ab.tolist()}.")
+    try:
+        with np.errstate(divide="raise", over="raise", invalid="raise", under="ignore"):
+            return _solve(ab, loads, fits, weighted)
+    except (FloatingPointError, np.linalg.LinAlgError) as exc:
+        raise DataError(f"the loads {loads.tolist()} [kg m^2] and the measured (alpha, beta) "
+                        f"give no solution of eq. 10 ({exc}); use loads that differ by at "
+                        f"least the rotor's reflected inertia.") from None
+
+
+def _solve(ab, loads, fits, weighted) -> Identification:
+    """Eq. 10 by (weighted) least squares; see ``identify``."""
     A, y = _system(ab, loads)
     x = np.linalg.lstsq(A, y, rcond=None)[0]
     W = np.eye(len(y))

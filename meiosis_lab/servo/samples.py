@@ -12,6 +12,7 @@ from ..errors import InputError
 __all__ = ["DataError", "StepData", "check_samples", "MIN_SAMPLES"]
 
 MIN_SAMPLES = 20  # fewest samples a step response may have: a peak and a settled tail
+MIN_STEP = 1e-9   # [s] shortest time between samples accepted: no recorder samples faster
 
 
 class DataError(InputError):
@@ -71,6 +72,9 @@ def check_samples(t, *columns, minimum: int = MIN_SAMPLES, names=("position", "g
         k = int(np.flatnonzero(steps <= 0)[0])
         raise DataError(f"time is not strictly increasing: sample {k + 1} at {t[k + 1]:.6g} s "
                         f"follows {t[k]:.6g} s; sort the samples and remove duplicates.")
+    if np.min(steps) < MIN_STEP:
+        raise DataError(f"samples {np.min(steps):.3g} s apart are closer than {MIN_STEP:g} s, "
+                        f"faster than any recorder: time must be in seconds.")
     return (t, *arrays)
 
 
