@@ -19,6 +19,7 @@ import functools
 
 import numpy as np
 
+from .checks import as_instance, as_number
 from .model import ArmModel, default_model
 
 __all__ = ["GripBudget", "grip_budget", "REQUIRED_MOMENT"]
@@ -54,10 +55,17 @@ def grip_budget(mu_paper: float = 0.25, mu_pad: float = 0.8, load_fraction: floa
         marker_mass: [kg]; default the scene's marker body, else 15 g.
         model: the arm (default: the kit's model).
     """
-    model = model or default_model()
+    mu_paper = as_number("mu_paper", mu_paper, "a friction coefficient", 0.0, 10.0)
+    mu_pad = as_number("mu_pad", mu_pad, "a friction coefficient", 0.0, 10.0)
+    load_fraction = as_number("load_fraction", load_fraction, "a share of the stall torque",
+                              0.0, 1.0, above=True)
+    model = as_instance("model", model, ArmModel, "an ArmModel (ml.load_model())",
+                        allow_none=True) or default_model()
     mj = model.mj_model
     if marker_mass is None:
         marker_mass = _marker_mass()
+    marker_mass = as_number("marker_mass", marker_mass, "a marker's mass [kg]", 0.0, 10.0,
+                            above=True)
     lever = float(np.linalg.norm(model.marker_tip))  # the tool point sits between the pads
     pad = mj.geom(_pad_geom(mj)).size
     pad_length = 2 * float(pad[1])  # the pad's extent along the marker (tool y)

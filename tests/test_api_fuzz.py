@@ -30,7 +30,7 @@ EXAMPLES = 120  # per function; the whole file runs in about a minute
 # Fewer for the modules walked through their ``__all__`` (many functions, some doing IK per
 # call), fewer still for the two planners that solve IK along a path (~0.1 s a call).
 MODULE_EXAMPLES = {"trajectory": 60, "servo": 60, "writing": 60, "write_sim": 60,
-                   "pick_place": 60, "calibration": 60}
+                   "pick_place": 60, "calibration": 60, "grip": 60}
 FUNCTION_EXAMPLES = {"writing.plan_writing": 30, "pick_place.plan_pick_place": 30}
 
 # Functions of the table (or of its pure modules) the fuzzer does not call, and why.
@@ -44,7 +44,7 @@ NOT_FUZZED = {
                                   "(tests/test_write_sim.py tests its bad input)",
 }
 WALKED_MODULES = ("accuracy", "workspace", "trajectory", "servo", "writing", "write_sim",
-                "pick_place", "calibration")
+                "pick_place", "calibration", "grip")
 METHODS = ("H", "bias", "d", "G", "potential", "kinetic", "energy", "friction", "inverse",
            "forward")
 
