@@ -3,8 +3,8 @@ raises a ``MeiosisError`` (issue 17.3).
 
 The functions come from the API table (``meiosis_lab.API``), so a function added there is fuzzed
 by being listed; the public functions (``__all__``) of the table's modules in ``WALKED_MODULES``
-(accuracy, workspace, trajectory, servo, writing, write_sim, pick_place, calibration) and the
-methods of ``ml.equations()`` are walked too; what is not called is in ``NOT_FUZZED``, with why.
+(accuracy, workspace, trajectory, servo, writing, write_sim, pick_place, calibration, grip) and
+the methods of ``ml.equations()`` are walked too; what is not called is in ``NOT_FUZZED``, with why.
 Arguments are drawn from random shapes and dtypes and from the values that break code: NaN,
 +-inf, 1e300, empty arrays, strings, nested and ragged lists, complex numbers, booleans, None,
 and well-formed ones (joint angles inside the limits, rotations, points in reach) so that the
