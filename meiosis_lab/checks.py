@@ -72,7 +72,8 @@ def as_array(name: str, value, shape: tuple | None = None, expects: str = "numbe
     Raises:
         InputError: with the argument's name, what it got and what it expects.
     """
-    want = expects + (f" of shape {_shape_words(shape)}" if shape is not None else "")
+    want = expects + ("" if shape is None else " (one number)" if tuple(shape) == () else
+                      f" of shape {_shape_words(shape)}")
     if isinstance(value, (str, bytes)):
         raise InputError(f"{name} must be {want}; got the text {_describe(value)}. Type numbers "
                          f"without quotes.")

@@ -153,6 +153,7 @@ def joint_trajectory(q0, q1, duration: float | None = None, kind: str = "quintic
                          f"{q0.size // 6} and {q1.size // 6} configurations.")
     vmax = _vmax(vmax, model)
     duration = _duration(duration)
+    dt = as_number("dt", dt, "a time step [s]", 0.0, 1.0, above=True)
     delta = q1 - q0
     need = peak_v * np.abs(delta) / vmax
     if amax is not None:

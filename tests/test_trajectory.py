@@ -121,3 +121,9 @@ def test_an_arc_and_a_check_name_their_bad_argument():
         arc(p + [0.0, 0.01, 0.0], [0.0, 0.0, 1.0], p, np.inf, R, R, q)
     with pytest.raises(ml.InputError, match="traj must be a Trajectory"):
         check_trajectory({"t": [0.0], "q": [q]})
+
+
+def test_a_joint_trajectory_checks_dt_before_using_it():
+    home = default_model().home
+    with pytest.raises(ml.InputError, match=r"dt must be a time step \[s\] \(one number\)"):
+        joint_trajectory(home, home + 0.01, dt="0.002")
