@@ -88,6 +88,9 @@ def text_strokes(text: str, height: float = 0.025, font: str = "futural") -> lis
         for s in lines:
             strokes.append(((s + [cursor, 0.0]) * height, index, char))
         cursor += max(width, 0.4)
+    if not strokes:
+        raise InputError(f"text {text!r:.40} has no letter the font {font!r} can draw; write "
+                         f"letters, digits or punctuation.")
     return strokes
 
 

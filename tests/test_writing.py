@@ -86,3 +86,8 @@ def test_bad_arguments_name_what_is_wrong():
     ]:
         with pytest.raises(ml.InputError, match=message):
             call()
+
+
+def test_a_text_with_nothing_to_draw_is_named():
+    with pytest.raises(ml.InputError, match="has no letter the font 'futural' can draw"):
+        plan_writing("\x1b")
