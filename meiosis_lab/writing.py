@@ -15,8 +15,9 @@ import dataclasses
 import numpy as np
 
 from .arm import check_path
+from .checks import as_array, as_instance, as_number, as_text
 from .errors import InputError, JointLimitError, MeiosisError, UnreachableError
-from .kinematics import ik_nearest, kinematics_for
+from .kinematics import check_q, ik_nearest, kinematics_for
 from .model import ArmModel, load_model, model_path
 from .rotations import rotx, rotz
 
@@ -66,10 +67,15 @@ def text_strokes(text: str, height: float = 0.025, font: str = "futural") -> lis
     from HersheyFonts import HersheyFonts
 
     if not isinstance(text, str) or not text.strip():
-        raise InputError(f"text must be a non-empty string, got {text!r}.")
+        raise InputError(f"text must be a non-empty string, got {text!r:.60}.")
+    height = as_number("height", height, "a letter height [m]")
     if not 0.003 <= height <= 0.2:
         raise InputError(f"letter height {height * 1e3:.1f} mm is outside 3 to 200 mm.")
+    font = as_text("font", font, "the name of a Hershey font ('futural')")
     hershey = HersheyFonts()
+    if font not in hershey.default_font_names:
+        raise InputError(f"font must be one of {sorted(hershey.default_font_names)}, got "
+                         f"{font!r}.")
     hershey.load_default_font(font)
     hershey.normalize_rendering(1.0)
     strokes, cursor = [], 0.0
@@ -82,6 +88,9 @@ def text_strokes(text: str, height: float = 0.025, font: str = "futural") -> lis
         for s in lines:
             strokes.append(((s + [cursor, 0.0]) * height, index, char))
         cursor += max(width, 0.4)
+    if not strokes:
+        raise InputError(f"text {text!r:.40} has no letter the font {font!r} can draw; write "
+                         f"letters, digits or punctuation.")
     return strokes
 
 
@@ -91,7 +100,7 @@ def marker_orientation(p) -> np.ndarray:
     The marker runs along the tool's y axis; ``Rx(-90 deg)`` turns y to -z (as at the home pose),
     and ``Rz`` turns it with the arm's azimuth ``atan2(-x, y)`` of the point ``p`` [m].
     """
-    p = np.asarray(p, dtype=float)
+    p = as_array("p", p, (..., 3), "a marker-tip point [m]")
     return rotz(np.arctan2(-p[..., 0], p[..., 1])) @ rotx(-np.pi / 2)
 
 
@@ -143,11 +152,13 @@ def plan_writing(text: str, origin=None, height: float = 0.025, speed: float = 0
     Raises:
         MeiosisError: a letter leaves the sheet or the reach of the arm; says which and how far.
     """
-    sheet = sheet or Sheet.from_model()
+    sheet = as_instance("sheet", sheet, Sheet, "a Sheet (Sheet.from_model())",
+                        allow_none=True) or Sheet.from_model()
     flat = text_strokes(text, height)
     extent = np.concatenate([p for p, _, _ in flat])
     if origin is None:
         origin = sheet.centre[:2] - (extent.min(0) + extent.max(0)) / 2
+    origin = as_array("origin", origin, (2,), "the start of the baseline on the sheet [m]")
     strokes = [Stroke(np.column_stack([p + origin, np.full(len(p), sheet.centre[2])]), i, c) for p, i, c in flat]
     return _plan_strokes(strokes, text, speed, lift, dt, sheet, model, q_start, margin, press)
 
@@ -164,11 +175,15 @@ def plan_drawing(lines, speed: float = 0.03, lift: float = 0.01, dt: float = 0.0
     Raises:
         MeiosisError: a line leaves the sheet or the reach of the arm; says which and how far.
     """
-    sheet = sheet or Sheet.from_model()
+    sheet = as_instance("sheet", sheet, Sheet, "a Sheet (Sheet.from_model())",
+                        allow_none=True) or Sheet.from_model()
+    if isinstance(lines, (str, bytes)) or not hasattr(lines, "__len__") or np.ndim(lines) == 0:
+        raise InputError(f"lines must be a list of polylines, each (n, 2) tip points [m]; got "
+                         f"{type(lines).__name__}. Give them as [[[x, y], ...], ...].")
     strokes = []
     for k, line in enumerate(lines):
-        xy = np.asarray(line, dtype=float)
-        if xy.ndim != 2 or xy.shape[1] != 2 or len(xy) < 2 or not np.isfinite(xy).all():
+        xy = as_array(f"line {k + 1}", line, None, "tip points [m] of shape (n, 2), n >= 2")
+        if xy.ndim != 2 or xy.shape[1] != 2 or len(xy) < 2:
             raise InputError(f"line {k + 1} must be finite tip points of shape (n, 2), n >= 2, in "
                              f"metres; got shape {xy.shape}. Give each line as [[x, y], ...].")
         strokes.append(Stroke(np.column_stack([xy, np.full(len(xy), sheet.centre[2])]), k, ""))
@@ -180,6 +195,11 @@ def plan_drawing(lines, speed: float = 0.03, lift: float = 0.01, dt: float = 0.0
 def _plan_strokes(strokes, text, speed, lift, dt, sheet, model, q_start, margin, press) -> WritingPlan:
     """The timed joint path along ``strokes`` (checked on the sheet, in reach, within the servos)."""
     kin = kinematics_for(model)
+    speed = as_number("speed", speed, "a tip speed [m/s]", 0.0, 1.0, above=True)
+    lift = as_number("lift", lift, "a pen lift [m]", 0.0, 0.1)
+    dt = as_number("dt", dt, "a sample time [s]", 1e-4, 1.0)
+    margin = as_number("margin", margin, "a margin to the sheet's edges [m]", 0.0, 0.1)
+    press = as_number("press", press, "a press depth below the paper [m]", 0.0, 0.02)
     for s in strokes:
         over = float(np.max(sheet.outside(s.points[:, :2]) + np.any(
             np.abs(s.points[:, :2] - sheet.centre[:2]) > sheet.size / 2 - margin, axis=-1) * margin))
@@ -187,7 +207,10 @@ def _plan_strokes(strokes, text, speed, lift, dt, sheet, model, q_start, margin,
             raise MeiosisError(f"{_label(s, text)} leaves the sheet: "
                                f"it comes {over * 1e3:.1f} mm too close to or beyond the edge (margin "
                                f"{margin * 1e3:.0f} mm). Write smaller or move the origin.")
-    q0 = kin.model.home if q_start is None else np.asarray(q_start, float)
+    q0 = kin.model.home if q_start is None else check_q(q_start, "q_start",
+                                                                 limits=kin.limits)
+    if q0.shape != (6,):
+        raise InputError(f"q_start must be one configuration, shape (6,); got {q0.shape}.")
     start_tip = _tip(kin, q0)
     waypoints, flags, owners = _path(strokes, lift, press, start_tip)
     tips, down, owner = _resample(waypoints, flags, owners, speed * dt)

@@ -92,3 +92,22 @@ def test_plan_drawing_follows_a_polyline_and_refuses_bad_lines():
         plan_drawing([])
     with pytest.raises(ml.MeiosisError, match="line 2 of the drawing leaves the sheet"):
         plan_drawing([square, square + [0.3, 0.0]])
+
+
+def test_bad_arguments_name_what_is_wrong():
+    for call, message in [
+        (lambda: marker_orientation("0, 0.3"), "p must be a marker-tip point"),
+        (lambda: marker_orientation([0.0, 0.3]), r"shape \(\.\.\., 3\)"),
+        (lambda: text_strokes("ME", height="25 mm"), "height must be a letter height"),
+        (lambda: text_strokes("ME", font="comic"), "font must be one of"),
+        (lambda: plan_writing("ME", speed=0.0), r"speed must be a tip speed \[m/s\] in \(0"),
+        (lambda: plan_writing("ME", origin=[0.0]), r"origin must be .* shape \(2,\)"),
+        (lambda: plan_writing("ME", sheet="A4"), "sheet must be a Sheet"),
+    ]:
+        with pytest.raises(ml.InputError, match=message):
+            call()
+
+
+def test_a_text_with_nothing_to_draw_is_named():
+    with pytest.raises(ml.InputError, match="has no letter the font 'futural' can draw"):
+        plan_writing("\x1b")
