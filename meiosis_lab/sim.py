@@ -51,13 +51,14 @@ from __future__ import annotations
 
 import dataclasses
 import time
+import warnings
 
 import numpy as np
 
 from .arm import (CORRECT_TICKS, STILL_SPEED, STILL_WINDOW, Arm, MoveRecord, Tracking,
                   arrival_error, check_holdable, check_path, holding_torque, resample_path,
                   tracking_of)
-from .errors import InputError, JointLimitError, SpeedLimitError
+from .errors import InputError, JointLimitError, MeiosisWarning, SpeedLimitError
 from .kinematics import check_joint_limits, check_q, ik_nearest
 from .model import JOINTS, default_model, load_model, model_path
 from .pose import vector_to_pose
@@ -166,7 +167,9 @@ class SimArm(Arm):
 
     def check_limits(self, q) -> np.ndarray:
         """``q`` [rad] (6,) if every joint is inside its limits, else ``JointLimitError``."""
-        q = check_q(q)
+        with warnings.catch_warnings():  # a degrees slip is out of the limits: the error names it
+            warnings.simplefilter("ignore", MeiosisWarning)
+            q = check_q(q)
         if q.shape != (6,):
             raise InputError(f"move_joints takes one configuration of shape (6,), got {q.shape}.")
         return check_joint_limits(q, self.arm)
