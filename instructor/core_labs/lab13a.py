@@ -204,10 +204,10 @@ LAB = [
         """, check=True),
     exercise("13a.4", """
         Make the arm twice as fast (`speed = 1.0`). Predict, then run: what happens to the marker,
-        and to the score? Find out from the landing numbers what went wrong.
+        and to the score? Use the landing numbers to explain what you see.
         """, """
-        A fast arm arrives with more swing, and the plan does not wait longer for it. Look at the
-        tilt of the marker.
+        A fast arm could arrive still swinging. Does the arm wait until it is still before the
+        gripper opens? Look at the distance and the tilt of the marker at both speeds.
         """),
     section("core", "5. Your scorecard", """
         The three scores together. For a competition: the lowest sum of ranks wins, or give a
@@ -226,21 +226,22 @@ LAB = [
         * The simulated ink lands within about half a millimetre of the letters on average;
           smaller letters leave parts of the strokes uninked.
         * The pick and place lands the marker within a millimetre of the cup's centre, there and
-          back; too fast, and it knocks the marker over.
+          back, at half speed and at full speed.
         * Every score is measured from the simulated arm, the way you would measure the real one.
         """),
 ]
 
 KEY = Key(TITLE, SETUP)
 KEY.answer("13a.1", """
-    n = 32 scores about 1.1 mm, n = 64 about the same: the polygon error is gone, and what is left
-    is the servos stopping short and overshooting at every start and stop.
+    n = 8 scores about 1 mm, n = 32 about 0.5 mm and n = 64 about the same: the polygon's corners
+    cut the circle less as the points get closer, and what is left is the servos' own error at
+    every start and stop, which the arm keeps under a millimetre (it waits until it is still).
     """, """
     centre_mm, radius_mm, height_mm = (0, 300), 60, 100
     score = {k: circle_score(draw_circle(circle_poses(centre_mm, radius_mm, height_mm, k)),
                              centre_mm, radius_mm, height_mm).mean() for k in (8, 32, 64)}
     print({k: round(v, 2) for k, v in score.items()})
-    assert score[32] < 1.5 and score[32] < score[8] / 2
+    assert score[32] < 1.0 and score[32] < score[8]
     assert abs(score[64] - score[32]) < 0.5
     """)
 KEY.answer("13a.2", """
@@ -283,9 +284,10 @@ KEY.answer("13a.3", """
     assert abs(small[0] - big[0]) < 0.5
     """)
 KEY.answer("13a.4", """
-    At full speed the arm arrives at the stand still swinging and knocks the marker over: it lies
-    on its side, tilted about 90°, far from the holder, and scores 200 mm. At speed 0.5 both
-    landings are within a millimetre.
+    Both speeds land the marker within a millimetre, there and back, upright: every move ends
+    only when the arm is still (the arm's arrival rule), and the moves are timed so that joint 1
+    does not ring, so the arm does not arrive at the stand still swinging. Going faster only
+    shortens the travel between the waypoints.
     """, """
     def there_and_back(speed):
         arm = ml.SimArm(compensation="offset", speed=speed, record=False)
@@ -298,5 +300,5 @@ KEY.answer("13a.4", """
     calm, fast = there_and_back(0.5), there_and_back(1.0)
     print("speed 0.5:", np.round(calm, 1).tolist(), " speed 1.0:", np.round(fast, 1).tolist())
     assert all(distance < 5 and tilt < 10 for distance, tilt in calm)
-    assert fast[0][1] > 45                # knocked over on the way there
+    assert all(distance < 5 and tilt < 10 for distance, tilt in fast)
     """)
