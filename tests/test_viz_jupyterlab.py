@@ -134,6 +134,7 @@ def test_run_all_keeps_the_out_of_reach_message_and_the_sliders_match_the_view(l
     assert "out of reach" in box.inner_text()  # lab 00's unreachable pose, after Run All
     n, _, _, message, q = state(page)
     assert "cannot go to" in message
+    box.scroll_into_view_if_needed()  # state() scrolled to the end: JupyterLab draws only what is on screen
     readouts = box.locator(".widget-slider .widget-readout")
     deadline = time.monotonic() + 30  # a busy machine draws the readouts late
     while time.monotonic() < deadline and not all(t.strip() for t in readouts.all_inner_texts()[:6]):
