@@ -191,8 +191,8 @@ def test_simarm_takes_a_named_orientation_and_names_a_degrees_slip():
     with ml.SimArm(compensation="offset") as arm:  # gravity offset: the README's arm
         arm.move_to(ml.pointing("down", at=[0, 300, 100]))
         p, R = ml.fk(arm.q)
-        with pytest.raises(ml.JointLimitError, match="look like degrees"), \
-                pytest.warns(ml.MeiosisWarning, match="look like degrees"):
+        with pytest.raises(ml.JointLimitError, match="look like degrees"), warnings.catch_warnings():
+            warnings.simplefilter("error", ml.MeiosisWarning)  # the error says it: no second warning
             arm.move_joints(LAB00_DEGREES)
     words = ml.orientation_words(R, at=p * 1e3)
     assert words.startswith("pointing straight down at the table"), words
