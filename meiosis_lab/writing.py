@@ -177,7 +177,7 @@ def plan_drawing(lines, speed: float = 0.03, lift: float = 0.01, dt: float = 0.0
     """
     sheet = as_instance("sheet", sheet, Sheet, "a Sheet (Sheet.from_model())",
                         allow_none=True) or Sheet.from_model()
-    if isinstance(lines, (str, bytes)) or not hasattr(lines, "__len__") or np.ndim(lines) == 0:
+    if isinstance(lines, (str, bytes)) or not hasattr(lines, "__len__") or getattr(lines, "ndim", 1) == 0:
         raise InputError(f"lines must be a list of polylines, each (n, 2) tip points [m]; got "
                          f"{type(lines).__name__}. Give them as [[[x, y], ...], ...].")
     strokes = []
