@@ -102,7 +102,9 @@ def bwrap_command(spec: Spec, bwrap: str = "bwrap", staged=None) -> list:
 
     size = str(spec.tmp_mb * 2**20)
     cmd = [bwrap, "--unshare-all", "--unshare-user", "--disable-userns", "--die-with-parent",
-           "--new-session", "--clearenv", "--hostname", "box"] + bind("/usr", "/usr")
+           "--new-session", "--clearenv", "--hostname", "box"]
+    # the private /tmp first: a kit or Python that lives under /tmp is bound on top of it below
+    cmd += ["--size", size, "--tmpfs", "/tmp"] + bind("/usr", "/usr")
     for link in ("lib", "lib64", "bin", "sbin"):
         path = f"/{link}"
         if os.path.islink(path):
@@ -120,7 +122,7 @@ def bwrap_command(spec: Spec, bwrap: str = "bwrap", staged=None) -> list:
     for device in ("null", "zero", "urandom"):
         cmd += ["--dev-bind", f"/dev/{device}", f"/dev/{device}"]
     cmd += ["--symlink", "/proc/self/fd", "/dev/fd", "--size", size, "--tmpfs", "/dev/shm",
-            "--size", size, "--tmpfs", "/tmp", "--size", size, "--tmpfs", BOX]
+            "--size", size, "--tmpfs", BOX]
     for name in BOX_FILES:
         cmd += bind(os.path.join(spec.host, name), f"{BOX}/{name}")
     cmd += bind(os.path.join(spec.host, "grader.sock"), SOCKET, writable=True) + ["--chdir", BOX]
