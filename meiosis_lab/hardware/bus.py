@@ -16,7 +16,10 @@ dynamixel-sdk is imported when a ``Bus`` opens, never at ``import meiosis_lab``.
 
 from __future__ import annotations
 
-import termios
+try:  # a POSIX serial port fails with TermiosError; Windows has no termios
+    from termios import error as TermiosError
+except ImportError:  # pragma: no cover - Windows
+    TermiosError = OSError  # type: ignore[misc,assignment]
 import threading
 from collections.abc import Mapping, Sequence
 
@@ -106,7 +109,7 @@ class Bus:
             if self.is_open:
                 try:
                     self._port.closePort()
-                except (OSError, termios.error):
+                except (OSError, TermiosError):
                     self._port.is_open = False
 
     def __enter__(self) -> "Bus":
@@ -287,7 +290,7 @@ class Bus:
                     value, comm, error = call()
                 except IndexError:  # read*ByteTxRx on an error status without data
                     value, comm, error = None, sdk.COMM_RX_CORRUPT, 0
-                except (OSError, termios.error) as exc:  # serial.SerialException is an OSError
+                except (OSError, TermiosError) as exc:  # serial.SerialException is an OSError
                     raise PortError(f"{self.port_name} failed while {action} servo "
                                     f"{servo_id}: the adapter was unplugged or lost power "
                                     f"({exc}); plug it in, power the servos, and open the "
@@ -313,7 +316,7 @@ class Bus:
             with self._lock:
                 try:
                     flush(self._port, pause)
-                except termios.error as exc:
+                except TermiosError as exc:
                     raise PortError(f"{self.port_name} failed while {action} servo "
                                     f"{servo_id}: the adapter was unplugged or lost power "
                                     f"({exc}).") from exc

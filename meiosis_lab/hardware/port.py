@@ -3,7 +3,10 @@ replies that come late, and the hints a failed open gets."""
 
 from __future__ import annotations
 
-import fcntl
+try:  # POSIX locks a port with flock; Windows opens a COM port exclusively by itself
+    import fcntl
+except ImportError:  # pragma: no cover - Windows
+    fcntl = None  # type: ignore[assignment]
 import select
 import time
 
@@ -34,8 +37,9 @@ def quiet_port_handler(port: str, exclusive: bool = False):
             self.ser = serial.Serial(port=self.port_name, baudrate=self.baudrate,
                                      bytesize=serial.EIGHTBITS, timeout=0)
             try:  # exclusive: no one else; shared: any number of shared ones, no exclusive
-                fcntl.flock(self.ser.fileno(), (fcntl.LOCK_EX if exclusive else fcntl.LOCK_SH)
-                            | fcntl.LOCK_NB)
+                if fcntl is not None:
+                    fcntl.flock(self.ser.fileno(), (fcntl.LOCK_EX if exclusive else fcntl.LOCK_SH)
+                                | fcntl.LOCK_NB)
             except OSError as exc:
                 self.ser.close()
                 raise serial.SerialException(f"Could not exclusively lock port "

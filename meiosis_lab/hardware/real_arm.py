@@ -35,7 +35,10 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import termios
+try:  # a POSIX serial port fails with TermiosError; Windows has no termios
+    from termios import error as TermiosError
+except ImportError:  # pragma: no cover - Windows
+    TermiosError = OSError  # type: ignore[misc,assignment]
 import time
 
 import numpy as np
@@ -413,12 +416,12 @@ class RealArm(Arm):
                 except MeiosisError:
                     pass  # parking failed (a fault, a refusal): torque off all the same
             self.bus.write(BROADCAST_ID, CT.TORQUE_ENABLE, 0)
-        except (MeiosisError, OSError, termios.error):
+        except (MeiosisError, OSError, TermiosError):
             pass
         finally:
             try:
                 self.bus.close()
-            except (MeiosisError, OSError, termios.error):
+            except (MeiosisError, OSError, TermiosError):
                 pass
 
     def _torque_is_on(self) -> bool:
