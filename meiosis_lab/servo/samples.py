@@ -58,6 +58,9 @@ def check_samples(t, *columns, minimum: int = MIN_SAMPLES, names=("position", "g
     if len(t) < minimum:
         raise DataError(f"too few samples: {len(t)}, at least {minimum} are needed to see a "
                         f"step response's rise, peak and settling; record longer or faster.")
+    if isinstance(names, str) or not isinstance(names, (tuple, list)) or \
+            not all(isinstance(n, str) for n in names):
+        raise DataError(f"names must be a list of the columns' names (texts), got {names!r:.80}.")
     names = tuple(names) + tuple(f"column {k + 1}" for k in range(len(names), len(columns)))
     arrays = [_column(name, c) for name, c in zip(names, columns)]
     for name, a in zip(("time",) + names, [t] + arrays):
