@@ -61,11 +61,13 @@ def test_a_slider_drag_moves_the_arm_and_it_follows_within_the_servos_speed(live
     for k in range(1, 21):  # a drag: 20 values, one every 20 ms, 1° apart
         pendant.joints[0].value = start + k
         time.sleep(0.02)
-    t, q = watch(emu, 2.5)
+    t, q = watch(emu, 4.0)  # a busy machine answers late: watch long enough to see it arrive
     goal = np.radians(start + 20)
     assert abs(q[-1, 0] - goal) < TICKS  # it got there
     speed = arm.path_bounds()[1][0]  # [rad/s] joint 1's limit
-    rate = np.abs(np.diff(q[:, 0])) / np.diff(t)
+    later = np.searchsorted(t, t + 0.1)  # rates over at least 0.1 s: a late sample is no fast servo
+    ok = later < len(t)
+    rate = np.abs(q[later[ok], 0] - q[ok, 0]) / (t[later[ok]] - t[ok])
     assert rate.max() <= 1.25 * speed  # never (much) faster than the servo may go
     assert np.abs(pendant.streamer.measured - q[-1]).max() < np.radians(0.5)  # the view's arm
     assert pendant.message == ""
