@@ -257,7 +257,7 @@ def test_the_bwrap_command(tmp_path):
     devices = [cmd[i + 2] for i, part in enumerate(cmd) if part == "--dev-bind"]
     assert devices == ["/dev/null", "/dev/zero", "/dev/urandom"]
     tmpfs = [cmd[i + 1] for i, part in enumerate(cmd) if part == "--tmpfs"]
-    assert tmpfs == ["/dev", "/dev/shm", "/tmp", box.BOX]
+    assert tmpfs == ["/tmp", "/dev", "/dev/shm", box.BOX]  # /tmp first: binds under /tmp go on top
     assert cmd.count("--size") == 3 and str(32 * 2**20) in cmd
     binds = [cmd[i + 1] for i, part in enumerate(cmd) if part in ("--ro-bind", "--bind")]
     root = str(pathlib.Path(__file__).resolve().parents[1])

@@ -69,6 +69,9 @@ def test_a_slider_drag_moves_the_arm_and_it_follows_within_the_servos_speed(live
     ok = later < len(t)
     rate = np.abs(q[later[ok], 0] - q[ok, 0]) / (t[later[ok]] - t[ok])
     assert rate.max() <= 1.25 * speed  # never (much) faster than the servo may go
+    deadline = time.monotonic() + 5  # the view reads the arm on its own clock: let it catch up
+    while time.monotonic() < deadline and np.abs(pendant.streamer.measured - q[-1]).max() >= np.radians(0.5):
+        time.sleep(0.05)
     assert np.abs(pendant.streamer.measured - q[-1]).max() < np.radians(0.5)  # the view's arm
     assert pendant.message == ""
 
