@@ -129,3 +129,27 @@ def test_the_unsafe_backend_still_grades_honest_work(tmp_path):
     rows, _ = grade_folder(tmp_path, ASSIGNMENTS / "rotations.ipynb", secret=5, backend="unsafe",
                            limits=Limits(cell_timeout=60, wall=300))
     assert [r.reason for r in rows] == ["PASS"] * 6 and sum(r.points for r in rows) == 9
+
+
+def test_the_sweep_kills_what_a_dead_graders_group_still_holds():
+    """A box whose grader was SIGKILLed can outlive it for a moment: the next run's sweep kills it and
+    removes the group, in every hierarchy (found failing in CI: the groups stayed)."""
+    from meiosis_lab.grading import cgroups
+
+    if not cgroups.available():
+        pytest.skip("no writable control-group hierarchy here")
+    gone = subprocess.Popen(["true"])
+    gone.wait()  # a pid that no longer exists stands for the killed grader
+    name = f"meiosis-grading-{gone.pid}-1"
+    group = cgroups.Group.create(name, pids=8, memory_bytes=64 << 20, cpus=0.5)
+    inside = subprocess.Popen(["sleep", "300"], preexec_fn=group.join)
+    try:
+        assert group.members() == [inside.pid]
+        removed = cgroups.sweep()
+        assert inside.wait(timeout=10) == -signal.SIGKILL
+        assert sorted(removed) == sorted(str(f) for f in group.folders.values())
+        assert not any(f.exists() for f in group.folders.values())
+    finally:
+        inside.kill()
+        group.kill()
+        group.remove()

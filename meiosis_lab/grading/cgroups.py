@@ -44,9 +44,10 @@ def available() -> str:
 
 
 def sweep(prefix: str = "meiosis-grading-") -> list:
-    """Remove the empty groups ``<prefix><pid>-<n>`` of graders that are gone (killed before they
-    could clean up); the folders removed."""
-    removed = []
+    """Remove the groups ``<prefix><pid>-<n>`` of graders that are gone (killed before they could
+    clean up), first killing what is still inside them (a box whose grader was killed can take a
+    moment to die with it); the folders removed."""
+    found: dict = {}
     for hierarchy in [ROOT, *(ROOT / c for c in _V1)]:
         try:
             folders = [f for f in hierarchy.iterdir() if f.name.startswith(prefix)]
@@ -55,11 +56,14 @@ def sweep(prefix: str = "meiosis-grading-") -> list:
         for folder in folders:
             pid = folder.name[len(prefix):].split("-")[0]
             if pid.isdigit() and not os.path.exists(f"/proc/{pid}"):
-                try:
-                    folder.rmdir()  # refused while a process is still inside
-                    removed.append(str(folder))
-                except OSError:
-                    continue
+                key = hierarchy.name if hierarchy != ROOT else "all"
+                found.setdefault(folder.name, {})[key] = folder
+    removed = []
+    for folders in found.values():
+        group = Group("v2" if "all" in folders else "v1", folders)
+        group.kill()
+        group.remove()
+        removed += [str(f) for f in folders.values() if not f.exists()]
     return removed
 
 
@@ -113,7 +117,7 @@ class Group:
 
     def members(self) -> list:
         """The pids in the group."""
-        folder = self.folders.get("all") or self.folders["pids"]
+        folder = self.folders.get("all") or self.folders.get("pids") or next(iter(self.folders.values()))
         try:
             return [int(p) for p in (folder / "cgroup.procs").read_text().split()]
         except OSError:
