@@ -40,7 +40,7 @@ $(VENV)/.dev: $(VENV)/.lab environment-dev.txt pyproject.toml setup.py
 	touch $@ $(VENV)/.kit
 
 test: $(VENV)/.dev
-	MUJOCO_GL=egl $(BIN)/python -m pytest tests notebooks $(wildcard assignments) $(wildcard instructor/answer_keys) --nbval-lax -p no:cacheprovider
+	MUJOCO_GL=egl $(BIN)/python -m pytest tests notebooks $(wildcard assignments) $(wildcard instructor/answer_keys) --nbval-lax -p no:cacheprovider --durations=30
 
 lab: $(VENV)/.kit
 	MUJOCO_GL=egl $(BIN)/python -m meiosis_lab lab --folder work
