@@ -13,7 +13,7 @@ import numpy as np
 
 from .rotations import rotation_cs
 
-__all__ = ["hold_marker", "InkRecorder"]
+__all__ = ["hold_marker", "marker_in_tool", "InkRecorder"]
 
 
 def hold_marker(model, data, arm, width: float = 0.018) -> None:
@@ -29,10 +29,10 @@ def hold_marker(model, data, arm, width: float = 0.018) -> None:
 
     mujoco.mj_kinematics(model, data)
     tool = data.site("tool")
-    R_tool = tool.xmat.reshape(3, 3)
-    R_marker = R_tool @ rotation_cs(0, 0.0, 1.0)  # Rx(+90 deg), exactly
-    grasp_local = model.site_pos[model.site("marker_grasp").id]
-    centre = tool.xpos - R_marker @ grasp_local
+    T_tool = np.eye(4)
+    T_tool[:3, :3], T_tool[:3, 3] = tool.xmat.reshape(3, 3), tool.xpos
+    T_marker = T_tool @ marker_in_tool(model)
+    centre, R_marker = T_marker[:3, 3], T_marker[:3, :3]
     quat = np.empty(4)
     mujoco.mju_mat2Quat(quat, R_marker.ravel())
     for name in ("finger_left", "finger_right"):
@@ -41,6 +41,19 @@ def hold_marker(model, data, arm, width: float = 0.018) -> None:
     data.qpos[joint.qposadr[0]:joint.qposadr[0] + 7] = np.concatenate([centre, quat])
     data.qvel[joint.dofadr[0]:joint.dofadr[0] + 6] = 0.0
     mujoco.mj_forward(model, data)
+
+
+def marker_in_tool(model) -> np.ndarray:
+    """The held marker's frame in the tool frame (4x4, [m]): rotated ``Rx(+90 deg)`` (its +z, nib
+    to cap, along the tool's -y) with its ``marker_grasp`` site on the tool point.
+
+    Args:
+        model: a ``mujoco.MjModel`` with the scene's marker (its ``marker_grasp`` site).
+    """
+    T = np.eye(4)
+    T[:3, :3] = rotation_cs(0, 0.0, 1.0)  # Rx(+90 deg), exactly
+    T[:3, 3] = -T[:3, :3] @ model.site_pos[model.site("marker_grasp").id]
+    return T
 
 
 class InkRecorder:

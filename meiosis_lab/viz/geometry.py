@@ -12,8 +12,8 @@ import dataclasses
 
 import numpy as np
 
-__all__ = ["GeomShape", "body_shapes", "capsule_mesh", "floor_grid", "meshcat_object",
-           "VISIBLE_GROUPS"]
+__all__ = ["GeomShape", "points_material", "body_shapes", "capsule_mesh", "floor_grid",
+           "meshcat_object", "VISIBLE_GROUPS"]
 
 VISIBLE_GROUPS = (0, 1, 2)  # MuJoCo's default visible geom groups; collision geoms sit in 3
 _PLANE_HALF = 1.0  # [m] half size drawn for an infinite plane
@@ -151,3 +151,18 @@ def floor_grid(half: float = 0.6, step: float = 0.1, color: int = 0x8090a0):
         ends += [(t, -half, 0), (t, half, 0), (-half, t, 0), (half, t, 0)]
     points = np.array(ends, dtype=np.float32).T
     return mg.LineSegments(mg.PointsGeometry(points), mg.LineBasicMaterial(color=color))
+
+
+def points_material(size: float = 0.005, opacity: float = 1.0):
+    """A three.js ``PointsMaterial`` of points ``size`` [m] across that can be see-through
+    (``opacity`` 0 invisible ... 1 solid; meshcat's own has no opacity). Translucent points do
+    not write depth, so what lies behind them (the arm inside a workspace cloud) still draws."""
+    import meshcat.geometry as mg
+
+    class _Translucent(mg.PointsMaterial):
+        def lower(self, object_data):
+            data = super().lower(object_data)
+            data.update(transparent=opacity < 1, opacity=float(opacity), depthWrite=opacity >= 1)
+            return data
+
+    return _Translucent(size=size)

@@ -17,20 +17,20 @@ import pathlib
 import numpy as np
 
 from ..errors import InputError, JointLimitError
+from ..ink import marker_in_tool
 from ..kinematics import check_q, fk
 from ..model import JOINTS, default_model
-from .geometry import VISIBLE_GROUPS, body_shapes, floor_grid
+from . import camera
+from .geometry import VISIBLE_GROUPS, body_shapes, floor_grid, points_material
 from .ghost import GHOST, draw_ghost, ghost_path
+from .ink_view import InkDrawing, _points
 from .server import MeshcatServer, ServerError, visualizer
 from .tool_frame import PATH as TOOL_FRAME, draw_tool_frame, tool_transform
 
 __all__ = ["Viewer"]
 
 _LIMIT_TOL = 1e-9  # [rad] angles this close outside a limit count as on it
-_CAMERA = (0.75, -0.33, 0.57)  # [m] camera position, base frame: the arm fills half the view
-_LOOK_AT = (0.0, 0.12, 0.22)  # [m] where the camera looks and orbits: the middle of the arm
-INK = 0x1a2a80  # dry-erase blue
-_INK_LIFT = 3e-4  # [m] ink drawn this far above the paper, so it is not hidden in it
+CLOUD_OPACITY = 0.35  # a point cloud is this solid (0 invisible, 1 solid): the arm shows through
 
 
 def _transform(p=None, R=None) -> np.ndarray:
@@ -42,15 +42,7 @@ def _transform(p=None, R=None) -> np.ndarray:
     return T
 
 
-def _points(xyz, what: str) -> np.ndarray:
-    xyz = np.asarray(xyz, dtype=float)
-    if xyz.ndim != 2 or xyz.shape[1] != 3 or not np.isfinite(xyz).all():
-        raise InputError(f"{what} must be finite points of shape (n, 3) in metres, got shape "
-                         f"{xyz.shape}.")
-    return xyz
-
-
-class Viewer:
+class Viewer(InkDrawing):
     """The meshcat viewer of the arm.
 
     Args:
@@ -58,6 +50,10 @@ class Viewer:
         zmq_url: connect to a running meshcat server instead of starting one (bound to
             127.0.0.1, stopped with this viewer or its process).
         groups: MuJoCo geom groups to draw (default the visual groups 0, 1, 2).
+
+    A scene's marker (a free body named ``marker``) is drawn held in the gripper, as the arm
+    model's ``marker_tip`` site assumes, and moves with it; ``marker_held = False`` draws it
+    where the model puts it (in its stand).
 
     Example:
         >>> viewer = Viewer()          # then display ``viewer`` in a notebook cell
@@ -78,6 +74,12 @@ class Viewer:
                  for b in range(mj.nbody)]
         self._paths = {b: f"meiosis/bodies/{names[b]}" for b in self._shapes}
         self._moving = [b for b in self._shapes if mj.body_weldid[b] != 0]
+        marker = mujoco.mj_name2id(mj, mujoco.mjtObj.mjOBJ_BODY, "marker")
+        self._marker = marker if marker in self._moving else None
+        self.marker_held = self._marker is not None
+        tool = mujoco.mj_name2id(mj, mujoco.mjtObj.mjOBJ_SITE, "tool")
+        self._arm = {b for b in self._shapes  # the arm's bodies: those on the tool's root
+                     if mj.body_rootid[b] == mj.body_rootid[mj.site_bodyid[tool]]}
         self._ink = 0
         home_finger = mj.key_qpos[mj.key("home").id][self._fingers[0]]
         self.q, self.width = self.model.home.copy(), float(self.model.finger_to_width(home_finger))
@@ -126,6 +128,9 @@ class Viewer:
         if width is not None:
             data.qpos[self._fingers] = self._finger(width)
         mujoco.mj_kinematics(mj, data)
+        if self._marker is not None:  # held: on the tool, as ink.hold_marker puts it; else qpos0
+            self._place_marker(mj, data)
+            mujoco.mj_kinematics(mj, data)
         out = {}
         for b in self._moving:
             T = np.eye(4)
@@ -133,6 +138,20 @@ class Viewer:
             T[:3, 3] = data.xpos[b]
             out[self._paths[b]] = T
         return out
+
+    def _place_marker(self, mj, data) -> None:
+        """Write the marker's free joint: held in the gripper (``marker_held``), else as qpos0."""
+        import mujoco
+
+        adr = mj.jnt_qposadr[mj.body_jntadr[self._marker]]
+        if not self.marker_held:
+            data.qpos[adr:adr + 7] = mj.qpos0[adr:adr + 7]
+            return
+        T = np.eye(4)
+        T[:3, :3], T[:3, 3] = data.site("tool").xmat.reshape(3, 3), data.site("tool").xpos
+        T = T @ marker_in_tool(mj)
+        mujoco.mju_mat2Quat(data.qpos[adr + 3:adr + 7], T[:3, :3].ravel())
+        data.qpos[adr:adr + 3] = T[:3, 3]
 
     def set_q(self, q, width=None) -> None:
         """Pose the arm: joint angles ``q`` [rad] (6,), finger gap ``width`` [m] (None: keep)."""
@@ -212,67 +231,22 @@ class Viewer:
         self._node(f"paths/{name}").set_object(
             mg.Line(mg.PointsGeometry(xyz.T.astype(np.float32)), mg.LineBasicMaterial(color=color)))
 
-    def points(self, name: str, xyz, color=None, size: float = 0.005) -> None:
+    def points(self, name: str, xyz, color=None, size: float = 0.005,
+               opacity: float = CLOUD_OPACITY, fit: bool = True) -> None:
         """A point cloud (n, 3) [m], e.g. a workspace sample; ``color`` (n, 3) in 0..1 or one
-        RGB triple; ``size`` [m]."""
+        RGB triple; ``size`` [m]; ``opacity`` in (0, 1] (translucent by default, so the arm
+        shows through); ``fit``: move the camera so the cloud and the arm fill the view."""
         import meshcat.geometry as mg
 
         xyz = _points(xyz, "a point cloud")
+        if not 0 < opacity <= 1:
+            raise InputError(f"opacity must be in (0, 1], got {opacity}.")
         rgb = np.broadcast_to(np.asarray((0.2, 0.4, 0.9) if color is None else color, float), xyz.shape)
-        self._node(f"clouds/{name}").set_object(
-            mg.PointCloud(xyz.T.astype(np.float32), rgb.T.astype(np.float32), size=size))
-
-    def ink(self, points, color: int = INK) -> str:
-        """Add one stroke of the marker's ink through ``points`` (n, 3) [m]; returns its path."""
-        import meshcat.geometry as mg
-
-        xyz = _points(points, "an ink stroke")
-        path = f"ink/stroke{self._ink}"
-        self._ink += 1
-        self._node(path).set_object(
-            mg.Line(mg.PointsGeometry(xyz.T.astype(np.float32)), mg.LineBasicMaterial(color=color)))
-        return path
-
-    def ink_from(self, q, surface=None, touch: float = 0.001, color: int = INK) -> list:
-        """Draw the ink a held marker leaves along a trajectory.
-
-        The marker's tip follows ``fk(q, tool="marker_tip")``; wherever it is within ``touch``
-        [m] of the writing surface ``z = surface`` [m] it inks, and each run of touching samples
-        is one stroke.
-
-        Args:
-            q: joint angles [rad], shape (n, 6).
-            surface: height of the paper [m] (default: the top of the model's ``sheet`` geom,
-                else the table, z = 0).
-            touch: how close above the surface the tip inks [m].
-
-        Returns:
-            the meshcat paths of the strokes drawn.
-        """
-        q = check_q(q)
-        if q.ndim != 2:
-            raise InputError(f"a trajectory has shape (n, 6) in radians, got {q.shape}.")
-        z0 = self.surface() if surface is None else float(surface)
-        tips = fk(q, tool="marker_tip", model=self.model)[0]
-        down = tips[:, 2] <= z0 + touch
-        edges = np.flatnonzero(np.diff(np.r_[0, down.astype(int), 0]))
-        strokes = []
-        for start, stop in zip(edges[::2], edges[1::2]):
-            if stop - start >= 2:
-                ink = np.c_[tips[start:stop, :2], np.full(stop - start, z0 + _INK_LIFT)]
-                strokes.append(self.ink(ink, color))
-        return strokes
-
-    def surface(self) -> float:
-        """Height [m] of the writing surface: the top of the ``sheet`` geom, or z = 0."""
-        import mujoco
-
-        mj = self.model.mj_model
-        g = mujoco.mj_name2id(mj, mujoco.mjtObj.mjOBJ_GEOM, "sheet")
-        if g < 0:
-            return 0.0
-        mujoco.mj_kinematics(mj, self._data)
-        return float(self._data.geom_xpos[g][2] + mj.geom_size[g][2])
+        self._node(f"clouds/{name}").set_object(mg.Points(
+            mg.PointsGeometry(xyz.T.astype(np.float32), rgb.T.astype(np.float32)),
+            points_material(size, opacity)))
+        if fit:
+            self.set_camera(*camera.fit(np.vstack([self.arm_points(), xyz])))
 
     def delete(self, what: str) -> None:
         """Remove ``"frames"``, ``"targets"``, ``"paths"``, ``"clouds"``, ``"ink"`` or one of
@@ -283,7 +257,7 @@ class Viewer:
 
     # -- animation and export ---------------------------------------------------------------
     def animate(self, q, times=None, widths=None, fps: float = 30.0, repetitions: int = 1,
-                play: bool = True):
+                play: bool = True, ink=None, ink_times=None):
         """Play a recorded trajectory in the browser with meshcat's animation API.
 
         Args:
@@ -292,6 +266,8 @@ class Viewer:
             widths: finger gaps [m], shape (n,) (default: the present width).
             fps: the animation's frame rate [1/s]; samples land on the nearest frame.
             repetitions: how many times it plays.
+            ink: ink points [m], shape (m, 3), each shown from the moment ``ink_times`` [s]
+                (m,) it is laid (same clock as ``times``): the ink appears as the nib lays it.
 
         Returns:
             the ``meshcat.animation.Animation`` sent (also kept in the exported HTML).
@@ -311,6 +287,8 @@ class Viewer:
                 for path, T in self.body_transforms(qk, wk).items():
                     frame[path].set_transform(T)
                 frame[TOOL_FRAME].set_transform(tool_transform(*fk(qk, model=self.model)))
+        if ink is not None:
+            self._animate_ink(anim, ink, ink_times, fps, end=int(round(times[-1] * fps)))
         self._node("").set_animation(anim, play=play, repetitions=repetitions)
         self.q, self.width = q[-1].copy(), float(widths[-1])
         self._notify()
@@ -327,14 +305,22 @@ class Viewer:
         return path
 
     # -- camera and display -----------------------------------------------------------------
-    def set_camera(self, position=_CAMERA, look_at=_LOOK_AT) -> None:
+    def set_camera(self, position=None, look_at=None) -> None:
         """Put the camera at ``position`` [m] (base frame, z up), looking at and orbiting about
-        ``look_at`` [m]: meshcat's orbit controls look at the origin of ``/Cameras/default``,
-        which is moved there."""
-        target = np.asarray(look_at, dtype=float)
-        self._node("/Cameras/default").set_transform(_transform(target))
-        x, y, z = np.asarray(position, dtype=float) - target  # the camera's own parent is y up
-        self._node("/Cameras/default/rotated/<object>").set_property("position", [x, z, -y])
+        ``look_at`` [m]; by default where the arm, as it stands now, fills the view
+        (``camera.fit``)."""
+        if position is None or look_at is None:
+            fitted = camera.fit(self.arm_points())
+            position = fitted[0] if position is None else position
+            look_at = fitted[1] if look_at is None else look_at
+        camera.place(self._node, position, look_at)
+
+    def arm_points(self) -> np.ndarray:
+        """Corners (k, 3) [m] of the boxes around the arm's geoms (and a held marker's) at its
+        present pose: what the camera frames."""
+        bodies = self._arm | ({self._marker} if self.marker_held else set())
+        self.body_transforms(self.q, self.width)
+        return camera.arm_points(self.model.mj_model, self._data, bodies)
 
     @property
     def url(self) -> str:
