@@ -29,10 +29,8 @@ def hold_marker(model, data, arm, width: float = 0.018) -> None:
 
     mujoco.mj_kinematics(model, data)
     tool = data.site("tool")
-    T_tool = np.eye(4)
-    T_tool[:3, :3], T_tool[:3, 3] = tool.xmat.reshape(3, 3), tool.xpos
-    T_marker = T_tool @ marker_in_tool(model)
-    centre, R_marker = T_marker[:3, 3], T_marker[:3, :3]
+    R_marker = tool.xmat.reshape(3, 3) @ marker_in_tool(model)[:3, :3]
+    centre = tool.xpos - R_marker @ model.site_pos[model.site("marker_grasp").id]
     quat = np.empty(4)
     mujoco.mju_mat2Quat(quat, R_marker.ravel())
     for name in ("finger_left", "finger_right"):

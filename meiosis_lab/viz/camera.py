@@ -61,7 +61,7 @@ def fit(points, direction=DIRECTION, fov: float = FOV, aspect: float = ASPECT,
     tan_y = np.tan(fov / 2) * fill
     tan_x = tan_y * aspect
     target = pts.mean(axis=0)
-    for _ in range(3):  # centre the points on screen, then the distance again
+    for _ in range(12):  # centre the points on screen, then the distance again
         rel = pts - target
         across, height, depth = rel @ right, rel @ up, rel @ back
         d = max(np.max(np.abs(across) / tan_x + depth), np.max(np.abs(height) / tan_y + depth))
