@@ -107,7 +107,7 @@ def test_extras_are_drawn_and_deleted(viewer):
     viewer.frame("tool", p, R)
     viewer.target("goal", p + [0, 0, 0.05], R)
     viewer.tool_path(fk(np.linspace(viewer.model.home, viewer.model.home + 0.3, 20))[0])
-    viewer.points("shell", np.random.default_rng(0).uniform(-0.3, 0.3, (500, 3)))
+    viewer.points("shell", np.random.default_rng(0).uniform(-0.3, 0.3, (500, 3)), fit=False)
     viewer.ink([[0, 0.3, 0], [0.02, 0.3, 0], [0.02, 0.32, 0]])
     assert viewer.static_html().count("fetch(") >= before + 6
     for what in ("frames", "targets", "paths", "clouds", "ink"):
@@ -177,3 +177,25 @@ def test_the_marker_inks_where_it_touches_the_paper(scene_viewer, shots):
         img = screenshot(viewer.url, shots / "scene_ink.png")
         assert accent_pixels(img).sum() > 300
     viewer.delete("ink")
+
+
+def test_the_marker_is_drawn_held_and_follows_the_gripper(scene_viewer):
+    import mujoco
+
+    from meiosis_lab.ink import hold_marker
+
+    viewer, mj = scene_viewer, scene_viewer.model.mj_model
+    data = mujoco.MjData(mj)
+    rng = np.random.default_rng(3)
+    lo, hi = viewer.model.limits.T
+    for _ in range(3):
+        q = rng.uniform(lo, hi)
+        data.qpos[viewer.model.qpos_ids] = q
+        hold_marker(mj, data, viewer.model)  # the simulation's own grip: the reference
+        T = viewer.body_transforms(q)["meiosis/bodies/marker"]
+        assert T[:3, 3] == pytest.approx(data.body("marker").xpos, abs=1e-9)
+        assert T[:3, :3] == pytest.approx(data.body("marker").xmat.reshape(3, 3), abs=1e-9)
+    viewer.marker_held = False  # in its stand: where the model puts it
+    T = viewer.body_transforms(viewer.model.home)["meiosis/bodies/marker"]
+    assert T[:3, 3] == pytest.approx(mj.qpos0[mj.jnt_qposadr[mj.joint("marker").id]:][:3])
+    viewer.marker_held = True
