@@ -80,11 +80,19 @@ class Browser:
         self.page.wait_for_function("() => typeof viewer !== 'undefined' && viewer.scene_tree")
         self.path = path
 
-    def shot(self, name, settle=0.5):
-        """Wait until the page has drawn what it was sent (a busy machine delays it), then shoot."""
-        time.sleep(settle)
-        self.page.evaluate("() => { viewer.set_dirty(); }")
-        self.page.wait_for_timeout(200)
+    def shot(self, name, quiet=0.5, timeout=30.0):
+        """Shoot once the page has drawn what it was sent: no new message for ``quiet`` [s] (a
+        busy machine delays them; at most ``timeout`` [s]), then two frames drawn."""
+        count, still, deadline = -1, time.monotonic(), time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            now = self.page.evaluate("() => viewer.num_messages_received")
+            if now != count:
+                count, still = now, time.monotonic()
+            elif time.monotonic() - still >= quiet:
+                break
+            time.sleep(0.1)
+        self.page.evaluate("() => new Promise(done => { viewer.set_dirty(); "
+                           "requestAnimationFrame(() => requestAnimationFrame(done)); })")
         file = self.path / f"{name}.png"
         self.page.screenshot(path=str(file))
         return np.asarray(Image.open(file).convert("RGB"), dtype=float)

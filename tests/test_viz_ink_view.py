@@ -55,13 +55,17 @@ def test_the_ink_appears_as_the_animation_lays_it(tmp_path):
         tips = ml.fk(q, tool="marker_tip")[0]
         down = tips[:, 2] <= z0 + 1e-3
         viewer.delete("ink")
-        viewer.vis["meiosis"].set_property("visible", False)  # the ink alone on the sheet
+        for b in viewer._moving:  # the ink alone on the white sheet: the arm and marker hidden
+            viewer.vis[viewer._paths[b]].set_property("visible", False)
+        viewer.vis["meiosis/tool_frame"].set_property("visible", False)
         b = Browser(viewer.url, tmp_path)
         try:
             empty = b.shot("no_ink")
             viewer.animate(q, t, fps=10, ink=tips[down], ink_times=t[down])
+            b.shot("sent")  # every message drawn, the animation loaded, before seeking in it
+            b.page.wait_for_function("() => viewer.animator.actions.length > 0")
             inked = {}
-            for s in (0.05, 1.5, 3.5, t[-1] - 0.05):
+            for s in (0.0, 1.55, 3.55, t[-1] - 0.05):  # between frames
                 b.page.evaluate(f"() => {{ viewer.animator.pause(); viewer.animator.seek({s}); }}")
                 img = b.shot(f"ink_{s:.2f}")
                 inked[s] = int((np.abs(img - empty).sum(axis=-1) > 40).sum())
