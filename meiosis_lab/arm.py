@@ -46,12 +46,13 @@ import math
 
 import numpy as np
 
+from .checks import as_array, as_number
 from .errors import ArrivalError, InputError, JointLimitError, SpeedLimitError, TorqueLimitError
 
 __all__ = ["Arm", "check_path", "resample_path", "Tracking", "MoveRecord", "holding_torque",
            "available_torque", "check_holdable", "arrival_error", "ARRIVAL_TICKS",
            "CORRECT_TICKS", "HOLD_FRACTION", "JOINT_NAMES", "STILL_SPEED", "STILL_WINDOW",
-           "MIN_READINGS", "tracking_of"]
+           "MIN_READINGS", "tracking_of", "check_seconds", "LONGEST"]
 
 _PEAK = 15 / 8  # peak / mean speed of a quintic move
 JOINT_NAMES = ("joint1", "joint2", "joint3", "joint4", "joint5", "joint6")
@@ -64,6 +65,15 @@ STILL_SPEED = 2 * 0.111 * 2 * math.pi / 60  # [rad/s at the horn] "not turning":
 # AX-12A's present speed (0.111 rpm a unit); at joint k it is STILL_SPEED / N_k
 STILL_WINDOW = 0.1  # [s] the still readings must span ...
 MIN_READINGS = 3  # ... with at least this many of them (RealArm)
+LONGEST = 600.0  # [s] the longest a move, a settle, a lead-in or a hold may last: ten minutes
+
+
+def check_seconds(name: str, value, allow_none: bool = False, longest: float = LONGEST):
+    """``value`` [s] as a float in [0, ``longest``] (or None with ``allow_none``), else an
+    ``InputError`` naming ``name`` (a text, NaN, a negative time, a time of years)."""
+    if allow_none and value is None:
+        return None
+    return as_number(name, value, "a time [s]" + (" or None" if allow_none else ""), 0.0, longest)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -216,7 +226,8 @@ def check_path(t, q, limits, speed):
         JointLimitError: a sample outside the limits, or a joint too fast between two samples;
             the message names the joint, the time, the value and the allowed range.
     """
-    t, q = np.asarray(t, dtype=float), np.asarray(q, dtype=float)
+    t = as_array("t", t, (None,), "sample times [s]")
+    q = as_array("q", q, (None, 6), "joint angles [rad]")
     if t.ndim != 1 or q.shape != (len(t), 6) or len(t) == 0:
         raise InputError(f"a timed joint path is t (n,) [s] and q (n, 6) [rad]; got t {t.shape} "
                          f"and q {q.shape}.")

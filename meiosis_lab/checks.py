@@ -12,6 +12,7 @@ library takes radians, and a tool point typed in millimetres where it takes metr
 
 from __future__ import annotations
 
+import itertools
 import math
 import os
 import pathlib
@@ -22,8 +23,8 @@ import numpy as np
 
 from .errors import InputError, MeiosisWarning
 
-__all__ = ["as_array", "as_number", "as_flag", "as_text", "as_choice", "as_path", "as_instance",
-           "LARGEST", "degrees_hint", "millimetres_hint",
+__all__ = ["as_array", "as_number", "as_integer", "as_flag", "as_text", "as_choice", "as_path",
+           "as_instance", "as_callable", "as_items", "LARGEST", "degrees_hint", "millimetres_hint",
            "warn_if_degrees", "warn_if_millimetres"]
 
 LARGEST = 1e9  # [any unit] largest magnitude accepted: far past any arm; its square stays finite
@@ -117,6 +118,38 @@ def as_number(name: str, value, expects: str = "a number", low: float = -LARGEST
     return number
 
 
+def as_integer(name: str, value, expects: str = "a whole number", low: int = -10**9,
+               high: int = 10**9) -> int:
+    """``value`` as an ``int`` in [``low``, ``high``], or ``InputError`` naming ``name``.
+
+    Python and numpy integers are taken, and floats with a whole value (``3.0``); booleans,
+    texts, fractions, NaN and infinity are not.
+    """
+    whole = isinstance(value, (int, np.integer)) or (
+        isinstance(value, (float, np.floating)) and math.isfinite(value) and value == int(value))
+    if isinstance(value, (bool, np.bool_)) or not whole:
+        raise InputError(f"{name} must be {expects} (an integer in [{low}, {high}]), got "
+                         f"{_describe(value)}.")
+    number = int(value)
+    if not low <= number <= high:
+        raise InputError(f"{name} must be {expects} in [{low}, {high}], got {number}.")
+    return number
+
+
+def as_items(name: str, value, most: int, expects: str = "a list") -> tuple:
+    """``value`` (a list, tuple, range or other iterable) as a tuple of at most ``most`` items,
+    or ``InputError`` naming ``name``: a text, a number or an endless iterator is refused."""
+    if isinstance(value, (str, bytes, dict)) or not hasattr(value, "__iter__"):
+        raise InputError(f"{name} must be {expects} (at most {most} items), got "
+                         f"{_describe(value)}.")
+    if hasattr(value, "__len__") and len(value) > most:
+        raise InputError(f"{name} must be {expects} of at most {most} items, got {len(value)}.")
+    items = tuple(itertools.islice(iter(value), most + 1))
+    if len(items) > most:
+        raise InputError(f"{name} must be {expects} of at most {most} items, got more.")
+    return items
+
+
 def as_flag(name: str, value) -> bool:
     """``value`` as True or False, or ``InputError`` naming ``name`` (no arrays, no strings)."""
     if not isinstance(value, (bool, np.bool_)):
@@ -152,6 +185,14 @@ def as_instance(name: str, value, kind, expects: str, allow_none: bool = False):
     """``value`` if it is an instance of ``kind`` (or None with ``allow_none``), else
     ``InputError`` saying what ``name`` expects (``"a Trajectory (from joint_trajectory)"``)."""
     if (allow_none and value is None) or isinstance(value, kind):
+        return value
+    raise InputError(f"{name} must be {expects}, got {_describe(value)}.")
+
+
+def as_callable(name: str, value, expects: str, allow_none: bool = False):
+    """``value`` if it can be called (or is None with ``allow_none``), else ``InputError``
+    saying what ``name`` expects (``"a function f(progress)"``)."""
+    if (allow_none and value is None) or callable(value):
         return value
     raise InputError(f"{name} must be {expects}, got {_describe(value)}.")
 

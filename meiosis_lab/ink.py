@@ -11,9 +11,30 @@ from __future__ import annotations
 
 import numpy as np
 
+from .checks import as_array, as_instance, as_items, as_number, as_text
+from .errors import InputError
 from .rotations import rotation_cs
 
-__all__ = ["hold_marker", "InkRecorder"]
+__all__ = ["hold_marker", "InkRecorder", "distance_to_strokes"]
+
+
+def _mujoco_pair(model, data=None):
+    """``model`` (and ``data``) as MuJoCo's ``MjModel`` and ``MjData``, or ``InputError``."""
+    import mujoco
+
+    as_instance("model", model, mujoco.MjModel, "a mujoco.MjModel (SimArm().model)")
+    if data is not None:
+        as_instance("data", data, mujoco.MjData, "a mujoco.MjData (SimArm().data)")
+
+
+def _geom(model, label: str, name) -> int:
+    """The id of the geom ``name`` of ``model``, or ``InputError`` naming ``label``."""
+    name = as_text(label, name, "a geom's name in the model")
+    try:
+        return model.geom(name).id
+    except KeyError:
+        raise InputError(f"{label} = {name!r} is not a geom of this model; the scene's marker "
+                         f"nib is 'marker_nib' and its paper 'sheet' (SimArm(scene=True)).") from None
 
 
 def hold_marker(model, data, arm, width: float = 0.018) -> None:
@@ -24,8 +45,23 @@ def hold_marker(model, data, arm, width: float = 0.018) -> None:
 
     The marker's frame has +z from nib to cap; in the tool frame the nib points along +y, so the
     marker's rotation is ``R_tool Rx(+90 deg)`` and its ``marker_grasp`` site sits on the tool point.
+
+    Raises:
+        InputError: ``model``/``data`` are not MuJoCo's, ``arm`` is not an ``ArmModel``, the
+            model has no marker (the arm alone), or ``width`` is outside the gripper's range.
     """
     import mujoco
+
+    from .model import ArmModel
+
+    _mujoco_pair(model, data)
+    as_instance("arm", arm, ArmModel, "the ArmModel of the simulation (SimArm().arm)")
+    lo, hi = sorted(arm.gripper_width_range)
+    width = as_number("width", width, "the marker's diameter [m]", lo, hi)
+    for kind, name in (("site", "tool"), ("site", "marker_grasp"), ("joint", "marker")):
+        if mujoco.mj_name2id(model, getattr(mujoco.mjtObj, f"mjOBJ_{kind.upper()}"), name) < 0:
+            raise InputError(f"this model has no {kind} {name!r}: hold_marker needs the scene "
+                             f"with its marker (SimArm(scene=True)).")
 
     mujoco.mj_kinematics(model, data)
     tool = data.site("tool")
@@ -52,13 +88,17 @@ class InkRecorder:
     """
 
     def __init__(self, model, nib: str = "marker_nib", sheet: str = "sheet"):
-        self.nib, self.sheet = model.geom(nib).id, model.geom(sheet).id
+        _mujoco_pair(model)
+        self.nib, self.sheet = _geom(model, "nib", nib), _geom(model, "sheet", sheet)
         self.points: list = []   # ink points on the sheet [m]
         self.centres: list = []  # contact centres [m]
         self.times: list = []    # [s]
 
     def sample(self, data) -> None:
         """Record the nib's contacts with the sheet in ``data`` (call after each ``mj_step``)."""
+        import mujoco
+
+        as_instance("data", data, mujoco.MjData, "a mujoco.MjData (SimArm().data)")
         touching = [c.pos.copy() for c in data.contact[:data.ncon]
                     if {c.geom1, c.geom2} == {self.nib, self.sheet}]
         if touching:
@@ -79,9 +119,20 @@ def distance_to_strokes(points, strokes) -> np.ndarray:
     """Distance [m] in the sheet's plane from each point (n, 2 or 3) to the nearest stroke segment.
 
     ``strokes`` are polylines (k, 2 or 3) [m]; only x and y are compared.
+
+    Raises:
+        InputError: points or strokes not of those shapes, or no stroke of two points or more.
     """
-    points = np.asarray(points, dtype=float)[:, :2]
-    segments = [(s[:-1, :2], s[1:, :2]) for s in (np.asarray(s, dtype=float) for s in strokes) if len(s) > 1]
+    points = as_array("points", points, (None, None), "points [m]")
+    if points.shape[1] not in (2, 3):
+        raise InputError(f"points must have shape (n, 2) or (n, 3) [m], got {points.shape}.")
+    points = points[:, :2]
+    lines = [as_array(f"strokes[{k}]", s, (None, None), "a polyline [m]") for k, s in
+             enumerate(as_items("strokes", strokes, 10_000, "a list of polylines (k, 2 or 3)"))]
+    if not any(len(s) > 1 and s.shape[1] in (2, 3) for s in lines):
+        raise InputError("strokes must hold at least one polyline of two points or more, "
+                         "shape (k, 2) or (k, 3) [m].")
+    segments = [(s[:-1, :2], s[1:, :2]) for s in lines if len(s) > 1 and s.shape[1] in (2, 3)]
     a = np.concatenate([s[0] for s in segments])
     b = np.concatenate([s[1] for s in segments])
     ab = b - a

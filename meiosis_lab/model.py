@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from .chain_table import CHAIN, ChainTable
+from .checks import as_array, as_text
 from .errors import ModelError
 
 __all__ = ["ArmModel", "load_model", "default_model", "model_path", "JOINTS", "LENGTHS"]
@@ -84,6 +85,10 @@ class ArmModel:
 
     def numeric(self, name: str, default=None):
         """The model's ``<custom>`` number ``name``; ``ModelError`` if it has none (see ``custom_number``)."""
+        name = as_text("name", name, "the name of a <custom> number ('ax12a_stall_torque')")
+        if default is not None:
+            default = as_array("default", default, None, "the number to return if it is missing")
+            default = float(default) if default.ndim == 0 else default
         return custom_number(self.mj_model, name, default)
 
     @functools.cached_property
@@ -106,13 +111,13 @@ class ArmModel:
         """Finger joint position [m] that gives a pad gap of ``width`` [m] (linear coupling)."""
         w0, w1 = self.gripper_width_range
         lo, hi = self._finger_range
-        return lo + (np.asarray(width, dtype=float) - w0) * (hi - lo) / (w1 - w0)
+        return lo + (as_array("width", width, None, "finger gaps [m]") - w0) * (hi - lo) / (w1 - w0)
 
     def finger_to_width(self, finger):
         """Pad gap [m] of the finger joint position ``finger`` [m]."""
         w0, w1 = self.gripper_width_range
         lo, hi = self._finger_range
-        return w0 + (np.asarray(finger, dtype=float) - lo) * (w1 - w0) / (hi - lo)
+        return w0 + (as_array("finger", finger, None, "finger positions [m]") - lo) * (w1 - w0) / (hi - lo)
 
     @property
     def _finger_range(self):

@@ -56,8 +56,9 @@ import warnings
 import numpy as np
 
 from .arm import (CORRECT_TICKS, STILL_SPEED, STILL_WINDOW, Arm, MoveRecord, Tracking,
-                  arrival_error, check_holdable, check_path, holding_torque, resample_path,
-                  tracking_of)
+                  arrival_error, check_holdable, check_path, check_seconds, holding_torque,
+                  resample_path, tracking_of)
+from .checks import as_flag, as_instance, as_integer, as_number
 from .errors import InputError, JointLimitError, MeiosisWarning, SpeedLimitError
 from .kinematics import check_joint_limits, check_q, ik_nearest
 from .model import JOINTS, default_model, load_model, model_path
@@ -121,10 +122,16 @@ class SimArm(Arm):
                  timeout: float = 3.0, corrections: int = 6, payload: float = 0.0):
         import mujoco
 
-        if not 0 < speed <= 1:
-            raise InputError(f"speed must be a fraction in (0, 1] of the servos' no-load speed, "
-                             f"got {speed}.")
-        if compensation not in COMPENSATIONS:
+        from .model import ArmModel
+
+        scene, realtime, record = (as_flag(n, v) for n, v in
+                                   (("scene", scene), ("realtime", realtime), ("record", record)))
+        speed = as_number("speed", speed, "a fraction of the servos' no-load speed", 0, 1, True)
+        settle, timeout = check_seconds("settle", settle), check_seconds("timeout", timeout)
+        corrections = as_integer("corrections", corrections, "rounds of sag correction", 0, 100)
+        payload = as_number("payload", payload, "a held mass [kg]", 0.0, 100.0)
+        as_instance("model", model, ArmModel, "an ArmModel (ml.load_model(...)), or None", True)
+        if not isinstance(compensation, (str, type(None))) or compensation not in COMPENSATIONS:
             raise InputError(f"compensation must be one of {COMPENSATIONS}, got {compensation!r}.")
         self._mujoco = mujoco
         self.arm = model or load_model(model_path("scene.xml") if scene else None)
@@ -183,6 +190,7 @@ class SimArm(Arm):
                 cannot hold; SpeedLimitError: a duration too short (nothing moved).
             ArrivalError: a joint ended more than ``ARRIVAL_TICKS`` from its goal.
         """
+        duration = check_seconds("duration", duration, allow_none=True)
         q = self.check_limits(q)
         check_holdable(q, self.arm, self.payload)
         delta = q - self.goal
@@ -221,11 +229,13 @@ class SimArm(Arm):
     def move_to(self, pose_vector, duration: float | None = None) -> None:
         """Move the tool to the pose vector ``[x, y, z, roll, pitch, yaw]`` (mm, deg), through
         the IK solution nearest the last commanded ``goal`` (the ``Arm`` contract)."""
+        duration = check_seconds("duration", duration, allow_none=True)
         p, R = vector_to_pose(pose_vector)
         self.move_joints(ik_nearest(p, R, self.goal, model=self.kinematic_model), duration)
 
     def grip(self, width_mm: float) -> None:
         """Set the finger gap to ``width_mm`` [mm] (within the model's gripper range)."""
+        width_mm = as_number("width_mm", width_mm, "the finger gap [mm]")
         lo, hi = self.arm.gripper_width_range * 1e3
         if not np.isfinite(width_mm) or not lo <= width_mm <= hi:
             raise JointLimitError(f"gripper width {width_mm} mm is outside its range {lo:.1f} to "
@@ -252,6 +262,10 @@ class SimArm(Arm):
         Returns:
             Tracking: tool-point error [mm] and eigen-angle error [deg] at every step.
         """
+        from .trajectory import Trajectory
+
+        as_instance("traj", traj, Trajectory, "a Trajectory (ml.trajectory.joint_trajectory)")
+        settle, lead_in = check_seconds("settle", settle), check_seconds("lead_in", lead_in)
         dt = self.model.opt.timestep
         if not np.allclose(np.diff(traj.t), dt, rtol=1e-6, atol=1e-12):
             raise InputError(f"the trajectory must be sampled every {dt} s (the simulator's "
@@ -306,6 +320,8 @@ class SimArm(Arm):
         """
         from .trajectory import Trajectory
 
+        settle = check_seconds("settle", settle, allow_none=True)
+        lead_in = check_seconds("lead_in", lead_in)
         t, q = check_path(t, q, *self.path_bounds())
         for row in q[:: max(1, len(q) // 50)].tolist() + [q[-1]]:
             check_holdable(row, self.arm, self.payload)
@@ -453,5 +469,6 @@ class SimArm(Arm):
         """Hold ``goal`` [rad] (6,), checked against the limits, for ``seconds`` [s] of simulated
         time and return: one tick of a streamed command (the pendant's worker, ``viz.streamer``),
         whose caller ramps ``goal`` at no more than ``max_speed``."""
+        seconds = check_seconds("seconds", seconds)
         self.goal = self.check_limits(goal)
         self._hold(seconds)

@@ -28,6 +28,7 @@ import dataclasses
 import numpy as np
 
 from .dynamics import _finger_qpos, dynamics_for
+from .checks import as_array, as_choice, as_flag, as_number
 from .errors import InputError
 from .kinematics import check_q
 from .model import ArmModel, default_model
@@ -44,11 +45,21 @@ class Trajectory:
     qd: np.ndarray
 
 
+def _state(q0, qd0) -> tuple:
+    """The initial state as two lists of six floats: ``q0`` [rad] and ``qd0`` [rad/s]."""
+    q, qd = check_q(q0, "q0"), check_q(qd0, "qd0", "joint velocities [rad/s]", angles=False)
+    if q.shape != (6,) or qd.shape != (6,):
+        raise InputError(f"q0 and qd0 must be one state, six values each; got shapes {q.shape} "
+                         f"and {qd.shape}.")
+    return q.tolist(), qd.tolist()
+
+
 def _torques(torque, steps: int):
     """torque as a function (k, t, q, qd) -> list of 6 [N m] held over step k."""
     if callable(torque):
-        return lambda k, t, q, qd: [float(x) for x in torque(t, np.array(q), np.array(qd))]
-    tau = np.zeros(6) if torque is None else np.asarray(torque, dtype=float)
+        return lambda k, t, q, qd: as_array("torque(t, q, qd)", torque(t, np.array(q), np.array(
+            qd)), (6,), "joint torques [N m]").tolist()
+    tau = np.zeros(6) if torque is None else as_array("torque", torque, None, "joint torques [N m]")
     if tau.shape == (6,):
         tau = check_q(tau).tolist()
         return lambda k, t, q, qd: tau
@@ -59,11 +70,19 @@ def _torques(torque, steps: int):
     return lambda k, t, q, qd: rows[k]
 
 
+_MOST_STEPS = 1_000_000  # steps a simulation may take (a lab's longest takes 10 000)
+
+
 def _steps(duration: float, dt: float) -> int:
-    if not (dt > 0 and duration >= 0 and np.isfinite(duration)):
-        raise InputError(f"need dt > 0 [s] and a finite duration >= 0 [s]; got dt={dt}, "
-                         f"duration={duration}.")
-    return int(round(duration / dt))
+    """Steps of ``dt`` [s] in ``duration`` [s], both checked."""
+    duration = as_number("duration", duration, "a simulated time [s]", 0.0, 3600.0)
+    dt = as_number("dt", dt, "a time step [s]", 0.0, 1.0, above=True)
+    n = int(round(duration / dt))
+    if n > _MOST_STEPS:
+        raise InputError(f"duration {duration:g} s at dt = {dt:g} s is {n} steps, over the "
+                         f"{_MOST_STEPS} a simulation may take; use a larger dt or a shorter "
+                         f"duration.")
+    return n
 
 
 def run_derived(q0, qd0, torque=None, duration: float = 2.0, dt: float = 0.002,
@@ -80,9 +99,11 @@ def run_derived(q0, qd0, torque=None, duration: float = 2.0, dt: float = 0.002,
         damping: include viscous damping B qd. coulomb: include C sgn(qd).
         model, fingers: the arm and its fixed finger positions [m].
     """
-    dyn = dynamics_for(model, fingers)
-    q, qd = check_q(q0).tolist(), check_q(qd0).tolist()
+    damping, coulomb = as_flag("damping", damping), as_flag("coulomb", coulomb)
+    integrator = as_choice("integrator", integrator, ("semi_implicit", "rk4"))
+    q, qd = _state(q0, qd0)
     n = _steps(duration, dt)
+    dyn = dynamics_for(model, fingers)
     tau_of = _torques(torque, n)
     mass, bias, solve = dyn.math.mass_matrix, dyn.math.bias, dyn.math.solve
     b = dyn.damping.tolist() if damping else [0.0] * 6
@@ -158,6 +179,10 @@ def run_mujoco(q0, qd0, torque=None, duration: float = 2.0, dt: float = 0.002,
     """
     import mujoco as mj
 
+    damping, coulomb = as_flag("damping", damping), as_flag("coulomb", coulomb)
+    integrator = as_choice("integrator", integrator, ("implicitfast", "euler", "rk4"))
+    q0, qd0 = _state(q0, qd0)
+    n = _steps(duration, dt)
     m = locked_model(model, fingers)
     m.opt.timestep = dt
     m.opt.integrator = {"implicitfast": mj.mjtIntegrator.mjINT_IMPLICITFAST,
@@ -192,9 +217,8 @@ def side_by_side(q0, qd0, torque=None, duration: float = 2.0, dt: float = 0.002,
     Returns:
         (derived Trajectory, MuJoCo Trajectory).
     """
-    mj_integrator = {"semi_implicit": "implicitfast", "rk4": "rk4"}.get(integrator)
-    if mj_integrator is None:
-        raise InputError(f"integrator must be 'semi_implicit' or 'rk4', got {integrator!r}.")
+    integrator = as_choice("integrator", integrator, ("semi_implicit", "rk4"))
+    mj_integrator = {"semi_implicit": "implicitfast", "rk4": "rk4"}[integrator]
     common: dict = dict(duration=duration, dt=dt, damping=damping, model=model)
     return (run_derived(q0, qd0, torque, integrator=integrator, coulomb=False, **common),
             run_mujoco(q0, qd0, torque, integrator=mj_integrator, coulomb=False, **common))

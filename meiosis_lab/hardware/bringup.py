@@ -13,8 +13,10 @@ Calibration is two steps per servo, with torque off so the joints move by hand:
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Callable, Iterable
 
+from ..checks import as_callable, as_choice, as_instance, as_integer, as_items, as_number, as_text
 from ..errors import HardwareError, InputError
 from .bus import Bus
 from .bus_errors import NoReplyError
@@ -27,6 +29,11 @@ __all__ = ["ScanHit", "ScanProgress", "scan", "scan_baudrates", "set_id", "Calib
 
 _SCAN_LATENCY_MS = 2  # [ms] SDK latency while scanning: a missing ID costs 2 x about 6 ms
 _SCAN_PINGS = 2  # attempts per ID: one late reply on a busy host must not hide a servo
+_LONGEST_LATENCY_MS = 255  # [ms] the FTDI latency timer's largest setting
+_MAX_TICK = CT.PRESENT_POSITION.high  # [ticks] the largest position reading
+_REF_RANGE = 4 * math.pi  # [rad] a reference angle beyond two turns is a slip
+_MAX_REDUCTION = 1000.0  # a gear ratio beyond this is a slip
+_RESOLUTION = (1e-6, 2 * math.pi)  # [rad a tick] (gripper: [m a tick]) plausible resolutions
 
 
 @dataclasses.dataclass(frozen=True)
@@ -92,9 +99,23 @@ def scan(port: str, baudrates: Iterable[int] | None = None, ids: Iterable[int] =
 
     Returns:
         Every servo that answered, in scan order.
+
+    Raises:
+        InputError: before the port is opened, for a port that is not a name, a speed an
+            AX-12A cannot run at, an ID outside 0..253, a ``progress`` that cannot be called.
     """
-    rates = tuple(baudrates) if baudrates is not None else scan_baudrates()
-    ids = tuple(ids)
+    port = _port_name(port)
+    rates = scan_baudrates() if baudrates is None else tuple(
+        _baudrate(f"baudrates[{k}]", b) for k, b in enumerate(as_items(
+            "baudrates", baudrates, 64, "a list of bus speeds [bit/s]")))
+    ids = tuple(as_integer(f"ids[{k}]", i, "a servo ID", 0, CT.ID.high)
+                for k, i in enumerate(as_items("ids", ids, 254, "a list of servo IDs")))
+    as_callable("progress", progress, "a function progress(ScanProgress), or None", True)
+    latency_ms = as_integer("latency_ms", latency_ms, "the SDK latency [ms]", 1,
+                            _LONGEST_LATENCY_MS)
+    if not rates or not ids:
+        raise InputError(f"scan needs at least one bus speed and one ID; got baudrates "
+                         f"{list(rates)} and ids {list(ids)}.")
     hits: list[ScanHit] = []
     total, done = len(rates) * len(ids), 0
     with Bus(port, rates[0], retries=_SCAN_PINGS, latency_ms=latency_ms) as bus:
@@ -119,14 +140,33 @@ def scan(port: str, baudrates: Iterable[int] | None = None, ids: Iterable[int] =
     return hits
 
 
+def _port_name(port) -> str:
+    """``port`` as a serial device name, or ``InputError``."""
+    port = as_text("port", port, "the serial port's name ('/dev/ttyUSB0', 'COM3')")
+    if not port.strip() or "\0" in port:
+        raise InputError(f"port must name a serial device ('/dev/ttyUSB0', 'COM3'), got "
+                         f"{port!r}.")
+    return port
+
+
+def _baudrate(name: str, bps) -> int:
+    """``bps`` [bit/s] as an int that an AX-12A can run at, or ``InputError``."""
+    bps = as_integer(name, bps, "a bus speed [bit/s]", 9600, 1_000_000)
+    baud_register_for(bps)
+    return bps
+
+
 def set_id(bus: Bus, old: int, new: int) -> None:
     """Give the servo at ID ``old`` the ID ``new`` (EEPROM), after checking ``new`` is free.
 
     Raises:
+        InputError: ``bus`` is not a ``Bus``, or an ID is not one of 0..253 (nothing sent).
         NoReplyError: no servo answers at ``old``, or none at ``new`` afterwards.
         HardwareError: another servo already answers at ``new``.
     """
-    CT.ID.check(new)
+    as_instance("bus", bus, Bus, "an open Bus (meiosis_lab.hardware.Bus)")
+    old = as_integer("old", old, "the servo's present ID", 0, CT.ID.high)
+    new = as_integer("new", new, "the servo's new ID", 0, CT.ID.high)
     bus.ping(old)
     if new == old:
         return
@@ -148,8 +188,12 @@ def calibrate_direction(before: int, after: int, min_ticks: int = 20) -> int:
     """+1 if the ticks grew while the joint turned in its positive direction, -1 if they fell.
 
     Raises:
-        InputError: the joint moved less than ``min_ticks``: turn it further.
+        InputError: the joint moved less than ``min_ticks``: turn it further; or a reading is
+            not a tick count 0..1023.
     """
+    before = as_integer("before", before, "a position reading [ticks]", 0, _MAX_TICK)
+    after = as_integer("after", after, "a position reading [ticks]", 0, _MAX_TICK)
+    min_ticks = as_integer("min_ticks", min_ticks, "a tick count", 1, _MAX_TICK)
     if abs(after - before) < min_ticks:
         raise InputError(f"the servo moved {after - before:+d} ticks; turn the joint at least "
                          f"{min_ticks} ticks in "
@@ -160,7 +204,25 @@ def calibrate_direction(before: int, after: int, min_ticks: int = 20) -> int:
 def calibrate_offset(ticks: int, q_ref: float, reduction: float, resolution: float,
                      direction: int) -> float:
     """The tick reading at joint angle 0, from a reading ``ticks`` at angle ``q_ref``
-    [rad; m for the gripper finger]: ``ticks - direction * reduction * q_ref / resolution``."""
+    [rad; m for the gripper finger]: ``ticks - direction * reduction * q_ref / resolution``.
+
+    Args:
+        ticks: the position reading [ticks], 0..1023.
+        q_ref: the joint's angle at that reading [rad] (gripper: finger [m]), within two turns.
+        reduction: the gear ratio after the servo, in (0, 1000].
+        resolution: the servo's angle a tick [rad] (gripper: [m]), in [1e-6, 2 pi].
+        direction: +1 or -1 (``calibrate_direction``).
+
+    Raises:
+        InputError: an argument outside its range, naming it (so the offset is never NaN).
+    """
+    ticks = as_integer("ticks", ticks, "a position reading [ticks]", 0, _MAX_TICK)
+    q_ref = as_number("q_ref", q_ref, "the reference angle [rad]", -_REF_RANGE, _REF_RANGE)
+    reduction = as_number("reduction", reduction, "a gear ratio", 0.0, _MAX_REDUCTION, above=True)
+    resolution = as_number("resolution", resolution, "the angle a tick [rad]", *_RESOLUTION)
+    direction = as_integer("direction", direction, "the direction (+1 or -1)", -1, 1)
+    if direction == 0:
+        raise InputError("direction must be +1 or -1 (calibrate_direction), got 0.")
     return float(ticks - direction * reduction * q_ref / resolution)
 
 
@@ -174,6 +236,8 @@ class Calibrator:
     """
 
     def __init__(self, bus: Bus, model, calibration: Calibration | None = None) -> None:
+        as_instance("bus", bus, Bus, "an open Bus (meiosis_lab.hardware.Bus)")
+        as_instance("calibration", calibration, Calibration, "a Calibration, or None", True)
         self.bus, self.model = bus, model
         self.calibration = calibration or Calibration.default(model)
         self.spans = dict(zip(SERVOS, servo_spans(model)))
@@ -184,10 +248,12 @@ class Calibrator:
 
     def read_ticks(self, name: str) -> int:
         """Present position [ticks] of servo ``name`` (``joint1`` .. ``gripper``)."""
+        name = as_choice("name", name, SERVOS)
         return self.bus.read(self.calibration[name].id, CT.PRESENT_POSITION)
 
     def record_direction(self, name: str, before: int, after: int) -> int:
         """Step 1: store the direction measured from two readings; returns it."""
+        name = as_choice("name", name, SERVOS)
         direction = calibrate_direction(before, after)
         self.calibration = self.calibration.replace(name, direction=direction)
         return direction
@@ -195,6 +261,7 @@ class Calibrator:
     def record_zero(self, name: str, q_ref: float | None = None) -> float:
         """Step 2: with the joint at ``q_ref`` [rad] (default: home keyframe; gripper: closed,
         finger 0 m), store the offset; returns it [ticks]."""
+        name = as_choice("name", name, SERVOS)
         if q_ref is None:
             q_ref = 0.0 if name == "gripper" else float(self.model.home[SERVOS.index(name)])
         reduction, resolution, _, _ = self.spans[name]
@@ -221,9 +288,15 @@ def guided_calibration(calibrator: Calibrator, ask: Callable[[str, str, str], No
 
     Returns:
         The new calibration (also in ``calibrator.calibration``); save it with ``save``.
-    """
-    import math
 
+    Raises:
+        InputError: before anything is sent, for a ``calibrator`` that is not a ``Calibrator``,
+            an ``ask`` that cannot be called, or a name not in ``SERVOS``.
+    """
+    as_instance("calibrator", calibrator, Calibrator, "a Calibrator(bus, model)")
+    as_callable("ask", ask, "a function ask(name, step, message)")
+    names = tuple(as_choice(f"names[{k}]", n, SERVOS)
+                  for k, n in enumerate(as_items("names", names, 64, "a list of servo names")))
     calibrator.begin()
     for name in names:
         ask(name, "start", f"{name}: torque is off. Hold the joint still, then go on.")

@@ -17,6 +17,7 @@ import pathlib
 import tomli_w
 
 from ..atomic import write_atomic
+from ..checks import as_choice, as_instance, as_integer, as_number, as_path
 from ..errors import InputError
 from .control_table import ControlTable
 from .units import ServoJoint
@@ -44,7 +45,8 @@ class ServoCalibration:
 
     def __post_init__(self):
         ControlTable.ID.check(self.id)
-        if self.direction not in (1, -1):
+        as_number("offset", self.offset, "the tick reading at joint angle 0 [ticks]")
+        if as_integer("direction", self.direction, "the direction (+1 or -1)", -1, 1) == 0:
             raise InputError(f"direction {self.direction!r} must be +1 or -1.")
 
 
@@ -55,6 +57,9 @@ class Calibration:
     servos: dict
 
     def __post_init__(self):
+        as_instance("servos", self.servos, dict, "a dict {servo name: ServoCalibration}")
+        for name, servo in self.servos.items():
+            as_instance(f"servos[{name!r}]", servo, ServoCalibration, "a ServoCalibration")
         missing = [n for n in SERVOS if n not in self.servos]
         if missing:
             raise InputError(f"the calibration lacks {', '.join(missing)}; it needs {SERVOS}.")
@@ -64,7 +69,7 @@ class Calibration:
                              f"(`meiosis-lab hw set-id`).")
 
     def __getitem__(self, name: str) -> ServoCalibration:
-        return self.servos[name]
+        return self.servos[as_choice("name", name, SERVOS)]
 
     @property
     def ids(self) -> tuple[int, ...]:
@@ -73,6 +78,7 @@ class Calibration:
 
     def replace(self, name: str, **changes) -> "Calibration":
         """A copy with one servo's fields changed."""
+        name = as_choice("name", name, SERVOS)
         servos = dict(self.servos)
         servos[name] = dataclasses.replace(servos[name], **changes)
         return Calibration(servos)
@@ -123,17 +129,34 @@ class Calibration:
 
 
 def save_calibration(calibration: Calibration, path) -> pathlib.Path:
-    """Write ``calibration`` to ``path`` atomically; returns the path."""
-    path = pathlib.Path(path)
-    return write_atomic(path, calibration.to_toml())
+    """Write ``calibration`` to ``path`` atomically; returns the path.
+
+    Raises:
+        InputError: ``calibration`` is not a ``Calibration``, ``path`` is not a path, or the
+            file cannot be written there (a missing folder, no permission).
+    """
+    as_instance("calibration", calibration, Calibration,
+                "a Calibration (Calibration.default(model), load_calibration, a Calibrator's)")
+    path = as_path("path", path)
+    try:
+        return write_atomic(path, calibration.to_toml())
+    except OSError as exc:
+        raise InputError(f"cannot write the calibration to {str(path)!r}: {exc.strerror or exc}; "
+                         f"give a path in a folder that exists and that you may write.") from exc
 
 
 def load_calibration(path) -> Calibration:
     """Read a calibration file written by ``save_calibration``.
 
     Raises:
-        InputError: the file is missing fields or is not a calibration.
+        InputError: the file is missing, unreadable, missing fields or not a calibration.
     """
-    path = pathlib.Path(path)
-    return Calibration.from_toml(path.read_text(), str(path))
+    path = as_path("path", path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        why = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+        raise InputError(f"cannot read the calibration {str(path)!r}: {why}; give the path of "
+                         f"a file written by save_calibration (`meiosis-lab hw calibrate`).") from exc
+    return Calibration.from_toml(text, str(path))
 

@@ -82,7 +82,11 @@ class Register:
 
     def check(self, value) -> int:
         """Return ``value`` as an int, or raise ``InputError`` naming it and the range."""
-        if isinstance(value, bool) or int(value) != value:
+        try:
+            whole = not isinstance(value, bool) and int(value) == value
+        except (TypeError, ValueError, OverflowError):  # a text, NaN, infinity, an array
+            whole = False
+        if not whole:
             raise InputError(f"{self.name} (address {self.address}) takes an integer, "
                              f"got {value!r}; allowed {self.low}..{self.high}.")
         value = int(value)
@@ -178,7 +182,14 @@ _WORDS = {
 
 
 def describe_errors(bits: int) -> str:
-    """The error byte in words, e.g. ``"overload, overheating"``; ``"no error"`` for 0."""
+    """The error byte in words, e.g. ``"overload, overheating"``; ``"no error"`` for 0.
+
+    Raises:
+        InputError: ``bits`` is not a byte, 0..255.
+    """
+    from ..checks import as_integer
+
+    bits = as_integer("bits", bits, "a status packet's error byte", 0, 0xFF)
     words = [_WORDS[b] for b in ErrorBit if bits & b]
     if bits & 0x80:
         words.append("bit 7 (not defined on the AX-12A)")

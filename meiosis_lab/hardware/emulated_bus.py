@@ -142,6 +142,9 @@ def emulate(config: dict | None = None) -> int:
     This is what ``meiosis-lab hw emulate`` runs. Args: ``config``, the emulator's config
     (see ``meiosis_lab.hardware.emulator``).
     """
+    from ..checks import as_instance
     from .emulator import main
 
+    as_instance("config", config, dict, "a dict of emulator settings (see "
+                "meiosis_lab.hardware.emulator), or None", allow_none=True)
     return main(["--config", json.dumps(config or {})])

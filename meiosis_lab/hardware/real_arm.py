@@ -44,7 +44,8 @@ import time
 import numpy as np
 
 from ..arm import (JOINT_NAMES, Arm, MoveRecord, arrival_error, check_holdable, check_path,
-                   resample_path, tracking_of)
+                   check_seconds, resample_path, tracking_of)
+from ..checks import as_flag, as_instance, as_integer, as_number
 from ..errors import ArrivalError, HardwareError, InputError, JointLimitError, MeiosisError
 from .bus import Bus
 from .bus_errors import CorruptReplyError, NoReplyError, ServoError
@@ -97,12 +98,20 @@ class RealArm(Arm):
                  timeout: float = 3.0, payload: float = 0.0, kinematic_calibration=None,
                  **bus_options) -> None:
         from ..calibration import for_arm
-        from ..model import default_model
+        from ..model import ArmModel, default_model
+        from .bringup import _baudrate, _port_name
 
-        speed_limit = speed if speed_limit is None else speed_limit
-        if not 0 < speed_limit <= 1:
-            raise InputError(f"speed_limit = {speed_limit!r}; it is a fraction of the no-load "
-                             f"speed in (0, 1].")
+        port, baudrate = _port_name(port), _baudrate("baudrate", baudrate)
+        speed_limit = as_number("speed" if speed_limit is None else "speed_limit",
+                                speed if speed_limit is None else speed_limit,
+                                "a fraction of the no-load speed", 0.0, 1.0, above=True)
+        torque, configure = as_flag("torque", torque), as_flag("configure", configure)
+        return_delay = as_number("return_delay", return_delay, "the return delay [s]", 0.0,
+                                 CT.RETURN_DELAY_TIME.high * 2e-6)
+        corrections = as_integer("corrections", corrections, "rounds of sag correction", 0, 100)
+        timeout = check_seconds("timeout", timeout)
+        payload = as_number("payload", payload, "a held mass [kg]", 0.0, 100.0)
+        as_instance("model", model, ArmModel, "an ArmModel (ml.load_model(...)), or None", True)
         self.model = model if model is not None else default_model()
         if calibration is None:
             calibration = Calibration.default(self.model)
@@ -160,7 +169,11 @@ class RealArm(Arm):
             InputError: wrong shape or NaN.
             ArrivalError: a joint ended more than ``ARRIVAL_TICKS`` from its goal.
         """
-        q = np.asarray(q, dtype=float)
+        from ..kinematics import check_q
+
+        duration = check_seconds("duration", duration, allow_none=True)
+        wait = as_flag("wait", wait)
+        q = check_q(q)
         if q.shape != (6,):
             raise InputError(f"q must be six joint angles [rad], got shape {q.shape}.")
         goals = [s.ticks(x) for s, x in zip(self.servos, q)]
@@ -179,12 +192,17 @@ class RealArm(Arm):
         from ..kinematics import ik_nearest
         from ..pose import vector_to_pose
 
+        duration = check_seconds("duration", duration, allow_none=True)
+        wait = as_flag("wait", wait)
         p, R = vector_to_pose(pose_vector)
         seed = self.q if self.goal is None else self.goal
         self.move_joints(ik_nearest(p, R, seed, model=self.kinematic_model), duration, wait)
 
     def grip(self, width_mm: float, duration: float | None = None, wait: bool = True) -> None:
         """Open or close the gripper to a finger gap of ``width_mm`` [mm]."""
+        width_mm = as_number("width_mm", width_mm, "the finger gap [mm]")
+        duration = check_seconds("duration", duration, allow_none=True)
+        wait = as_flag("wait", wait)
         lo, hi = np.asarray(self.model.gripper_width_range) * 1e3
         if not np.isfinite(width_mm) or not lo <= width_mm <= hi:
             raise JointLimitError(f"gripper width {width_mm!r} mm is outside its range "
@@ -397,7 +415,11 @@ class RealArm(Arm):
     def park(self, q=None) -> None:
         """Move slowly (a quarter of ``speed``) to the rest pose ``q`` [rad] (default
         ``REST``) so that torque can go off safely."""
-        q = np.asarray(REST if q is None else q, dtype=float)
+        from ..kinematics import check_q
+
+        q = REST if q is None else check_q(q)
+        if q.shape != (6,):
+            raise InputError(f"q must be six joint angles [rad], got shape {q.shape}.")
         present = self.q
         slow = self.max_speed * _PARK_SPEED  # [rad/s]
         duration = max(1.0, float(np.max(15 / 8 * np.abs(q - present) / slow)))

@@ -14,6 +14,7 @@ import weakref
 
 import numpy as np
 
+from ..checks import as_flag
 from ..kinematics import fk
 from ..pose import pose_to_vector
 from .readout import readout_html
@@ -49,6 +50,7 @@ class LiveArm:
 
     def set_torque(self, on: bool) -> None:
         """Switch the live arm's torque on (holding where it is) or off (limp, moved by hand)."""
+        on = as_flag("on", on)
         if self.arm is None or not hasattr(self.arm, "torque_off"):
             self._say("this arm has no torque switch (the simulated arm always holds its goal).",
                       error=True)
@@ -60,6 +62,7 @@ class LiveArm:
     def record_by_hand(self, on: bool = True) -> None:
         """Teach by hand: torque off and record the measured pose every ``1 / rate`` s into a
         fresh timed list; ``on=False`` stops, switches the torque back on and keeps the list."""
+        on = as_flag("on", on)
         if on:
             if self.arm is None or not hasattr(self.arm, "torque_off"):
                 self._say("teaching by hand needs an arm with a torque switch (RealArm).",

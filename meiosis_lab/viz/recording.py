@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..arm import check_path
+from ..checks import as_number
 from ..errors import MeiosisError
 from .waypoints import Waypoints
 
@@ -46,6 +47,7 @@ class WaypointList:
     def replay(self, fraction: float = 0.5) -> bool:
         """Replay the waypoints as one timed path, checked as a whole before anything moves
         (``Arm.follow``; without an arm, the viewer's animation). Returns False if refused."""
+        fraction = as_number("fraction", fraction, "a share of the speed limit", 0.0, 1.0, True)
         arm = self.arm
         limits, speed = arm.path_bounds() if arm is not None else (self.model.limits, None)
         if speed is None:

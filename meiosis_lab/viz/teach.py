@@ -27,6 +27,7 @@ import threading
 
 import numpy as np
 
+from ..checks import as_array, as_choice, as_instance, as_integer, as_number, as_text
 from ..errors import MeiosisError
 from ..kinematics import fk, ik_nearest
 from ..model import default_model
@@ -59,8 +60,14 @@ class Teach(LiveArm, WaypointList):
     """
 
     def __init__(self, arm=None, viewer=None, model=None, rate: float = 10.0):
+        from ..arm import Arm
+        from ..model import ArmModel
         from .viewer import Viewer
 
+        as_instance("arm", arm, Arm, "an Arm (ml.SimArm(), ml.RealArm(port)), or None", True)
+        as_instance("viewer", viewer, Viewer, "a Viewer (ml.viz.Viewer()), or None", True)
+        as_instance("model", model, ArmModel, "an ArmModel (ml.load_model(...)), or None", True)
+        rate = as_number("rate", rate, "a recording rate [1/s]", 0.0, 1000.0, above=True)
         if model is None:
             model = viewer.model if viewer is not None else default_model()
         self.model, self.arm, self.rate = model, arm, float(rate)
@@ -106,12 +113,13 @@ class Teach(LiveArm, WaypointList):
     # -- moves (from widgets and from code alike) ---------------------------------------------
     def move_joints(self, q) -> bool:
         """Make ``q`` [rad] (6,) the goal; returns False (and says why) if it is refused."""
-        return self._command(np.asarray(q, dtype=float))
+        return self._command(as_array("q", q, (6,), "joint angles [rad]"))
 
     def move_to(self, pose_vector) -> bool:
         """Go to the pose vector ``[x, y, z, roll, pitch, yaw]`` [mm, deg] (the IK solution
         nearest the goal, as ``Arm.move_to``); the boxes keep it exactly as given."""
-        vector = np.array(pose_vector, dtype=float)
+        vector = as_array("pose_vector", pose_vector, (6,),
+                          "a pose vector [x, y, z (mm), roll, pitch, yaw (deg)]").copy()
         try:
             q = ik_nearest(*vector_to_pose(vector), self.goal, model=self.model)
         except (MeiosisError, ValueError) as exc:
@@ -124,6 +132,8 @@ class Teach(LiveArm, WaypointList):
 
     def point(self, direction: str, jaw: float = 0.0) -> bool:
         """Keep the tool point, turn the gripper to point ``direction`` (``ml.pointing``)."""
+        direction = as_text("direction", direction, "a direction in words ('down', 'forward')")
+        jaw = as_number("jaw", jaw, "the jaws' angle [deg]", -360.0, 360.0)
         try:
             vector = pointing(direction, at=self.vector[:3], jaw=jaw)
         except MeiosisError as exc:
@@ -135,6 +145,10 @@ class Teach(LiveArm, WaypointList):
         """One jog step: ``frame="joints"`` turns joint ``axis`` (0..5) by ``step`` [deg];
         ``"base"`` or ``"tool"`` moves the tool along ``axis`` (x, y, z) by ``step`` [mm] or
         turns it about ``rx``, ``ry``, ``rz`` by ``step`` [deg], through ``ik_nearest``."""
+        frame = as_choice("frame", frame, ("joints", "base", "tool"))
+        axis = (as_integer("axis", axis, "a joint index", 0, 5) if frame == "joints" else
+                as_choice("axis", axis, jog.AXES))
+        step = as_number("step", step, "a jog step [deg or mm]", -360.0, 360.0)
         try:
             if frame == "joints":
                 q = jog.jog_joint(self.goal, int(axis), np.radians(step), self.model.limits)
@@ -148,6 +162,7 @@ class Teach(LiveArm, WaypointList):
 
     def grip(self, width_mm: float) -> bool:
         """Open or close the gripper to ``width_mm`` [mm]."""
+        width_mm = as_number("width_mm", width_mm, "the finger gap [mm]")
         with self._lock:
             try:
                 if self.arm is None:

@@ -16,9 +16,11 @@ import pathlib
 
 import numpy as np
 
+from ..checks import as_flag, as_number, as_path, as_text
 from ..errors import InputError, JointLimitError
 from ..kinematics import check_q, fk
 from ..model import JOINTS, default_model
+from . import inputs
 from .geometry import VISIBLE_GROUPS, body_shapes, floor_grid
 from .ghost import GHOST, draw_ghost, ghost_path
 from .server import MeshcatServer, ServerError, visualizer
@@ -42,12 +44,7 @@ def _transform(p=None, R=None) -> np.ndarray:
     return T
 
 
-def _points(xyz, what: str) -> np.ndarray:
-    xyz = np.asarray(xyz, dtype=float)
-    if xyz.ndim != 2 or xyz.shape[1] != 3 or not np.isfinite(xyz).all():
-        raise InputError(f"{what} must be finite points of shape (n, 3) in metres, got shape "
-                         f"{xyz.shape}.")
-    return xyz
+_points = inputs.points
 
 
 class Viewer:
@@ -67,6 +64,7 @@ class Viewer:
     def __init__(self, model=None, *, zmq_url: str | None = None, groups=VISIBLE_GROUPS):
         import mujoco
 
+        groups = inputs.viewer_args(model, zmq_url, groups)
         self.model = model if model is not None else default_model()
         self._server = MeshcatServer() if zmq_url is None else None
         self.vis = visualizer(zmq_url or self._server.zmq_url)
@@ -178,7 +176,7 @@ class Viewer:
 
     def _finger(self, width) -> float:
         w0, w1 = self.model.gripper_width_range
-        width = float(width)
+        width = as_number("width", width, "the finger gap [m]")
         if not (min(w0, w1) - 1e-12 <= width <= max(w0, w1) + 1e-12):
             raise InputError(f"gripper width {width * 1e3:.1f} mm is outside "
                              f"[{w0 * 1e3:.1f}, {w1 * 1e3:.1f}] mm; give a width inside it.")
@@ -190,6 +188,8 @@ class Viewer:
         rotation ``R`` (3, 3), base frame."""
         import meshcat.geometry as mg
 
+        name, p, R = inputs.name(name), inputs.position(p), inputs.rotation(R)
+        scale = inputs.length("scale", scale, 10.0)
         node = self._node(f"frames/{name}")
         node.set_object(mg.triad(scale))
         node.set_transform(_transform(p, R))
@@ -198,6 +198,8 @@ class Viewer:
         """A target: a sphere of ``radius`` [m] at ``p`` [m], with a frame if ``R`` is given."""
         import meshcat.geometry as mg
 
+        name, p, R = inputs.name(name), inputs.position(p, allow_none=False), inputs.rotation(R)
+        radius, color = inputs.length("radius", radius, 10.0), inputs.color("color", color)
         node = self._node(f"targets/{name}")
         node["ball"].set_object(mg.Sphere(radius), mg.MeshPhongMaterial(color=color, opacity=0.7))
         if R is not None:
@@ -208,6 +210,7 @@ class Viewer:
         """A polyline through ``points`` (n, 3) [m], e.g. ``fk(q_trajectory)[0]``."""
         import meshcat.geometry as mg
 
+        name, color = inputs.name(name), inputs.color("color", color)
         xyz = _points(points, "a tool path")
         self._node(f"paths/{name}").set_object(
             mg.Line(mg.PointsGeometry(xyz.T.astype(np.float32)), mg.LineBasicMaterial(color=color)))
@@ -217,8 +220,9 @@ class Viewer:
         RGB triple; ``size`` [m]."""
         import meshcat.geometry as mg
 
+        name, size = inputs.name(name), inputs.length("size", size, 1.0)
         xyz = _points(xyz, "a point cloud")
-        rgb = np.broadcast_to(np.asarray((0.2, 0.4, 0.9) if color is None else color, float), xyz.shape)
+        rgb = inputs.rgb((0.2, 0.4, 0.9) if color is None else color, len(xyz))
         self._node(f"clouds/{name}").set_object(
             mg.PointCloud(xyz.T.astype(np.float32), rgb.T.astype(np.float32), size=size))
 
@@ -226,7 +230,7 @@ class Viewer:
         """Add one stroke of the marker's ink through ``points`` (n, 3) [m]; returns its path."""
         import meshcat.geometry as mg
 
-        xyz = _points(points, "an ink stroke")
+        color, xyz = inputs.color("color", color), _points(points, "an ink stroke")
         path = f"ink/stroke{self._ink}"
         self._ink += 1
         self._node(path).set_object(
@@ -249,6 +253,7 @@ class Viewer:
         Returns:
             the meshcat paths of the strokes drawn.
         """
+        surface, touch, color = inputs.ink_args(surface, touch, color)
         q = check_q(q)
         if q.ndim != 2:
             raise InputError(f"a trajectory has shape (n, 6) in radians, got {q.shape}.")
@@ -277,6 +282,7 @@ class Viewer:
     def delete(self, what: str) -> None:
         """Remove ``"frames"``, ``"targets"``, ``"paths"``, ``"clouds"``, ``"ink"`` or one of
         their children (``"targets/goal"``)."""
+        what = as_text("what", what, "frames, targets, paths, clouds, ink or a child of one")
         if what.split("/")[0] not in ("frames", "targets", "paths", "clouds", "ink"):
             raise InputError(f"cannot delete '{what}': give frames, targets, paths, clouds or ink.")
         self._node(what).delete()
@@ -301,6 +307,8 @@ class Viewer:
         q = check_q(q)
         if q.ndim != 2:
             raise InputError(f"a trajectory has shape (n, 6) in radians, got {q.shape}.")
+        times, widths, fps, repetitions, play = inputs.animation(len(q), times, widths, fps,
+                                                                 repetitions, play)
         times = np.arange(len(q)) / fps if times is None else np.asarray(times, dtype=float)
         if times.shape != (len(q),) or np.any(np.diff(times) <= 0):
             raise InputError(f"times must be increasing with shape ({len(q)},) in seconds.")
@@ -322,7 +330,7 @@ class Viewer:
 
     def export_html(self, path) -> pathlib.Path:
         """Write ``static_html()`` to ``path``: it opens offline and on JupyterHub."""
-        path = pathlib.Path(path)
+        path = as_path("path", path)
         path.write_text(self.static_html(), encoding="utf-8")
         return path
 
@@ -331,9 +339,10 @@ class Viewer:
         """Put the camera at ``position`` [m] (base frame, z up), looking at and orbiting about
         ``look_at`` [m]: meshcat's orbit controls look at the origin of ``/Cameras/default``,
         which is moved there."""
-        target = np.asarray(look_at, dtype=float)
+        position, target = (inputs.position(position, False, "position"),
+                            inputs.position(look_at, False, "look_at"))
         self._node("/Cameras/default").set_transform(_transform(target))
-        x, y, z = np.asarray(position, dtype=float) - target  # the camera's own parent is y up
+        x, y, z = position - target  # the camera's own parent is y up
         self._node("/Cameras/default/rotated/<object>").set_property("position", [x, z, -y])
 
     @property
@@ -352,6 +361,8 @@ class Viewer:
     def iframe(self, height: int = 420, static: bool | None = None) -> str:
         """HTML of an iframe showing the live viewer, or (``static``) the scene embedded.
         Default: live, except on JupyterHub without jupyter-server-proxy."""
+        height = inputs.height(height)
+        static = None if static is None else as_flag("static", static)
         if static is None:
             static = bool(os.environ.get("JUPYTERHUB_SERVICE_PREFIX")) and not _has_proxy()
         if static:
@@ -365,6 +376,7 @@ class Viewer:
         """Display the viewer in a notebook cell (see ``iframe`` for ``static``)."""
         from IPython.display import HTML, display
 
+        height = inputs.height(height)
         display(HTML(self.iframe(height, static)))
 
     def close(self) -> None:

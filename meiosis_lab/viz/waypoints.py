@@ -32,6 +32,7 @@ import pathlib
 
 import numpy as np
 
+from ..checks import as_array, as_number, as_path
 from ..errors import InputError
 
 __all__ = ["FORMAT", "Waypoint", "Waypoints"]
@@ -61,7 +62,10 @@ class Waypoints:
     def add(self, q, gripper: float, t: float | None = None, at: int | None = None) -> Waypoint:
         """Insert the pose ``q`` [rad] (6,), ``gripper`` [mm] (at time ``t`` [s]) before index
         ``at`` (None: at the end); returns it."""
-        point = self._checked(Waypoint(tuple(np.asarray(q, dtype=float)), float(gripper), t))
+        q = as_array("q", q, (6,), "joint angles [rad]")
+        gripper = as_number("gripper", gripper, "the finger gap [mm]")
+        t = None if t is None else as_number("t", t, "a time [s]", 0.0)
+        point = self._checked(Waypoint(tuple(q), gripper, t))
         self.items.insert(len(self.items) if at is None else self._index(at, insert=True), point)
         return point
 
@@ -105,17 +109,21 @@ class Waypoints:
 
     def save(self, path) -> pathlib.Path:
         """Write the list to ``path`` as the JSON described in the module's docstring."""
-        path = pathlib.Path(path)
-        path.write_text(json.dumps(self.to_json(), indent=1) + "\n", encoding="utf-8")
+        path = as_path("path", path)
+        try:
+            path.write_text(json.dumps(self.to_json(), indent=1) + "\n", encoding="utf-8")
+        except OSError as exc:
+            raise InputError(f"cannot write waypoints to {str(path)!r}: {exc.strerror or exc}; "
+                             f"give a path in a folder that exists and that you may write.") from exc
         return path
 
     @classmethod
     def load(cls, path) -> "Waypoints":
         """Read a file written by ``save`` (or by hand in the same format)."""
-        path = pathlib.Path(path)
+        path = as_path("path", path)
         try:
             data = json.loads(path.read_text(encoding="utf-8"))
-        except (OSError, json.JSONDecodeError) as exc:
+        except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
             raise InputError(f"cannot read waypoints from {path}: {exc}; give a JSON file "
                              f"written by Waypoints.save.") from exc
         if not isinstance(data, dict) or data.get("format") != FORMAT:
@@ -143,6 +151,11 @@ class Waypoints:
             ``(t, q, grip)``: times, joint angles and, per sample, the index of the waypoint
             whose gripper width applies.
         """
+        speed = as_array("speed", speed, None, "the joints' speed limits [rad/s]")
+        if speed.shape not in ((), (6,)) or not (speed > 0).all():
+            raise InputError(f"speed must be six speed limits > 0 [rad/s], got {speed.tolist()}.")
+        fraction = as_number("fraction", fraction, "a share of the speed limit", 0.0, 1.0, True)
+        period = as_number("period", period, "a sample spacing [s]", 1e-3, 10.0)
         if len(self.items) < 2:
             raise InputError(f"a replay needs at least two waypoints, the list has {len(self)}; "
                              f"add more.")
