@@ -132,7 +132,7 @@ def as_integer(name: str, value, expects: str = "a whole number", low: int = -10
                          f"{_describe(value)}.")
     number = int(value)
     if not low <= number <= high:
-        raise InputError(f"{name} must be {expects} in [{low}, {high}], got {number}.")
+        raise InputError(f"{name} must be {expects} in [{low}, {high}], got {_describe(value)}.")
     return number
 
 

@@ -19,7 +19,7 @@ import math
 
 import numpy as np
 
-from .checks import LARGEST, as_array, as_flag
+from .checks import LARGEST, as_array, as_flag, as_instance
 from .codegen import cached_module, source_digest
 from .errors import InputError, ModelError
 from .kinematics import check_q
@@ -39,11 +39,27 @@ def _finger_qpos(model: ArmModel, fingers):
     if fingers is None:
         key = mj.key("home").id
         return ids, mj.key_qpos[key][ids].copy()
+    return ids, _fingers(model, fingers)
+
+
+def _fingers(model: ArmModel, fingers) -> np.ndarray:
+    """``fingers`` as the two finger joint positions [m], inside their joint range."""
     values = as_array("fingers", fingers, None, "finger joint positions [m] (left, right)")
     if values.shape not in ((), (1,), (2,)):
         raise InputError(f"fingers must be one or two finger joint positions [m], got shape "
                          f"{values.shape}.")
-    return ids, np.broadcast_to(values, (2,)).copy()
+    mj = model.mj_model
+    lo, hi = mj.jnt_range[mj.joint("finger_left").id]
+    if values.size and not (lo - 1e-9 <= values.min() and values.max() <= hi + 1e-9):
+        raise InputError(f"fingers must lie in the finger joints' range [{lo:g}, {hi:g}] m, "
+                         f"got {values.tolist()}.")
+    return np.broadcast_to(values, (2,)).copy()
+
+
+def _model(model) -> ArmModel:
+    """``model`` if it is an ``ArmModel``; None gives the kit's."""
+    return as_instance("model", model, ArmModel, "an ArmModel (ml.load_model(...)), or None",
+                       allow_none=True) or default_model()
 
 
 def dynamic_numbers(model: ArmModel, fingers=None) -> dict:
@@ -63,6 +79,7 @@ def dynamic_numbers(model: ArmModel, fingers=None) -> dict:
     """
     import mujoco
 
+    model = as_instance("model", model, ArmModel, "an ArmModel (ml.load_model(...))")
     mj = model.mj_model
     gravity = mj.opt.gravity
     if abs(gravity[0]) > 0 or abs(gravity[1]) > 0:
@@ -266,8 +283,9 @@ def _cached_for(model: ArmModel, fingers) -> Dynamics:
 
 def dynamics_for(model: ArmModel | None = None, fingers=None) -> Dynamics:
     """The generated dynamics of ``model`` (default the kit's), fingers fixed at ``fingers`` [m]."""
-    key = None if fingers is None else tuple(np.broadcast_to(np.asarray(fingers, float), (2,)))
-    return _cached_for(model or default_model(), key)
+    model = _model(model)
+    key = None if fingers is None else tuple(_fingers(model, fingers).tolist())
+    return _cached_for(model, key)
 
 
 def equations(model: ArmModel | None = None) -> Dynamics:

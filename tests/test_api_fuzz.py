@@ -3,8 +3,7 @@ raises a ``MeiosisError`` (issue 17.3).
 
 The functions come from the API table (``meiosis_lab.API``), so a function added there is fuzzed
 by being listed; the public functions (``__all__``) of the table's modules in ``WALKED_MODULES``
-(accuracy, workspace, trajectory, servo, writing, write_sim, pick_place, calibration, grip) and
-the methods of ``ml.equations()`` are walked too; what is not called is in ``NOT_FUZZED``, with why.
+(every module of the table, and ``ink``) and the methods of ``ml.equations()`` are walked too; what is not called is in ``NOT_FUZZED``, with why.
 Arguments are drawn from random shapes and dtypes and from the values that break code: NaN,
 +-inf, 1e300, empty arrays, strings, nested and ragged lists, complex numbers, booleans, None,
 and well-formed ones (joint angles inside the limits, rotations, points in reach) so that the
@@ -15,7 +14,9 @@ The number of examples run per function is printed at the end (``-s`` shows it) 
 """
 
 import collections
+import importlib
 import inspect
+import re
 import warnings
 
 import pytest
@@ -30,8 +31,12 @@ EXAMPLES = 120  # per function; the whole file runs in about a minute
 # Fewer for the modules walked through their ``__all__`` (many functions, some doing IK per
 # call), fewer still for the two planners that solve IK along a path (~0.1 s a call).
 MODULE_EXAMPLES = {"trajectory": 60, "servo": 60, "writing": 60, "write_sim": 60,
-                   "pick_place": 60, "calibration": 60, "grip": 60}
-FUNCTION_EXAMPLES = {"writing.plan_writing": 30, "pick_place.plan_pick_place": 30}
+                   "pick_place": 60, "calibration": 60, "grip": 60, "hardware": 60,
+                   "dynamics": 30, "simulate": 30, "symbolic": 30, "grading": 60, "ink": 60}
+FUNCTION_EXAMPLES = {"writing.plan_writing": 30, "pick_place.plan_pick_place": 30,
+                     # each accepted call derives or generates code (~0.5 s)
+                     "symbolic.jacobian": 10, "dynamics.dynamics_for": 15,
+                     "dynamics.dynamic_numbers": 15}
 
 # Functions of the table (or of its pure modules) the fuzzer does not call, and why.
 NOT_FUZZED = {
@@ -42,9 +47,17 @@ NOT_FUZZED = {
     "workspace.plot_cross_section": "draws with matplotlib",
     "write_sim.simulate_writing": "runs a live MuJoCo simulation for seconds "
                                   "(tests/test_write_sim.py tests its bad input)",
+    "hardware.emulate": "serves an emulated bus until SIGTERM (its bad config: "
+                        "test_the_functions_not_fuzzed_check_their_arguments)",
+    "hardware.scan": "opens the serial port it names (its bad input, before the port opens: "
+                     "tests/test_hardware_inputs.py)",
+    "symbolic.ik_program": "derives and generates the IK program, seconds a call (its bad "
+                           "input: test_the_functions_not_fuzzed_check_their_arguments)",
+    "viz.teach": "starts a meshcat server a call (Teach's methods: test_api_fuzz_methods.py)",
 }
 WALKED_MODULES = ("accuracy", "workspace", "trajectory", "servo", "writing", "write_sim",
-                "pick_place", "calibration", "grip")
+                  "pick_place", "calibration", "grip", "hardware", "dynamics", "simulate",
+                  "symbolic", "grading", "viz", "ink")  # ink: write_sim's, not in the table
 METHODS = ("H", "bias", "d", "G", "potential", "kinetic", "energy", "friction", "inverse",
            "forward")
 
@@ -56,7 +69,7 @@ def _targets() -> dict:
         if attribute is not None and inspect.isfunction(value):
             found[name] = value
     for module in WALKED_MODULES:
-        mod = getattr(ml, module)
+        mod = importlib.import_module(f"meiosis_lab.{module}")
         for name in mod.__all__:
             value = getattr(mod, name)
             if inspect.isfunction(value):
@@ -68,6 +81,11 @@ def _targets() -> dict:
 
 
 TARGETS = _targets()
+
+
+def test_every_module_of_the_api_table_is_walked():
+    modules = {name for name, (_, attribute) in ml.API.items() if attribute is None}
+    assert modules and not modules - set(WALKED_MODULES)
 COUNTS: collections.Counter = collections.Counter()
 
 
@@ -122,3 +140,17 @@ def test_examples_per_function_are_reported():
           + "\n".join(lines))
     few = {n: c for n, c in COUNTS.items() if c < _examples(n) and any(_parameters(TARGETS[n]))}
     assert not few, few  # (a function without parameters runs once)
+
+
+@pytest.mark.parametrize("call, named", [
+    (lambda: ml.hardware.emulate("ids=1..7"), "config"),
+    (lambda: ml.symbolic.ik_program({"l9": 0.1}), "a key of numbers"),
+    (lambda: ml.symbolic.ik_program({"l1": float("nan")}), "numbers['l1']"),
+    (lambda: ml.symbolic.ik_program(limits=[[0, 1]] * 5), "limits"),
+    (lambda: ml.symbolic.ik_program(tol="tight"), "tol"),
+    (lambda: ml.viz.teach(rate=float("inf")), "rate"),
+    (lambda: ml.viz.teach(arm="SimArm"), "arm"),
+])
+def test_the_functions_not_fuzzed_check_their_arguments(call, named):
+    with pytest.raises(ml.InputError, match=rf"^{re.escape(named)} must be"):
+        call()

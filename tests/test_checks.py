@@ -80,3 +80,28 @@ def test_a_number_above_its_low_end():
     assert checks.as_number("dt", 0.1, "a time step [s]", 0.0, 1.0, above=True) == 0.1
     with pytest.raises(InputError, match=r"dt must be a time step \[s\] in \(0, 1\]; got 0"):
         checks.as_number("dt", 0.0, "a time step [s]", 0.0, 1.0, above=True)
+
+
+def test_whole_numbers():
+    for good in (3, np.int64(3), 3.0, np.float32(3.0)):
+        value = checks.as_integer("id", good, "a servo ID", 0, 253)
+        assert value == 3 and type(value) is int
+    for bad, got in ((3.5, "got 3.5"), ("3", "got '3'"), (True, "got True"), (None, "got None"),
+                     (np.nan, "got nan"), (np.inf, "got inf"), ([3], r"got \[3\]"),
+                     (254, r"in \[0, 253\], got 254"), (1e300, r"in \[0, 253\], got 1e\+300")):
+        with pytest.raises(InputError, match=rf"^id must be a servo ID.*{got}\.$"):
+            checks.as_integer("id", bad, "a servo ID", 0, 253)
+
+
+def test_items_and_callables():
+    assert checks.as_items("ids", range(3), 5) == (0, 1, 2)
+    assert checks.as_items("ids", (i for i in range(3)), 5) == (0, 1, 2)
+    endless = iter(int, 1)  # never ends
+    for bad, got in ((endless, "got more"), (range(10**12), "got 1000000000000"),
+                     ("123", "got '123'"), (7, "got 7"), ({"a": 1}, "got {'a': 1}")):
+        with pytest.raises(InputError, match=rf"^ids must be a list.*{got}"):
+            checks.as_items("ids", bad, 5)
+    assert checks.as_callable("f", print, "a function") is print
+    assert checks.as_callable("f", None, "a function", allow_none=True) is None
+    with pytest.raises(InputError, match="^progress must be a function f\\(p\\), got 'print'"):
+        checks.as_callable("progress", "print", "a function f(p)")

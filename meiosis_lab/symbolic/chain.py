@@ -85,9 +85,24 @@ def jacobian(c: Chain | None = None) -> sympy.Matrix:
 
     Column i is ``[a_i x (r6 - o_i); a_i]`` with ``a_i`` joint i's axis and ``o_i`` a point on it.
     """
-    c = c or chain()
+    from ..checks import as_instance
+
+    c = as_instance("c", c, Chain, "a Chain (symbolic.chain()), or None", allow_none=True) or chain()
     columns = [sympy.Matrix.vstack(a.cross(c.r[5] - o), a) for a, o in zip(c.axes, c.origins)]
     return sympy.Matrix.hstack(*columns)
+
+
+def length_numbers(numbers) -> dict:
+    """``numbers`` as ``{length name: metres}`` for the substitution, checked: a dict whose keys
+    are among ``lb, l1 .. l5`` and whose values are finite numbers [m] (None: no numbers)."""
+    from ..checks import as_choice, as_instance, as_number
+
+    numbers = as_instance("numbers", numbers, dict, "a dict {'lb': 0.05, 'l1': ...} [m], or None",
+                          allow_none=True) or {}
+    names = tuple(length_symbols())
+    return {as_choice("a key of numbers", k, names): as_number(f"numbers[{k!r}]", v, "a length [m]",
+                                                               -100.0, 100.0)
+            for k, v in numbers.items()}
 
 
 def kinematics_program(numbers: dict | None = None):
@@ -102,7 +117,7 @@ def kinematics_program(numbers: dict | None = None):
     from ..codegen import Program
 
     q, lengths = joint_symbols(), length_symbols()
-    values = {lengths[k]: sympy.Float(v, 17) for k, v in (numbers or {}).items()}
+    values = {lengths[k]: sympy.Float(v, 17) for k, v in length_numbers(numbers).items()}
     prog = Program(q)
     frame, axes, origins, frames = sympy.eye(3), [], [], []
     r = [_link(0, lengths).xreplace(values)]

@@ -93,8 +93,14 @@ def ik_program(numbers: dict | None = None, limits=None, tol: float = 1e-9):
     """
     from ..codegen import Program
 
+    from ..checks import as_array, as_number
+    from .chain import length_numbers
+
     lengths = length_symbols()
-    subs = {lengths[k]: sympy.Float(v, 17) for k, v in (numbers or {}).items()}
+    subs = {lengths[k]: sympy.Float(v, 17) for k, v in length_numbers(numbers).items()}
+    tol = as_number("tol", tol, "a tolerance [rad]", 0.0, 0.1)
+    if limits is not None:
+        limits = as_array("limits", limits, (6, 2), "joint limits [rad]", largest=100.0)
     lb, l1, l2, l3, l4, l5 = (lengths[k].xreplace(subs) for k in ("lb", "l1", "l2", "l3", "l4", "l5"))
     p, R = pose_symbols()
     prog = Program(list(p) + list(R))
