@@ -226,8 +226,7 @@ def check_path(t, q, limits, speed):
         JointLimitError: a sample outside the limits, or a joint too fast between two samples;
             the message names the joint, the time, the value and the allowed range.
     """
-    t = as_array("t", t, (None,), "sample times [s]")
-    q = as_array("q", q, (None, 6), "joint angles [rad]")
+    t, q = as_array("t", t, None, "sample times [s]"), as_array("q", q, None, "joint angles [rad]")
     if t.ndim != 1 or q.shape != (len(t), 6) or len(t) == 0:
         raise InputError(f"a timed joint path is t (n,) [s] and q (n, 6) [rad]; got t {t.shape} "
                          f"and q {q.shape}.")

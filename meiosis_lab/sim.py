@@ -58,7 +58,7 @@ import numpy as np
 from .arm import (CORRECT_TICKS, STILL_SPEED, STILL_WINDOW, Arm, MoveRecord, Tracking,
                   arrival_error, check_holdable, check_path, check_seconds, holding_torque,
                   resample_path, tracking_of)
-from .checks import as_flag, as_instance, as_integer, as_number
+from .checks import as_array, as_flag, as_instance, as_integer, as_number
 from .errors import InputError, JointLimitError, MeiosisWarning, SpeedLimitError
 from .kinematics import check_joint_limits, check_q, ik_nearest
 from .model import JOINTS, default_model, load_model, model_path
@@ -238,7 +238,7 @@ class SimArm(Arm):
         width_mm = as_number("width_mm", width_mm, "the finger gap [mm]")
         lo, hi = self.arm.gripper_width_range * 1e3
         if not np.isfinite(width_mm) or not lo <= width_mm <= hi:
-            raise JointLimitError(f"gripper width {width_mm} mm is outside its range {lo:.1f} to "
+            raise JointLimitError(f"gripper width {width_mm:g} mm is outside its range {lo:.1f} to "
                                   f"{hi:.1f} mm (report 4.3.7.a); nothing moved.")
         self.data.ctrl[self._grip] = self.arm.width_to_finger(width_mm * 1e-3)
         self._hold(max(self.settle, 0.3))  # the fingers stop on what they hold: no arrival
@@ -262,9 +262,14 @@ class SimArm(Arm):
         Returns:
             Tracking: tool-point error [mm] and eigen-angle error [deg] at every step.
         """
-        from .trajectory import Trajectory
-
-        as_instance("traj", traj, Trajectory, "a Trajectory (ml.trajectory.joint_trajectory)")
+        need = ("t", "q") + (("qd", "qdd") if self.compensation == "feedforward" else ())
+        if not all(hasattr(traj, a) for a in need):
+            raise InputError(f"traj must be a Trajectory (ml.trajectory.joint_trajectory), with "
+                             f"{', '.join(need)}; got {type(traj).__name__}.")
+        check_path(traj.t, traj.q, self.arm.limits, np.inf)  # types, shapes, NaN: named
+        for a in need[2:]:
+            if as_array(f"traj.{a}", getattr(traj, a), None).shape != np.shape(traj.q):
+                raise InputError(f"traj.{a} must have the shape of traj.q, {np.shape(traj.q)}.")
         settle, lead_in = check_seconds("settle", settle), check_seconds("lead_in", lead_in)
         dt = self.model.opt.timestep
         if not np.allclose(np.diff(traj.t), dt, rtol=1e-6, atol=1e-12):

@@ -114,7 +114,8 @@ def test_bad_joint_commands_raise_naming_value_and_range(arm, k, angle):
 
 
 def test_nan_is_refused(arm):
-    with pytest.raises(InputError, match=r"joint1 = nan: .* finite"):
+    with pytest.raises(InputError, match=r"^q must be joint angles .* no NaN .* got nan at "
+                                         r"index \(0,\)"):
         arm.move_joints([float("nan"), *MODEL.home[1:]])
 
 
