@@ -120,7 +120,8 @@ def test_bad_input_names_the_value(viewer):
         viewer.set_q(np.zeros(6))  # q3 = 0 is outside -150.6 ... -19.3 deg
     with pytest.raises(ValueError, match="gripper width"):
         viewer.set_q(viewer.model.home, 1.0)
-    with pytest.raises(ValueError, match=r"\(n, 3\)"):
+    with pytest.raises(ValueError, match=r"^an ink stroke must be points \[m\] of shape "
+                                         r"\(None, 3\); got shape \(3,\)"):
         viewer.ink([1, 2, 3])
 
 

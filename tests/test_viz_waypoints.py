@@ -50,7 +50,8 @@ def test_bad_files_and_bad_waypoints_say_what_is_wrong(tmp_path):
         Waypoints.load(tmp_path / "b.json")
     with pytest.raises(ml.InputError, match="cannot read"):
         Waypoints.load(tmp_path / "missing.json")
-    with pytest.raises(ml.InputError, match="six finite"):
+    with pytest.raises(ml.InputError, match=r"^q must be joint angles \[rad\] of shape \(6,\), "
+                                            r"with no NaN or infinite values; got nan at"):
         Waypoints().add([0, 0, np.nan, 0, 0, 0], 30.0)
     with pytest.raises(ml.InputError, match="at least two"):
         Waypoints([]).timed_path(np.ones(6))
