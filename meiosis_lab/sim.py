@@ -235,10 +235,10 @@ class SimArm(Arm):
 
     def grip(self, width_mm: float) -> None:
         """Set the finger gap to ``width_mm`` [mm] (within the model's gripper range)."""
-        width_mm = as_number("width_mm", width_mm, "the finger gap [mm]")
+        as_number("width_mm", width_mm, "the finger gap [mm]")  # then named as it was given
         lo, hi = self.arm.gripper_width_range * 1e3
         if not np.isfinite(width_mm) or not lo <= width_mm <= hi:
-            raise JointLimitError(f"gripper width {width_mm:g} mm is outside its range {lo:.1f} to "
+            raise JointLimitError(f"gripper width {width_mm} mm is outside its range {lo:.1f} to "
                                   f"{hi:.1f} mm (report 4.3.7.a); nothing moved.")
         self.data.ctrl[self._grip] = self.arm.width_to_finger(width_mm * 1e-3)
         self._hold(max(self.settle, 0.3))  # the fingers stop on what they hold: no arrival
