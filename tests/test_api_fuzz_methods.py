@@ -20,6 +20,7 @@ must not be). The examples per method are printed at the end (``-s``) and assert
 
 import collections
 import contextlib
+import functools
 import inspect
 import sys
 import time
@@ -167,14 +168,13 @@ def _members() -> list:
     """``(class name, member name)`` of every public method and property walked."""
     out = []
     for cls_name, cls in CLASSES.items():
-        for name, member in inspect.getmembers(cls):
+        for name in dir(cls):
+            member = inspect.getattr_static(cls, name)
             if name.startswith("_") or name in NOT_WALKED or f"{cls_name}.{name}" in NOT_WALKED:
                 continue
-            if inspect.isfunction(member) or isinstance(member, property):
+            if inspect.isfunction(member) or isinstance(member, (property,
+                                                                 functools.cached_property)):
                 out.append((cls_name, name))
-            elif hasattr(member, "__get__") and not isinstance(member, (int, float, str, tuple)):
-                if type(member).__name__ == "cached_property":
-                    out.append((cls_name, name))
     return out
 
 
