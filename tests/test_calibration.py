@@ -131,7 +131,7 @@ def test_bad_arguments_name_what_is_wrong(tmp_path):
         (lambda: cal.chain(q, [0.1] * 5, 0.05), r"lengths must be link lengths .* \(6,\)"),
         (lambda: cal.chain(q, [0.1] * 6, "0.05"), "tip must be the marker tip"),
         (lambda: cal.validate("cal", q, [[0.0, 0.3, 0.1]]), "calibration must be a Calibration"),
-        (lambda: cal.validate(good, q, [[0.0, 0.3]]), r"points must be .* \(None, 3\)"),
+        (lambda: cal.validate(good, q, [[0.0, 0.3]]), r"points must be .* \(n, 3\)"),
         (lambda: cal.validate(good, q, np.zeros((2, 3))), "one measured point a configuration"),
         (lambda: cal.apply_calibration(None), "calibration must be a Calibration"),
         (lambda: cal.save(good, 3), "path must be the path of a file"),

@@ -14,6 +14,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..kinematics import check_q, fk
+from . import inputs
 
 __all__ = ["INK", "INK_LIFT", "InkDrawing", "pieces"]
 
@@ -22,12 +23,7 @@ INK_LIFT = 3e-4  # [m] ink drawn this far above the paper, so it is not hidden i
 LIFT_GAPS = 3.0  # a pause of more than this many of the ink's usual time steps lifts the pen
 
 
-def _points(xyz, what: str) -> np.ndarray:
-    xyz = np.asarray(xyz, dtype=float)
-    if xyz.ndim != 2 or xyz.shape[1] != 3 or not np.isfinite(xyz).all():
-        raise InputError(f"{what} must be finite points of shape (n, 3) in metres, got shape "
-                         f"{xyz.shape}.")
-    return xyz
+_points = inputs.points  # finite points (n, 3) [m], or InputError naming them
 
 
 def pieces(points, times, fps: float, gap: float | None = None) -> list:
@@ -73,7 +69,7 @@ class InkDrawing:
         """Add one stroke of the marker's ink through ``points`` (n, 3) [m]; returns its path."""
         import meshcat.geometry as mg
 
-        xyz = _points(points, "an ink stroke")
+        color, xyz = inputs.color("color", color), _points(points, "an ink stroke")
         path = f"ink/stroke{self._ink}"
         self._ink += 1
         self._node(path).set_object(
@@ -96,6 +92,7 @@ class InkDrawing:
         Returns:
             the meshcat paths of the strokes drawn.
         """
+        surface, touch, color = inputs.ink_args(surface, touch, color)
         q = check_q(q)
         if q.ndim != 2:
             raise InputError(f"a trajectory has shape (n, 6) in radians, got {q.shape}.")

@@ -16,11 +16,12 @@ import pathlib
 
 import numpy as np
 
+from ..checks import as_flag, as_number, as_path, as_text
 from ..errors import InputError, JointLimitError
 from ..ink import marker_in_tool
 from ..kinematics import check_q, fk
 from ..model import JOINTS, default_model
-from . import camera
+from . import camera, inputs
 from .geometry import VISIBLE_GROUPS, body_shapes, floor_grid, points_material
 from .ghost import GHOST, draw_ghost, ghost_path
 from .ink_view import InkDrawing, _points
@@ -63,6 +64,7 @@ class Viewer(InkDrawing):
     def __init__(self, model=None, *, zmq_url: str | None = None, groups=VISIBLE_GROUPS):
         import mujoco
 
+        groups = inputs.viewer_args(model, zmq_url, groups)
         self.model = model if model is not None else default_model()
         self._server = MeshcatServer() if zmq_url is None else None
         self.vis = visualizer(zmq_url or self._server.zmq_url)
@@ -197,7 +199,7 @@ class Viewer(InkDrawing):
 
     def _finger(self, width) -> float:
         w0, w1 = self.model.gripper_width_range
-        width = float(width)
+        width = as_number("width", width, "the finger gap [m]")
         if not (min(w0, w1) - 1e-12 <= width <= max(w0, w1) + 1e-12):
             raise InputError(f"gripper width {width * 1e3:.1f} mm is outside "
                              f"[{w0 * 1e3:.1f}, {w1 * 1e3:.1f}] mm; give a width inside it.")
@@ -209,6 +211,8 @@ class Viewer(InkDrawing):
         rotation ``R`` (3, 3), base frame."""
         import meshcat.geometry as mg
 
+        name, p, R = inputs.name(name), inputs.position(p), inputs.rotation(R)
+        scale = inputs.length("scale", scale, 10.0)
         node = self._node(f"frames/{name}")
         node.set_object(mg.triad(scale))
         node.set_transform(_transform(p, R))
@@ -217,6 +221,8 @@ class Viewer(InkDrawing):
         """A target: a sphere of ``radius`` [m] at ``p`` [m], with a frame if ``R`` is given."""
         import meshcat.geometry as mg
 
+        name, p, R = inputs.name(name), inputs.position(p, allow_none=False), inputs.rotation(R)
+        radius, color = inputs.length("radius", radius, 10.0), inputs.color("color", color)
         node = self._node(f"targets/{name}")
         node["ball"].set_object(mg.Sphere(radius), mg.MeshPhongMaterial(color=color, opacity=0.7))
         if R is not None:
@@ -227,6 +233,7 @@ class Viewer(InkDrawing):
         """A polyline through ``points`` (n, 3) [m], e.g. ``fk(q_trajectory)[0]``."""
         import meshcat.geometry as mg
 
+        name, color = inputs.name(name), inputs.color("color", color)
         xyz = _points(points, "a tool path")
         self._node(f"paths/{name}").set_object(
             mg.Line(mg.PointsGeometry(xyz.T.astype(np.float32)), mg.LineBasicMaterial(color=color)))
@@ -238,10 +245,11 @@ class Viewer(InkDrawing):
         shows through); ``fit``: move the camera so the cloud and the arm fill the view."""
         import meshcat.geometry as mg
 
+        name, size = inputs.name(name), inputs.length("size", size, 1.0)
         xyz = _points(xyz, "a point cloud")
-        if not 0 < opacity <= 1:
-            raise InputError(f"opacity must be in (0, 1], got {opacity}.")
-        rgb = np.broadcast_to(np.asarray((0.2, 0.4, 0.9) if color is None else color, float), xyz.shape)
+        opacity = as_number("opacity", opacity, "an opacity in (0, 1]", 0.0, 1.0, above=True)
+        fit = as_flag("fit", fit)
+        rgb = inputs.rgb((0.2, 0.4, 0.9) if color is None else color, len(xyz))
         self._node(f"clouds/{name}").set_object(mg.Points(
             mg.PointsGeometry(xyz.T.astype(np.float32), rgb.T.astype(np.float32)),
             points_material(size, opacity)))
@@ -251,6 +259,7 @@ class Viewer(InkDrawing):
     def delete(self, what: str) -> None:
         """Remove ``"frames"``, ``"targets"``, ``"paths"``, ``"clouds"``, ``"ink"`` or one of
         their children (``"targets/goal"``)."""
+        what = as_text("what", what, "frames, targets, paths, clouds, ink or a child of one")
         if what.split("/")[0] not in ("frames", "targets", "paths", "clouds", "ink"):
             raise InputError(f"cannot delete '{what}': give frames, targets, paths, clouds or ink.")
         self._node(what).delete()
@@ -277,6 +286,8 @@ class Viewer(InkDrawing):
         q = check_q(q)
         if q.ndim != 2:
             raise InputError(f"a trajectory has shape (n, 6) in radians, got {q.shape}.")
+        times, widths, fps, repetitions, play = inputs.animation(len(q), times, widths, fps,
+                                                                 repetitions, play)
         times = np.arange(len(q)) / fps if times is None else np.asarray(times, dtype=float)
         if times.shape != (len(q),) or np.any(np.diff(times) <= 0):
             raise InputError(f"times must be increasing with shape ({len(q)},) in seconds.")
@@ -300,7 +311,7 @@ class Viewer(InkDrawing):
 
     def export_html(self, path) -> pathlib.Path:
         """Write ``static_html()`` to ``path``: it opens offline and on JupyterHub."""
-        path = pathlib.Path(path)
+        path = as_path("path", path)
         path.write_text(self.static_html(), encoding="utf-8")
         return path
 
@@ -309,6 +320,8 @@ class Viewer(InkDrawing):
         """Put the camera at ``position`` [m] (base frame, z up), looking at and orbiting about
         ``look_at`` [m]; by default where the arm, as it stands now, fills the view
         (``camera.fit``)."""
+        position = None if position is None else inputs.position(position, False, "position")
+        look_at = None if look_at is None else inputs.position(look_at, False, "look_at")
         if position is None or look_at is None:
             fitted = camera.fit(self.arm_points())
             position = fitted[0] if position is None else position
@@ -338,6 +351,8 @@ class Viewer(InkDrawing):
     def iframe(self, height: int = 420, static: bool | None = None) -> str:
         """HTML of an iframe showing the live viewer, or (``static``) the scene embedded.
         Default: live, except on JupyterHub without jupyter-server-proxy."""
+        height = inputs.height(height)
+        static = None if static is None else as_flag("static", static)
         if static is None:
             static = bool(os.environ.get("JUPYTERHUB_SERVICE_PREFIX")) and not _has_proxy()
         if static:
@@ -351,6 +366,7 @@ class Viewer(InkDrawing):
         """Display the viewer in a notebook cell (see ``iframe`` for ``static``)."""
         from IPython.display import HTML, display
 
+        height = inputs.height(height)
         display(HTML(self.iframe(height, static)))
 
     def close(self) -> None:
