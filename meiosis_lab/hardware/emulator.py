@@ -28,6 +28,7 @@ import time
 import tty
 
 from .control_table import ControlTable as CT, baudrate_of
+from .emu_priority import RealtimeGuard, raise_priority
 from .emulated_servo import EmulatedServo
 from .faults import Faults
 from .protocol import BROADCAST_ID, Instruction, PacketReader, sync_write_blocks
@@ -36,7 +37,6 @@ __all__ = ["Emulator", "main"]
 
 _IDLE = 0.005  # [s] longest wait between physics updates
 _BUSY_STEPS = 2  # physics steps at most before answering a packet (the rest catch up later)
-_NICE = -10  # scheduling priority the emulator asks for (lower runs first)
 _STALE = 0.05  # [s] a partial packet older than this is dropped (the servo's receive timeout)
 _SPEEDS = {getattr(termios, n): int(n[1:]) for n in dir(termios)
            if n.startswith("B") and n[1:].isdigit()}
@@ -50,6 +50,10 @@ class Emulator:
         from .arm_physics import ArmPhysics
         from .calibration import Calibration, load_calibration
 
+        self.adapter_latency = float(config.get("adapter_latency", 0.0))  # [s]
+        if not 0.0 <= self.adapter_latency <= 1.0:
+            raise ValueError(f"adapter_latency = {self.adapter_latency} s; it is 0..1 s (an "
+                             f"FTDI adapter's timer is 0.001..0.255 s).")
         model = load_model(config.get("model"))
         ids = config.get("ids", [1, 2, 3, 4, 5, 6, 7])
         cal = config.get("calibration")
@@ -76,6 +80,8 @@ class Emulator:
         self._t0 = time.monotonic()
         self._last_byte = self._t0
         self._ctrl_buffer = b""
+        self._outbox: list[tuple[float, bytes]] = []  # (due [s, perf_counter], reply), in order
+        self.guard = RealtimeGuard("none")
 
     # -- serving ---------------------------------------------------------------------------
     def serve(self) -> None:
@@ -83,9 +89,11 @@ class Emulator:
         watch = [self.master] + ([sys.stdin.fileno()] if self.control else [])
         while not self.stopping:
             try:
-                ready, _, _ = select.select(watch, [], [], _IDLE)
+                ready, _, _ = select.select(watch, [], [], self._wait())
             except InterruptedError:
                 continue
+            self._send_due()
+            self.guard.check()
             now = time.monotonic()
             self.physics.advance(now, _BUSY_STEPS if self.master in ready else None)
             if self.master in ready:
@@ -151,13 +159,39 @@ class Emulator:
                 servo.sync_write(start, blocks[servo.id])
 
     def _reply(self, servo, reply: bytes | None) -> None:
+        """Send ``reply`` after the servo's return delay (waited here: it is at most 0.5 ms),
+        or queue it if a fault or the adapter's latency holds it longer (the loop keeps
+        stepping the physics and sends it when due; replies leave in the order they were made,
+        as on a serial line)."""
         if reply is None:
             return
         reply, wait = self.faults.apply(servo.id, reply)
         if reply is None:
             return
-        _sleep(servo.return_delay + wait)
-        os.write(self.master, reply)
+        _sleep(servo.return_delay)
+        if wait <= 0 and self.adapter_latency <= 0 and not self._outbox:
+            os.write(self.master, reply)
+            return
+        due = time.perf_counter() + wait + self.adapter_latency
+        self._outbox.append((max(due, self._outbox[-1][0]) if self._outbox else due, reply))
+        self._send_due()
+
+    def _wait(self) -> float:
+        """How long the loop may sleep [s]: ``_IDLE``, or less when a queued reply is due;
+        a reply due within 1.5 ms is waited for here, to the fraction of a millisecond."""
+        if not self._outbox:
+            return _IDLE
+        left = self._outbox[0][0] - time.perf_counter()
+        if left < 0.0015:
+            _sleep(left)
+            self._send_due()
+            return 0.0 if self._outbox else _IDLE
+        return min(_IDLE, left - 0.001)
+
+    def _send_due(self) -> None:
+        now = time.perf_counter()
+        while self._outbox and self._outbox[0][0] <= now:
+            os.write(self.master, self._outbox.pop(0)[1])
 
     # -- control ---------------------------------------------------------------------------
     def _on_control(self, data: bytes) -> None:
@@ -193,7 +227,7 @@ class Emulator:
                     "goal": self.physics.goal.tolist(),
                     "registers": {k: s.memory.hex() for k, s in zip(self.slots, self.servos)},
                     "alarms": {k: int(s.alarm) for k, s in zip(self.slots, self.servos)},
-                    "faults": self.faults.as_dict()}
+                    "faults": self.faults.as_dict(), "priority": self.guard.policy}
         if kind == "faults":
             self.faults.update(**{k: v for k, v in cmd.items() if k != "cmd"})
         elif kind == "overload":
@@ -221,15 +255,6 @@ def _sleep(seconds: float) -> None:
             time.sleep(min(left, 0.001) if left > 0.0015 else 0)
 
 
-def _raise_priority() -> None:
-    """Run ahead of ordinary programs where the system allows it (a real servo does not slow
-    down when the laptop is busy): nice -10 (root or CAP_SYS_NICE), else nothing changes."""
-    try:
-        os.setpriority(os.PRIO_PROCESS, 0, _NICE)
-    except (PermissionError, OSError):
-        pass
-
-
 def main(argv=None) -> int:
     """Start the emulated bus, print ``port: /dev/pts/N``, serve until stopped."""
     parser = argparse.ArgumentParser(prog="python -m meiosis_lab.hardware.emulator",
@@ -243,7 +268,7 @@ def main(argv=None) -> int:
 
     signal.signal(signal.SIGTERM, stop)
     signal.signal(signal.SIGINT, stop)
-    _raise_priority()
+    emulator.guard = RealtimeGuard(raise_priority(config.get("priority", "auto")))
     print(f"port: {emulator.port}", flush=True)
     try:
         emulator.serve()
