@@ -36,6 +36,9 @@ def run_lab(pin: bool) -> tuple[bool, float, str]:
                                     "-p", "no:cacheprovider", "-q"], cwd=ROOT, env=env,
                           capture_output=True, text=True)
     lines = [x for x in done.stdout.splitlines() if x.strip()]
+    if done.returncode:  # what failed, for the log: the failing cells and their assertions
+        why = [x for x in lines if x.startswith(("FAILED", "E ")) or "Error" in x][:12]
+        print("\n".join("      " + x[:300] for x in why), flush=True)
     return done.returncode == 0, time.monotonic() - began, lines[-1] if lines else ""
 
 

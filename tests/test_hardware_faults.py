@@ -10,6 +10,7 @@ from meiosis_lab.hardware import (Bus, CorruptReplyError, EmulatedBus, NoReplyEr
                                   OverheatingError, OverloadError, RealArm, scan)
 from meiosis_lab.hardware.control_table import ControlTable as CT, ErrorBit
 from meiosis_lab.hardware.protocol import Instruction
+from meiosis_lab.hardware.resync import MARKER_ADDRESS, MARKER_LENGTH
 
 
 @pytest.fixture(scope="module")
@@ -30,8 +31,11 @@ def still_usable(bus):
     assert bus.read_each(range(1, 8), CT.ID) == list(range(1, 8))
 
 
-def reads_of(emu, servo_id, since):
-    return [p for p in emu.packets()[since:] if p.id == servo_id and p.code == Instruction.READ]
+def reads_of(emu, servo_id, since, markers=False):
+    """The READ packets to ``servo_id`` since packet ``since``: the requests, or (``markers``)
+    the bus's resync markers after a timeout (``resync``: 5 bytes at address 0)."""
+    return [p for p in emu.packets()[since:] if p.id == servo_id and p.code == Instruction.READ
+            and (list(p.params) == [MARKER_ADDRESS, MARKER_LENGTH]) == markers]
 
 
 def test_a_dropped_reply_is_retried(emu, bus):
@@ -39,6 +43,7 @@ def test_a_dropped_reply_is_retried(emu, bus):
     emu.inject(drop_next={3: 2})
     assert bus.read(3, CT.ID) == 3
     assert len(reads_of(emu, 3, before)) == 3  # two lost, the third answered
+    assert len(reads_of(emu, 3, before, markers=True)) == 1  # then the line put in step
     still_usable(bus)
 
 

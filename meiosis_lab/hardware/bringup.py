@@ -17,12 +17,12 @@ from collections.abc import Callable, Iterable
 
 from ..errors import HardwareError, InputError
 from .bus import Bus
-from .bus_errors import NoReplyError
+from .bus_errors import CorruptReplyError, NoReplyError
 from .calibration import SERVOS, Calibration, save_calibration
 from .control_table import ControlTable as CT, baud_register_for
 from .servo_map import servo_spans
 
-__all__ = ["ScanHit", "ScanProgress", "scan", "scan_baudrates", "set_id", "Calibrator",
+__all__ = ["ScanHit", "CORRUPT_ID", "DUPLICATE_ID", "ScanProgress", "scan", "scan_baudrates", "set_id", "Calibrator",
            "calibrate_direction", "calibrate_offset", "guided_calibration"]
 
 _SCAN_LATENCY_MS = 2  # [ms] SDK latency while scanning: a missing ID costs 2 x about 6 ms
@@ -31,11 +31,21 @@ _SCAN_PINGS = 2  # attempts per ID: one late reply on a busy host must not hide 
 
 @dataclasses.dataclass(frozen=True)
 class ScanHit:
-    """A servo found by ``scan``: bus speed [bit/s], ID, model number (12: AX-12A)."""
+    """A servo found by ``scan``: bus speed [bit/s], ID, model number (12: AX-12A; None if it
+    could not be read), and ``problem``: None for a clean answer, else what is wrong in words
+    (``CORRUPT_ID``, ``DUPLICATE_ID``)."""
 
     baudrate: int
     id: int
     model_number: int | None
+    problem: str | None = None
+
+
+CORRUPT_ID = ("its replies were corrupt every time: two servos may share this ID (their replies "
+              "collide), or the line is noisy; connect the servos one at a time and give each "
+              "its own ID (`meiosis-lab hw set-id`)")
+DUPLICATE_ID = ("more than one servo answers to this ID; connect them one at a time and give "
+                "each its own ID (`meiosis-lab hw set-id`)")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -91,7 +101,8 @@ def scan(port: str, baudrates: Iterable[int] | None = None, ids: Iterable[int] =
         latency_ms: dynamixel-sdk latency during the scan [ms].
 
     Returns:
-        Every servo that answered, in scan order.
+        Every servo that answered, in scan order; an ID whose replies were corrupt, or that more
+        than one servo answered, is reported with its ``problem`` and the scan goes on.
     """
     rates = tuple(baudrates) if baudrates is not None else scan_baudrates()
     ids = tuple(ids)
@@ -102,17 +113,20 @@ def scan(port: str, baudrates: Iterable[int] | None = None, ids: Iterable[int] =
             bus.set_baudrate(bps)
             for servo_id in ids:
                 try:
-                    bus.ping(servo_id)
+                    bus.ping(servo_id, tolerate=0x7F)  # an alarm is no reason to stop a scan
                 except NoReplyError:
                     pass
+                except CorruptReplyError:
+                    hits.append(ScanHit(bps, servo_id, None, CORRUPT_ID))
                 else:
+                    problem = DUPLICATE_ID if bus.stray_bytes() else None
                     bus.retries = 3  # a servo is there: be patient with it
                     try:
                         model = bus.read(servo_id, CT.MODEL_NUMBER, tolerate=0x7F)
                     except HardwareError:
                         model = None  # status return level 0 answers PING only
                     bus.retries = _SCAN_PINGS
-                    hits.append(ScanHit(bps, servo_id, model))
+                    hits.append(ScanHit(bps, servo_id, model, problem))
                 done += 1
                 if progress is not None:
                     progress(ScanProgress(bps, servo_id, done, total, tuple(hits)))

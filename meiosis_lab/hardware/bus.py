@@ -9,7 +9,10 @@ Every call goes through ``_transact``, which owns the SDK's pitfalls (reference/
 - reads go through ``readTxRx`` and are checked for length, because ``read2ByteTxRx`` raises
   ``IndexError`` on a status packet that carries an error byte and no data;
 - failures become ``HardwareError`` subclasses naming the servo, register and error bits;
-- the receive loop waits on the port instead of spinning a core (``port.quiet_port_handler``).
+- the receive loop waits on the port instead of spinning a core (``port.quiet_port_handler``);
+- after a timeout, the replies a servo may still owe are drained before anything else is asked
+  of it (``resync``: a marker READ, and everything before its reply dropped), so a late reply
+  is never taken for the next request's answer.
 
 dynamixel-sdk is imported when a ``Bus`` opens, never at ``import meiosis_lab``.
 """
@@ -27,12 +30,14 @@ from ..errors import InputError
 from .bus_errors import CorruptReplyError, NoReplyError, PortError, ServoError
 from .control_table import ControlTable, ErrorBit, Register
 from .latency import SYSFS_USB_SERIAL, sdk_latency_for, set_sdk_latency
-from .port import flush, late_status, open_hint, quiet_port_handler
+from .port import flush, late_status, open_hint, quiet_port_handler, stray_bytes
 from .protocol import BROADCAST_ID, Instruction
+from .resync import resync
 
 __all__ = ["Bus"]
 
 _RETRY_PAUSE = 0.002  # [s] wait for a late reply to land before flushing it
+_STRAY_WAIT = 0.003  # [s] for a second reply to land after the first (return delay <= 0.5 ms)
 
 
 def _sdk():
@@ -71,6 +76,8 @@ class Bus:
         self._lock = threading.RLock()
         self._port = handler
         self._ph = None
+        self._owed: dict[int, int] = {}  # servo ID -> replies it may still send (timeouts)
+        self.dropped = 0  # late replies dropped by ``resync`` so far
         self.exclusive = exclusive
         self.open(baudrate)
 
@@ -91,6 +98,7 @@ class Bus:
                              f"9600, 19200, 38400, 57600, 115200, 230400, 460800, 500000, "
                              f"576000, 921600, 1000000 and faster rates (not 250 k or 400 k).")
         with self._lock:
+            self._owed.clear()  # a reply at the old speed cannot be read at the new one
             try:
                 self._port.setBaudRate(int(baudrate))
             except Exception as exc:  # serial.SerialException is an OSError subclass
@@ -117,6 +125,12 @@ class Bus:
 
     def __exit__(self, *exc) -> None:
         self.close()
+
+    def stray_bytes(self, wait: float = _STRAY_WAIT) -> int:
+        """Bytes that arrive within ``wait`` [s] after the last reply (a second servo answering
+        to the same ID, a reply after its timeout), dropped; 0 on a clean line."""
+        with self._lock:
+            return stray_bytes(self._port, wait)
 
     # -- transactions ----------------------------------------------------------------------
     def ping(self, servo_id: int, *, tolerate: int = 0) -> int:
@@ -279,11 +293,41 @@ class Bus:
         after the SDK stopped waiting (the host, or the virtual machine it runs in, stalled):
         it is taken instead of sending the instruction again.
         """
-        sdk = _sdk()
         if not self.is_open:
             raise PortError(f"{self.port_name} is closed; open the Bus again.")
+        self._resync(servo_id)  # replies owed from an earlier timeout go first
+        attempt = _Attempts()
+        try:
+            return self._attempt(call, servo_id, register, action, tolerate, late, attempt)
+        finally:
+            if attempt.owed and servo_id != BROADCAST_ID:
+                self._owed[servo_id] = self._owed.get(servo_id, 0) + attempt.owed
+                if attempt.answered:  # the servo is there: drain now, while it answers
+                    self._resync(servo_id)
+
+    def _resync(self, servo_id: int) -> None:
+        """If ``servo_id`` may still owe replies (it timed out before), drain them with the
+        marker READ (``resync``); on success it owes nothing. Replies are owed only for reads
+        at status return level 1 or more (a PING's reply carries no data to mistake)."""
+        if not self._owed.get(servo_id) or self.status_return_level < 1:
+            self._owed.pop(servo_id, None)
+            return
+        with self._lock:
+            self._port.is_using = False
+            try:
+                in_step, dropped = resync(self._port, self._ph, servo_id)
+            except (OSError, TermiosError):
+                return  # the transaction that follows reports the lost adapter
+            finally:
+                self._port.is_using = False
+        self.dropped += dropped
+        if in_step:
+            del self._owed[servo_id]
+
+    def _attempt(self, call, servo_id, register, action, tolerate, late, attempt):
+        sdk = _sdk()
         failure = sdk.COMM_RX_TIMEOUT
-        for attempt in range(1, self.retries + 1):
+        for attempt.number in range(1, self.retries + 1):
             with self._lock:
                 self._port.is_using = False  # a stale flag from an exception: recover it
                 try:
@@ -298,7 +342,8 @@ class Bus:
                 finally:
                     self._port.is_using = False
             if comm == sdk.COMM_SUCCESS:
-                if error & ErrorBit.CHECKSUM and attempt < self.retries:
+                attempt.answered = True
+                if error & ErrorBit.CHECKSUM and attempt.number < self.retries:
                     continue  # the servo saw a garbled instruction: send it again
                 return self._checked(value, error, servo_id, register, action, tolerate)
             if comm in (sdk.COMM_TX_FAIL, sdk.COMM_TX_ERROR, sdk.COMM_NOT_AVAILABLE):
@@ -306,11 +351,14 @@ class Bus:
                                 f"{action} ({self._ph.getTxRxResult(comm)}).")
             failure = comm
             pause = _RETRY_PAUSE
+            attempt.owed += comm == sdk.COMM_RX_TIMEOUT
             if comm == sdk.COMM_RX_TIMEOUT and late is not None:
                 with self._lock:
                     status = late_status(self._port, self._ph, servo_id, pause)
                 taken = late(status) if status is not None else None
                 if taken is not None:
+                    attempt.owed -= 1
+                    attempt.answered = True
                     return self._checked(*taken, servo_id, register, action, tolerate)
                 pause = 0.0  # late_status has waited already
             with self._lock:
@@ -330,6 +378,13 @@ class Bus:
             exc.value = value
             raise exc
         return value
+
+
+class _Attempts:
+    """One transaction's tally: attempt number, replies still owed, whether the servo answered."""
+
+    def __init__(self) -> None:
+        self.number, self.owed, self.answered = 0, 0, False
 
 
 def _check_id(servo_id: int, broadcast: bool = True) -> int:

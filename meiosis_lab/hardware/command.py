@@ -54,7 +54,8 @@ def _scan(args) -> int:
     hits = scan(args.port, baudrates=args.baudrate, progress=progress)
     for hit in hits:
         model = "AX-12A" if hit.model_number == 12 else f"model {hit.model_number}"
-        print(f"ID {hit.id:3d}  {hit.baudrate:>8} bit/s  {model}")
+        print(f"ID {hit.id:3d}  {hit.baudrate:>8} bit/s  {model}"
+              + (f"  PROBLEM: {hit.problem}" if hit.problem else ""))
     if not hits:
         print("no servo answered: check power (9-12 V), the cable, and the port.")
     return 0 if hits else 1

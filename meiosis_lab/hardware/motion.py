@@ -20,9 +20,11 @@ import time
 
 from ..arm import MIN_READINGS, STILL_WINDOW
 from ..errors import SpeedLimitError
-from .units import speed_to_units
+from .control_table import ControlTable as CT
+from .units import signed_from_register, speed_to_units
 
-__all__ = ["MovePlan", "plan_move", "quintic", "PEAK", "Sample", "still", "wait_until_still"]
+__all__ = ["MovePlan", "plan_move", "quintic", "PEAK", "Sample", "read_motion", "still",
+           "wait_until_still"]
 
 PEAK = 15 / 8  # peak / mean speed of the quintic profile
 
@@ -87,6 +89,13 @@ class Sample:
     moving: bool    # the Moving register (46)
 
 
+def read_motion(bus, servo_id: int) -> Sample:
+    """One servo's present position, speed, load and Moving, in one READ (addresses 36-46)."""
+    position, speed, load, moving = bus.read_span(
+        servo_id, (CT.PRESENT_POSITION, CT.PRESENT_SPEED, CT.PRESENT_LOAD, CT.MOVING))
+    return Sample(position, signed_from_register(speed), signed_from_register(load), bool(moving))
+
+
 def still(samples) -> bool:
     """True if every servo of one reading is still: Moving = 0 and ``|speed| <= STILL_SPEED``."""
     return all(not s.moving and abs(s.speed) <= STILL_SPEED for s in samples)
@@ -96,9 +105,12 @@ def wait_until_still(read, timeout: float, window: float = STILL_WINDOW):
     """Poll ``read()`` until every servo is still, or ``timeout`` [s] passes.
 
     Still, as a servo engineer means it: the last ``MIN_READINGS`` (or more) readings in a row
-    say Moving = 0 and present speed ~0 on every servo, and they span at least ``window`` [s],
-    each reading timestamped after it returned. A host that stalls between two polls leaves
-    too few readings in the window, so it cannot pass for a stop.
+    say Moving = 0 and present speed ~0 on every servo, and the same position [ticks] on each,
+    and they span at least ``window`` [s], each reading timestamped after it returned. A host
+    that stalls between two polls leaves too few readings in the window, so it cannot pass for
+    a stop; and a joint creeping below the speed register's resolution (2 units are about 4.6
+    ticks a second at the horn: a gravity-loaded joint settling into its compliance) shows as a
+    position that changes, which starts the run again.
 
     Args:
         read: a callable returning one ``Sample`` per servo.
@@ -110,10 +122,17 @@ def wait_until_still(read, timeout: float, window: float = STILL_WINDOW):
     """
     start = time.monotonic()
     run: list[float] = []  # times of the readings in the present run of still ones
+    first = None  # the positions [ticks] at the run's first reading
     while True:
         samples = read()
         now = time.monotonic()
-        run = run + [now] if still(samples) else []
+        here = [s.position for s in samples]
+        if not still(samples):
+            run, first = [], None
+        elif not run or here != first:  # a new run: the first still reading, or a creep
+            run, first = [now], here
+        else:
+            run.append(now)
         if len(run) >= MIN_READINGS and run[-1] - run[0] >= window:
             return samples, True
         if now - start >= timeout:

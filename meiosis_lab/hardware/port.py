@@ -8,9 +8,13 @@ try:  # POSIX locks a port with flock; Windows opens a COM port exclusively by i
 except ImportError:  # pragma: no cover - Windows
     fcntl = None  # type: ignore[assignment]
 import select
+try:  # a POSIX serial port fails with TermiosError; Windows has no termios
+    from termios import error as TermiosError
+except ImportError:  # pragma: no cover - Windows
+    TermiosError = OSError  # type: ignore[misc,assignment]
 import time
 
-__all__ = ["quiet_port_handler", "late_status", "flush", "open_hint"]
+__all__ = ["quiet_port_handler", "late_status", "flush", "stray_bytes", "open_hint"]
 
 _READ_WAIT = 0.0005  # [s] longest wait for bytes inside one poll of the SDK's receive loop
 
@@ -91,6 +95,18 @@ def flush(port, pause: float) -> None:
         port.clearPort()
     except OSError:
         pass
+
+
+def stray_bytes(port, wait: float) -> int:
+    """Wait ``wait`` [s], then count and drop the bytes in the input (0 if the port failed:
+    the next transaction reports it)."""
+    time.sleep(wait)
+    try:
+        count = port.getBytesAvailable()
+        port.clearPort()
+    except (OSError, TermiosError):
+        return 0
+    return count
 
 
 def open_hint(port: str, exc: Exception) -> str:

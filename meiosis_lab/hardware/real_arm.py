@@ -33,8 +33,6 @@ so checked) before the first is sent, then sync-written at its time.
 
 from __future__ import annotations
 
-import dataclasses
-import math
 try:  # a POSIX serial port fails with TermiosError; Windows has no termios
     from termios import error as TermiosError
 except ImportError:  # pragma: no cover - Windows
@@ -43,21 +41,22 @@ import time
 
 import numpy as np
 
-from ..arm import (JOINT_NAMES, Arm, MoveRecord, arrival_error, check_holdable, check_path,
-                   resample_path, tracking_of)
+from ..arm import Arm, check_holdable, check_path, resample_path, tracking_of
 from ..errors import ArrivalError, HardwareError, InputError, JointLimitError, MeiosisError
+from .arm_setup import check_models, configure as configure_servos, named, with_zero_offsets
+from .arrival import judge_arrival
 from .bus import Bus
-from .bus_errors import CorruptReplyError, NoReplyError, ServoError
 from .calibration import SERVOS, Calibration, load_calibration
-from .control_table import LOAD_UNIT, MODEL_NUMBER_AX12A, ControlTable as CT
-from .motion import Sample, plan_move, quintic, wait_until_still
+from .control_table import ControlTable as CT
+from .motion import Sample, plan_move, read_motion, wait_until_still
+from .sag import sag_aims
+from .streaming import STREAM_PERIOD, quintic_rows, send_timed
 from .protocol import BROADCAST_ID
 from .status import ServoStatus, read_status
-from .units import signed_from_register, speed_to_units
+from .units import speed_to_units
 
 __all__ = ["RealArm", "REST"]
 
-_SATURATED_LOAD = 0.95  # fraction of the maximum torque a servo at its limit reads
 _PARK_SPEED = 0.25  # fraction of ``max_speed`` a park uses
 # The rest pose (chosen): upper arm leaning back, elbow folded onto its stop. There gravity
 # presses the elbow into its stop and needs less torque at joints 2 and 5 than their gearbox
@@ -65,7 +64,6 @@ _PARK_SPEED = 0.25  # fraction of ``max_speed`` a park uses
 # off the arm stays put instead of falling onto the table.
 REST = np.radians([0.0, 130.0, -150.0, 0.0, -80.0, 0.0])
 _HOLD_SLACK = 10  # [ticks] a present reading may lie past a limit (soft stop) when holding it
-_STREAM_PERIOD = 0.02  # [s] between the goals of a streamed move
 
 
 class RealArm(Arm):
@@ -111,7 +109,7 @@ class RealArm(Arm):
         self.calibration = calibration
         self.kinematic_calibration, offsets, self.kinematic_model = for_arm(
             kinematic_calibration, self.model)
-        self.servos = _with_zero_offsets(calibration.joints(self.model), offsets)
+        self.servos = with_zero_offsets(calibration.joints(self.model), offsets)
         self.ids = calibration.ids
         self.speed_limit = speed_limit * float(self.model.ax12a["no_load_speed"])  # [rad/s]
         self.max_speed = self.speed_limit / np.asarray(self.model.reductions)  # [rad/s] joints
@@ -122,9 +120,10 @@ class RealArm(Arm):
         self.stopped = False
         self.bus = Bus(port, baudrate, **{"exclusive": True, **bus_options})
         try:
-            self._check_servos()
+            check_models(self.bus, self.ids, SERVOS)
             if configure:
-                self._configure(round(CT.RETURN_DELAY_TIME.check(round(return_delay / 2e-6))))
+                configure_servos(self.bus, self.ids, SERVOS, self.servos, round(
+                    CT.RETURN_DELAY_TIME.check(round(return_delay / 2e-6))))
             if torque:
                 self.torque_on()
         except BaseException:
@@ -205,7 +204,7 @@ class RealArm(Arm):
         """Track the timed joint path ``t`` [s] (n,), ``q`` [rad] (n, 6).
 
         Every sample is checked against the limits and the speed limit (``arm.check_path``)
-        and the path, resampled every ``_STREAM_PERIOD`` (linear between samples), converted to
+        and the path, resampled every ``STREAM_PERIOD`` (linear between samples), converted to
         goal ticks (each checked again) before anything moves. The arm then moves to ``q[0]``
         and the goals are sync-written at their times; at the end it waits for the servos to
         arrive and corrects their sag as ``move_joints`` does.
@@ -223,11 +222,11 @@ class RealArm(Arm):
         t, q = check_path(t, q, *self.path_bounds())
         for row in q[:: max(1, len(q) // 50)].tolist() + [q[-1]]:
             check_holdable(row, self.model, self.payload)
-        _, path = resample_path(t, q, _STREAM_PERIOD)
+        _, path = resample_path(t, q, STREAM_PERIOD)
         rows = [[s.ticks(x) for s, x in zip(self.servos, row)] for row in path]
         self.move_joints(q[0])
         began = time.monotonic()
-        self._send_timed(self.ids[:6], rows, _STREAM_PERIOD)
+        self._send_timed(self.ids[:6], rows, STREAM_PERIOD)
         self.goal = q[-1].copy()
         self._arrive(list(range(6)), rows[-1], float(t[-1] - t[0]), True)
         return tracking_of([time.monotonic() - began], q[-1], self.q, self.kinematic_model,
@@ -240,7 +239,7 @@ class RealArm(Arm):
         travel = [abs(g - p) * self.servos[k].resolution for k, g, p in zip(index, goals, present)]
         plan = plan_move(travel, self.speed_limit, duration, [SERVOS[k] for k in index])
         ids = [self.ids[k] for k in index]
-        if not wait or plan.duration < 2 * _STREAM_PERIOD:
+        if not wait or plan.duration < 2 * STREAM_PERIOD:
             self.bus.sync_write((CT.GOAL_POSITION, CT.MOVING_SPEED),
                                 dict(zip(ids, zip(goals, plan.speeds))))
             if not wait:
@@ -263,60 +262,28 @@ class RealArm(Arm):
                 break
             rounds += 1
             samples, still = wait_until_still(lambda: self._read_motion(index), self.timeout)
-        ticks = np.array([s.position for s in samples])
-        tick = np.array([self.servos[k].resolution / self.servos[k].reduction for k in index])
-        sign = np.array([self.servos[k].direction for k in index])
-        error = sign * (ticks - np.asarray(goals)) * tick  # [rad] (gripper: servo rad)
-        loads = [abs(s.load) * LOAD_UNIT for s in samples]
-        names = [SERVOS[k] for k in index]
-        self.last_move = MoveRecord(
-            goal=np.array([self.servos[k].angle(g) for k, g in zip(index, goals)]),
-            q=np.array([self.servos[k].angle(s.position) for k, s in zip(index, samples)]),
-            error=error, still=still, corrections=rounds, duration=duration,
-            saturated=tuple(n for n, x in zip(names, loads) if x >= _SATURATED_LOAD))
-        if correct:
-            reasons = ["saturated servo" if x >= _SATURATED_LOAD else "friction band" if still
-                       else "timeout" for x in loads]
-            miss = arrival_error(names, error, tick, reasons)
-            if miss is not None:
-                raise miss
+        self.last_move, miss = judge_arrival([self.servos[k] for k in index],
+                                             [SERVOS[k] for k in index], goals, samples,
+                                             still, rounds, duration)
+        if correct and miss is not None:
+            raise miss
 
     def _read_motion(self, index) -> list[Sample]:
-        """Position, speed, load and Moving of the servos ``index``, one READ each."""
-        out = []
-        for k in index:
-            position, speed, load, moving = self._named(SERVOS[k], lambda: self.bus.read_span(
-                self.ids[k], (CT.PRESENT_POSITION, CT.PRESENT_SPEED, CT.PRESENT_LOAD,
-                              CT.MOVING)))
-            out.append(Sample(position, signed_from_register(speed),
-                              signed_from_register(load), bool(moving)))
-        return out
+        """Position, speed, load and Moving of the servos ``index`` (``motion.read_motion``)."""
+        return [self._named(SERVOS[k], lambda: read_motion(self.bus, self.ids[k])) for k in index]
 
     def _stream(self, ids, start, goals, duration: float) -> None:
         """Send the quintic path from ``start`` to ``goals`` [ticks] as a goal about every
-        ``_STREAM_PERIOD``; each goal lies between start and end, so inside the limits."""
-        n = max(1, math.ceil(duration / _STREAM_PERIOD))
+        ``STREAM_PERIOD`` (``streaming.quintic_rows``)."""
         limits = [self.servos[self.ids.index(i)].tick_limits() for i in ids]
-        start = [min(max(a, lo), hi) for a, (lo, hi) in zip(start, limits)]  # a sag past a stop
-        rows = [[round(a + (b - a) * quintic(k / n)) for a, b in zip(start, goals)]
-                for k in range(n + 1)]
-        self._send_timed(ids, rows, duration / n)
+        self._send_timed(ids, *quintic_rows(start, goals, duration, limits))
 
     def _send_timed(self, ids, rows, period: float) -> None:
-        """Sync-write the goal ``rows[k]`` [ticks] (one per servo of ``ids``) at ``k * period``
-        [s] from now, at the speed limit (the path is slower: the servos just follow); late
-        rows go out at once, in order. Stops with ``HardwareError`` if the emergency stop is
-        engaged meanwhile."""
-        units = speed_to_units(self.speed_limit)
-        t0 = time.monotonic()
+        """Sync-write the goal rows [ticks] every ``period`` [s] (``streaming.send_timed``);
+        after Ctrl-C the arm holds where it is (``hold``)."""
         try:
-            for k, row in enumerate(rows):
-                if self.stopped:
-                    raise HardwareError("the emergency stop was engaged during the move; call "
-                                        "resume() first.")
-                time.sleep(max(0.0, t0 + k * period - time.monotonic()))
-                self.bus.sync_write((CT.GOAL_POSITION, CT.MOVING_SPEED),
-                                    {i: (g, units) for i, g in zip(ids, row)})
+            send_timed(self.bus, ids, rows, period, speed_to_units(self.speed_limit),
+                       lambda: self.stopped)
         except KeyboardInterrupt:
             self.hold()
             raise
@@ -329,26 +296,16 @@ class RealArm(Arm):
         self.goal = np.array([s.angle(t) for s, t in zip(self.servos[:6], here)])
 
     def _correct(self, index, goals, aims, samples) -> bool:
-        """Aim each servo at rest that reads a tick or more off its goal past the goal by its
-        remaining error (integrating it over the rounds). The over-aim never passes what the
-        servo's load explains through its compliance, ``|load| x slope + margin + 1`` ticks
-        (the servo pushes ``load`` of its maximum torque at ``slope`` ticks of error past its
-        ``margin``), nor the joint's limits. Returns whether any aim changed."""
-        changed, units = {}, speed_to_units(self.speed_limit)
-        for n, (k, g, s) in enumerate(zip(index, goals, samples)):
-            if abs(g - s.position) >= 1:
-                cap = abs(s.load) * LOAD_UNIT * self._compliance_slope + 1 + 1  # [ticks]
-                lo, hi = self.servos[k].tick_limits()
-                aim = min(max(aims[n] + g - s.position, g - cap), g + cap)
-                aim = int(round(min(max(aim, lo), hi)))
-                if aim != aims[n]:
-                    aims[n] = aim
-                    changed[self.ids[k]] = (aim, units)
-        if changed:  # at the speed limit: a move's own speed may be a crawl for a short one
-            self.bus.sync_write((CT.GOAL_POSITION, CT.MOVING_SPEED), changed)
+        """One round of sag correction (``sag.sag_aims``), sent at the speed limit (a move's own
+        speed may be a crawl for a short one); updates ``aims``. Returns whether any changed."""
+        changed = sag_aims([self.servos[k] for k in index], goals, aims, samples)
+        units = speed_to_units(self.speed_limit)
+        for n, aim in changed.items():
+            aims[n] = aim
+        if changed:
+            self.bus.sync_write((CT.GOAL_POSITION, CT.MOVING_SPEED),
+                                {self.ids[index[n]]: (aim, units) for n, aim in changed.items()})
         return bool(changed)
-
-    _compliance_slope = 32  # [ticks] CW/CCW compliance slope RealArm leaves at its default
 
     # -- torque ----------------------------------------------------------------------------
     def torque_on(self) -> None:
@@ -428,22 +385,6 @@ class RealArm(Arm):
         return all(self._read(i, CT.TORQUE_ENABLE) for i in self.ids[:6])
 
     # -- internals -------------------------------------------------------------------------
-    def _check_servos(self) -> None:
-        for servo_id, name in zip(self.ids, SERVOS):
-            number = self._named(name, lambda: self.bus.read(servo_id, CT.MODEL_NUMBER,
-                                                             tolerate=0x7F))
-            if number != MODEL_NUMBER_AX12A:
-                raise HardwareError(f"{name} (servo {servo_id}) is model {number}, not an AX-12A "
-                                    f"({MODEL_NUMBER_AX12A}); check the IDs (`hw scan`).")
-
-    def _configure(self, return_delay: int) -> None:
-        for k, servo_id in enumerate(self.ids):
-            cw, ccw = self.servos[k].tick_limits()
-            for reg, value in ((CT.CW_ANGLE_LIMIT, cw), (CT.CCW_ANGLE_LIMIT, ccw),
-                               (CT.RETURN_DELAY_TIME, return_delay)):
-                if self._read(servo_id, reg) != value:  # EEPROM: write only what differs
-                    self._named(SERVOS[k], lambda: self.bus.write(servo_id, reg, value))
-
     def _read(self, servo_id, reg, tolerate=0):
         name = SERVOS[self.ids.index(servo_id)]
         return self._named(name, lambda: self.bus.read(servo_id, reg, tolerate=tolerate))
@@ -451,19 +392,4 @@ class RealArm(Arm):
     def _read_ticks(self, index) -> list[int]:
         return [self._read(self.ids[k], CT.PRESENT_POSITION) for k in index]
 
-    @staticmethod
-    def _named(name, call):
-        try:
-            return call()
-        except (ServoError, NoReplyError, CorruptReplyError) as exc:
-            exc.args = (f"{name}: {exc.args[0]}",)
-            raise
-
-
-def _with_zero_offsets(servos, offsets):
-    """The joints' tick conversions with the kinematic zero offsets ``offsets`` [rad] (6,)
-    folded in: the goal of true angle ``q`` is that of reported angle ``q - dq``,
-    ``offset_t - direction * reduction * dq / resolution``; the gripper is unchanged."""
-    return tuple(dataclasses.replace(s, offset=s.offset - s.direction * s.reduction * float(dq)
-                                     / s.resolution) for s, dq in zip(servos[:6], offsets)) \
-        + tuple(servos[6:])
+    _named = staticmethod(named)

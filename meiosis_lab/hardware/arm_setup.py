@@ -1,0 +1,52 @@
+"""What ``RealArm`` does to its servos when it opens: the tick conversions it speaks through
+(the kinematic zero offsets folded in), the check that every servo is an AX-12A, and the
+EEPROM settings it writes where they differ (angle limits, return delay)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+from ..errors import HardwareError
+from .bus_errors import CorruptReplyError, NoReplyError, ServoError
+from .control_table import MODEL_NUMBER_AX12A, ControlTable as CT
+
+__all__ = ["with_zero_offsets", "check_models", "configure", "named"]
+
+
+def with_zero_offsets(servos, offsets):
+    """The joints' tick conversions with the kinematic zero offsets ``offsets`` [rad] (6,)
+    folded in: the goal of true angle ``q`` is that of reported angle ``q - dq``,
+    ``offset_t - direction * reduction * dq / resolution``; the gripper is unchanged."""
+    return tuple(dataclasses.replace(s, offset=s.offset - s.direction * s.reduction * float(dq)
+                                     / s.resolution) for s, dq in zip(servos[:6], offsets)) \
+        + tuple(servos[6:])
+
+
+def named(name: str, call):
+    """``call()``, its bus failure's message prefixed with the servo's ``name``."""
+    try:
+        return call()
+    except (ServoError, NoReplyError, CorruptReplyError) as exc:
+        exc.args = (f"{name}: {exc.args[0]}",)
+        raise
+
+
+def check_models(bus, ids, names) -> None:
+    """Raise ``HardwareError`` unless every servo ``ids`` answers with the AX-12A's model
+    number (a wrong ID finds another device, or nothing)."""
+    for servo_id, name in zip(ids, names):
+        number = named(name, lambda: bus.read(servo_id, CT.MODEL_NUMBER, tolerate=0x7F))
+        if number != MODEL_NUMBER_AX12A:
+            raise HardwareError(f"{name} (servo {servo_id}) is model {number}, not an AX-12A "
+                                f"({MODEL_NUMBER_AX12A}); check the IDs (`hw scan`).")
+
+
+def configure(bus, ids, names, servos, return_delay: int) -> None:
+    """Write each servo's angle limits (its joint's, in ticks) and ``return_delay`` [2 us
+    units] to its EEPROM, only where they differ (EEPROM wears)."""
+    for servo_id, name, servo in zip(ids, names, servos):
+        cw, ccw = servo.tick_limits()
+        for reg, value in ((CT.CW_ANGLE_LIMIT, cw), (CT.CCW_ANGLE_LIMIT, ccw),
+                           (CT.RETURN_DELAY_TIME, return_delay)):
+            if named(name, lambda: bus.read(servo_id, reg)) != value:
+                named(name, lambda: bus.write(servo_id, reg, value))
