@@ -56,19 +56,27 @@ def _under(mj, body, root) -> bool:
 
 
 def run(kind: str, n: int, seed: int) -> int:
-    from meiosis_lab.hardware import EmulatedBus, RealArm
+    from meiosis_lab.hardware import EmulatedBus, OverloadError, RealArm
 
     emu = EmulatedBus().start() if kind == "real" else None
     arm = ml.SimArm(record=False) if emu is None else RealArm(emu.port)
     tick = joint_resolution()  # [rad] one servo tick at each joint
     landed, refused, over, began = [], 0, 0, time.monotonic()
+    faults = []  # (pose number, the servo's shutdown) on the real arm
     try:
-        for q, target in poses(n, seed):
+        for k, (q, target) in enumerate(poses(n, seed)):
             try:
                 arm.home()
                 arm.move_to(target)
             except ml.TorqueLimitError:
                 refused += 1
+                continue
+            except (OverloadError, ml.ArrivalError) as exc:  # counted as outside the bound
+                faults.append((k, str(exc).split(";")[0]))
+                over += 1
+                if isinstance(exc, OverloadError):
+                    arm.restore_torque()
+                    arm.torque_on()
                 continue
             true = arm.q if emu is None else np.array(emu.state()["coords"][:6])
             p, R = ml.fk(true)
@@ -85,7 +93,10 @@ def run(kind: str, n: int, seed: int) -> int:
         if emu is not None:
             emu.stop()
     e = np.array(landed)
-    print(f"{kind}: {len(e)} landed, {refused} refused (torque), {over} outside the bound; "
+    for k, why in faults:
+        print(f"pose {k}: {why}")
+    print(f"{kind}: {len(e)} landed, {refused} refused (torque), {len(faults)} servo faults or "
+          f"missed arrivals, {over} outside the bound in all; "
           f"error max {e[:, 0].max():.3f} mm, median {np.median(e[:, 0]):.3f} mm, max "
           f"{e[:, 1].max():.3f} deg; bound median {np.median(e[:, 2]):.2f} mm, max "
           f"{e[:, 2].max():.2f} mm; {time.monotonic() - began:.0f} s")

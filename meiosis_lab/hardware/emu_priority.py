@@ -26,7 +26,8 @@ __all__ = ["raise_priority", "RealtimeGuard", "POLICIES", "RT_PRIORITY", "NICE",
 POLICIES = ("auto", "realtime", "nice", "none")  # what the ``priority`` config key accepts
 RT_PRIORITY = 10  # SCHED_RR priority, 1..99 (low: the kernel's own threads stay above it)
 NICE = -10  # nice value asked for when real time is refused or not wanted
-GUARD_SHARE = 0.5  # [fraction of a core] a real-time emulator above this drops to "nice"
+GUARD_SHARE = 0.8  # [fraction of a core] a real-time emulator above this drops to "nice" (it
+# uses about 0.1 idle and 0.4 answering reads back to back: only a runaway loop gets here)
 GUARD_PERIOD = 2.0  # [s] over which ``RealtimeGuard`` measures the share
 
 
