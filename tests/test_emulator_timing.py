@@ -54,14 +54,16 @@ def test_an_unknown_priority_is_refused_before_anything_changes():
 
 
 def test_the_guard_drops_real_time_from_a_process_that_keeps_a_core_busy():
-    demoted = []
-    guard = RealtimeGuard("realtime", share=0.3, period=0.05, demote=lambda: demoted.append(1))
-    end = time.process_time() + 0.2
-    while time.process_time() < end:  # a runaway loop: all CPU
+    # a share a spinning process gets even on a crowded machine (20 runnable on 2 cores: 0.1),
+    # and that a sleeper never reaches
+    share, demoted = 0.05, []
+    guard = RealtimeGuard("realtime", share=share, period=0.2, demote=lambda: demoted.append(1))
+    end = time.monotonic() + 10.0
+    while guard.policy == "realtime" and time.monotonic() < end:  # a runaway loop: all CPU
         guard.check()
     assert guard.policy.startswith("nice") and demoted == [1]
-    idle = RealtimeGuard("realtime", share=0.3, period=0.05, demote=lambda: demoted.append(2))
-    for _ in range(5):  # a sleeper: far below the share
+    idle = RealtimeGuard("realtime", share=share, period=0.2, demote=lambda: demoted.append(2))
+    for _ in range(25):  # a sleeper: far below the share
         time.sleep(0.02)
         idle.check()
     assert idle.policy == "realtime" and demoted == [1]
