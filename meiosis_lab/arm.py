@@ -46,14 +46,15 @@ import math
 
 import numpy as np
 
-from .errors import ArrivalError, InputError, JointLimitError, SpeedLimitError, TorqueLimitError
+from .errors import ArrivalError, InputError, SpeedLimitError, TorqueLimitError
+from .joint_limits import check_within
+from .motion_profile import PEAK
 
 __all__ = ["Arm", "check_path", "resample_path", "Tracking", "MoveRecord", "holding_torque",
            "available_torque", "check_holdable", "arrival_error", "ARRIVAL_TICKS",
            "CORRECT_TICKS", "HOLD_FRACTION", "JOINT_NAMES", "STILL_SPEED", "STILL_WINDOW",
            "MIN_READINGS", "tracking_of"]
 
-_PEAK = 15 / 8  # peak / mean speed of a quintic move
 JOINT_NAMES = ("joint1", "joint2", "joint3", "joint4", "joint5", "joint6")
 ARRIVAL_TICKS = 2.0  # [servo ticks] a joint farther than this from its goal at rest has missed
 CORRECT_TICKS = 0.1  # [servo ticks] a joint at rest farther than this is aimed past its goal
@@ -227,14 +228,7 @@ def check_path(t, q, limits, speed):
         k = int(np.argmax(dt <= 0))
         raise InputError(f"the path's times must increase: t[{k + 1}] = {t[k + 1]:.4f} s follows "
                          f"t[{k}] = {t[k]:.4f} s; sort the samples and remove repeats.")
-    lo, hi = np.asarray(limits, dtype=float).T
-    over = np.maximum(lo - q, q - hi)
-    if np.any(over > 1e-9):
-        k, j = np.unravel_index(int(np.argmax(over)), over.shape)
-        raise JointLimitError(
-            f"joint {j + 1}: {math.degrees(q[k, j]):.2f} deg at t = {t[k]:.3f} s is outside its "
-            f"limits {math.degrees(lo[j]):.1f} to {math.degrees(hi[j]):.1f} deg by "
-            f"{math.degrees(over[k, j]):.2f} deg; nothing moved (sample {k}, report 4.3.6.a).")
+    check_within(q, limits, lambda k: (f" at t = {t[k[0]]:.3f} s", f"sample {k[0]}"))
     speed = np.broadcast_to(np.asarray(speed, dtype=float), (6,))
     if len(t) > 1:
         ratio = np.abs(np.diff(q, axis=0)) / dt[:, None] / speed
@@ -311,14 +305,14 @@ class Arm(abc.ABC):
 
         The arm first moves to ``q[0]`` (as fast as allowed), then along the path. This
         default moves sample to sample with ``move_joints``, each move taking its interval
-        times ``15/8`` (a ``move_joints`` quintic peaks at 15/8 of its mean speed, so no joint
-        outruns its limit): correct on any ``Arm``, but slow, and it stops at every sample.
+        times ``motion_profile.PEAK`` (a ``move_joints`` quintic peaks at 15/8 of its mean
+        speed, so no joint outruns its limit): correct on any ``Arm``, but slow, and it stops at every sample.
         ``SimArm`` and ``RealArm`` override it and stream the path at its own times.
         """
         t, q = check_path(t, q, *self.path_bounds())
         self.move_joints(q[0])
         for k in range(1, len(t)):
-            self.move_joints(q[k], _PEAK * float(t[k] - t[k - 1]))
+            self.move_joints(q[k], PEAK * float(t[k] - t[k - 1]))
 
     def __enter__(self):
         return self

@@ -25,7 +25,9 @@ from __future__ import annotations
 import dataclasses
 import os
 import pathlib
+import shutil
 import tempfile
+import weakref
 
 import numpy as np
 
@@ -256,7 +258,10 @@ def apply_calibration(calibration: Calibration, model=None):
     """A calibrated ``ArmModel`` copy: the MJCF's link bodies moved to the identified lengths
     (``link1.z = lb``, ``link2.z = l1``, ``link3..5.y = l2..l4``, gripper by ``dl5``, marker tip
     site by ``dtip``) and recompiled through ``load_model``, so kinematics follows. The offsets
-    are not lengths: add ``calibration.offsets`` to reported angles (``Calibration.tool``)."""
+    are not lengths: add ``calibration.offsets`` to reported angles (``Calibration.tool``).
+
+    The copy's MJCF is written to a temporary folder that is removed when the returned model
+    is garbage-collected, or when the interpreter exits."""
     import mujoco
 
     calibration = _calibration(calibration)
@@ -270,11 +275,19 @@ def apply_calibration(calibration: Calibration, model=None):
     spec.site("marker_tip").pos[1] += calibration.tip - tip0
     folder = pathlib.Path(tempfile.mkdtemp(prefix="meiosis-calibrated-"))
     path = folder / arm.path.name
-    path.write_text(spec.to_xml())
     try:
-        return load_model(path)
+        path.write_text(spec.to_xml())
+        calibrated = load_model(path)
     except ModelError as exc:
+        shutil.rmtree(folder, ignore_errors=True)
         raise ModelError(f"the calibrated model does not compile: {exc}") from exc
+    except BaseException:
+        shutil.rmtree(folder, ignore_errors=True)
+        raise
+    # the folder lives as long as the model (its ``path`` is read again, e.g. to recalibrate):
+    # removed when the model is collected, or at the latest when the interpreter exits
+    weakref.finalize(calibrated, shutil.rmtree, str(folder), True)
+    return calibrated
 
 
 def save(calibration: Calibration, path) -> pathlib.Path:

@@ -17,6 +17,7 @@ from .checks import (LARGEST, as_array, as_flag, degrees_hint, millimetres_hint,
                      warn_if_millimetres)
 from .codegen import cached_module, source_digest
 from .errors import InputError, JointLimitError, UnreachableError
+from .joint_limits import check_within, limit_excess
 from .model import ArmModel, default_model
 from .orientation import orientation_words
 
@@ -88,24 +89,14 @@ class Kinematics:
 
     def violations(self, q):
         """How far each joint of ``q`` (..., 6) [rad] is outside its limits [rad] (0 inside)."""
-        q = check_q(q, angles=False)
-        return np.maximum(self._lo - q, 0.0) + np.maximum(q - self._hi, 0.0)
+        return limit_excess(check_q(q, angles=False), self.limits)
 
     def check_limits(self, q) -> np.ndarray:
         """``q`` (..., 6) [rad] if every joint is inside its limits, else ``JointLimitError``
-        naming the first joint outside, its value and its range (report 4.3.6.a)."""
+        naming the joint farthest outside, its value and its range (``joint_limits``, the
+        kit's one limit check; report 4.3.6.a)."""
         q = check_q(q, angles=False)
-        over = self.violations(q)
-        if over.any():
-            index = np.unravel_index(int(np.argmax(over > 0)), over.shape)
-            j, value = index[-1], float(q[index])
-            lo, hi = np.degrees(self.limits[j])
-            where = f" (configuration {index[:-1]})" if q.ndim > 1 else ""
-            raise JointLimitError(
-                f"joint {j + 1}: {np.degrees(value):.2f} deg is outside its limits {lo:.1f} to "
-                f"{hi:.1f} deg (report 4.3.6.a){where}; nothing moved."
-                + _also(degrees_hint(q, self.limits)))
-        return q
+        return check_within(q, self.limits, hint=lambda: _also(degrees_hint(q, self.limits)).strip())
 
     # -- inverse ---------------------------------------------------------------------------
     def ik_batch(self, p, R):
@@ -178,7 +169,7 @@ class Kinematics:
             # each angle at the whole-turn shift nearest to its range
             q = np.array(row[:6])
             shifted = q[None, :] + 2 * np.pi * np.array([[-1.0], [0.0], [1.0]])
-            excess = np.maximum(self._lo - shifted, 0) + np.maximum(shifted - self._hi, 0)
+            excess = limit_excess(shifted, self.limits)
             k = np.argmin(excess, axis=0)
             q, over = shifted[k, range(6)], excess[k, range(6)]
             if best is None or over.sum() < worst:

@@ -28,12 +28,10 @@ Gravity compensation, from the derived ``G(q)`` (``meiosis_lab.dynamics``):
 ``G`` is the gravity vector of the simulated model itself (``SimArm(model=...)``), with the held
 ``payload`` [kg] at the tool point (``arm.holding_torque``).
 
-Arrival (the ``Arm`` contract in ``arm.py``): after the quintic the arm holds its goal until
-every joint is slower than ``still_speed`` for ``STILL_WINDOW`` (or ``timeout`` passes), then
-each joint at rest still off its goal is aimed past it by its error, bounded by its measured
-load over ``kp`` plus a tick (friction band, sag), and an ``ArrivalError`` names any joint still
-more than ``ARRIVAL_TICKS`` off. The quintic's duration is at least ``PERIODS`` periods of each
-joint's servo resonance (``servo.ServoParams.zeta_wn``), so the lightly damped base is not set
+Arrival (the ``Arm`` contract in ``arm.py``; ``sim_arrival``): after the quintic the arm holds its
+goal until every joint is still (or ``timeout`` passes), corrects the sag of joints at rest and
+raises ``ArrivalError`` for a joint still off. The quintic (``motion_profile``) lasts at least
+``PERIODS`` periods of each joint's servo resonance, so the lightly damped base is not set
 ringing by a fast short move.
 
 Kinematic calibration (report 4.3.3.a, ``meiosis_lab.calibration``): ``zero_errors`` makes the
@@ -55,17 +53,16 @@ import warnings
 
 import numpy as np
 
-from .arm import (CORRECT_TICKS, STILL_SPEED, STILL_WINDOW, Arm, MoveRecord, Tracking,
-                  arrival_error, check_holdable, check_path, holding_torque, resample_path,
-                  tracking_of)
-from .errors import InputError, JointLimitError, MeiosisWarning, SpeedLimitError
+from .arm import STILL_SPEED, Arm, Tracking, check_holdable, check_path, resample_path, tracking_of
+from .errors import InputError, JointLimitError, MeiosisWarning
 from .kinematics import check_joint_limits, check_q, ik_nearest
-from .model import JOINTS, default_model, load_model, model_path
+from .model import JOINTS, load_model, model_path
+from .motion_profile import check_duration, quintic, shortest_duration
 from .pose import vector_to_pose
+from .sim_arrival import PERIODS, SimArrival
+from .sim_compensation import SimCompensation
 
 __all__ = ["SimArm", "Record", "Tracking", "COMPENSATIONS"]
-
-PERIODS = 3.0  # a move takes at least this many natural periods of each joint it turns
 
 COMPENSATIONS = (None, "offset", "feedforward", "torque")
 
@@ -93,7 +90,7 @@ class Record:
         return t, goal[:, j], q[:, j], np.array(self.force).reshape(-1, 6)[:, j]
 
 
-class SimArm(Arm):
+class SimArm(SimArrival, SimCompensation, Arm):
     """The MEIOSIS arm simulated by MuJoCo.
 
     Args:
@@ -187,18 +184,12 @@ class SimArm(Arm):
         check_holdable(q, self.arm, self.payload)
         delta = q - self.goal
         turning = np.abs(delta) > 0.5 * self.tick
-        fastest = float(np.max(1.875 * np.abs(delta) / self.max_speed))  # quintic peak speed
         if duration is None:
-            duration = max(fastest, float(np.max(self._min_time * turning)))
-        elif not (np.isfinite(duration) and duration >= 0):
-            raise InputError(f"duration = {duration!r} s must be a number of seconds >= 0.")
-        elif duration < fastest * (1 - 1e-9):
-            j = int(np.argmax(np.abs(delta) / self.max_speed))
-            need = 1.875 * abs(delta[j]) / duration
-            raise SpeedLimitError(
-                f"duration {duration:.3f} s is too short: joint {j + 1} would need {need:.2f} "
-                f"rad/s, over its speed limit {self.max_speed[j]:.2f} rad/s; use duration >= "
-                f"{fastest:.3f} s or None; nothing moved.")
+            duration = max(shortest_duration(delta, self.max_speed),
+                           float(np.max(self._min_time * turning)))
+        else:
+            duration = check_duration(duration, delta, self.max_speed,
+                                      [f"joint {j + 1}" for j in range(6)])
         saturated = self._travel(q, duration)
         if not turning.any():  # already there (within half a tick): hold, nothing to arrive
             self._hold(self.settle)
@@ -214,7 +205,7 @@ class SimArm(Arm):
         for k in range(1, steps + 1):
             s = k / steps
             self._trim = trim * (1 - s)
-            self._step(start + delta * (10 * s**3 - 15 * s**4 + 6 * s**5))
+            self._step(start + delta * quintic(s))
             saturated |= self._at_limit
         return saturated
 
@@ -260,7 +251,7 @@ class SimArm(Arm):
         check_path(traj.t, traj.q, self.arm.limits, top)
         if np.abs(self.goal - traj.q[0]).max() > 1e-9:  # the servo as it is: no arrival
             q0 = self.check_limits(traj.q[0])
-            self._travel(q0, float(np.max(1.875 * np.abs(q0 - self.goal) / self.max_speed)))
+            self._travel(q0, shortest_duration(q0 - self.goal, self.max_speed))
             self._hold(self.settle)
         trim, steps = self._trim.copy(), int(round(lead_in / dt))
         for k in range(1, steps + 1):  # a path is tracked with the compensation alone: the
@@ -333,88 +324,6 @@ class SimArm(Arm):
             self.kinematic_calibration, offsets, self.kinematic_model = for_arm(calibration)
         self.zero_errors = errors
         self._shift = offsets - errors  # q = MuJoCo angle + shift; MuJoCo goal = goal - shift
-
-    def _gravity(self, q):
-        """G(q) [N m] of this simulation's own model, with the held payload."""
-        return holding_torque(q, self.arm, self.payload)
-
-    def _natural_frequencies(self) -> np.ndarray:
-        """Each joint servo's undamped natural frequency [rad/s] (6,) at home, ``sqrt(kp / H_jj)``
-        with the arm's inertia about the joint (the slowest it gets there)."""
-        from .dynamics import dynamics_for
-
-        inertia = np.diag(dynamics_for(self.arm).H(self.arm.home))
-        return np.sqrt(self.kp / inertia)
-
-    def _arrive(self, duration: float, saturated) -> None:
-        """Hold the goal until every joint is still (or ``timeout``), correct the sag of joints at
-        rest, and raise ``ArrivalError`` if one is still off (the ``Arm`` contract)."""
-        if self.settle:
-            self._hold(self.settle)
-        still = self._wait_still()
-        rounds = 0
-        check = self.compensation is not None
-        for _ in range(self.corrections if check else 0):
-            error = self.goal - self.q
-            off = np.abs(error) > CORRECT_TICKS * self.tick
-            if not (still and off.any()):
-                break
-            load = np.abs(self.data.actuator_force[self._act])
-            cap = load / self.kp + self.tick  # [rad] never aim further past than the load explains
-            self._ramp_trim(np.where(off, np.clip(self._trim + error, -cap, cap), self._trim))
-            rounds += 1
-            still = self._wait_still()
-        q = self.q
-        at_limit = self._at_limit
-        self.last_move = MoveRecord(goal=self.goal.copy(), q=q, error=q - self.goal, still=still,
-                                    saturated=tuple(n for n, s in zip(JOINTS, saturated) if s),
-                                    corrections=rounds, duration=duration)
-        if check:
-            reasons = ["saturated servo" if a else "friction band" if still else "timeout"
-                       for a in at_limit]
-            miss = arrival_error(JOINTS, q - self.goal, self.tick, reasons)
-            if miss is not None:
-                raise miss
-
-    def _ramp_trim(self, trim) -> None:
-        """Change the sag correction to ``trim`` [rad] (6,) along a quintic over one natural
-        period of the slowest joint: a step would set the lightly damped base ringing, and it
-        would stop anywhere in its friction band."""
-        start, delta = self._trim.copy(), trim - self._trim
-        steps = max(1, int(np.ceil(self._min_time.max() / PERIODS / self.model.opt.timestep)))
-        for k in range(1, steps + 1):
-            s = k / steps
-            self._trim = start + delta * (10 * s**3 - 15 * s**4 + 6 * s**5)
-            self._step(self.goal)
-
-    def _wait_still(self) -> bool:
-        """Hold the goal until every joint has been slower than ``still_speed`` for
-        ``STILL_WINDOW`` [s]; False if ``timeout`` passed first."""
-        dt = self.model.opt.timestep
-        need, run = int(round(STILL_WINDOW / dt)), 0
-        for _ in range(int(round(self.timeout / dt))):
-            self._step(self.goal)
-            slow = np.all(np.abs(self.data.qvel[self.arm.dof_ids]) <= self.still_speed)
-            run = run + 1 if slow else 0
-            if run >= need:
-                return True
-        return False
-
-    @property
-    def _at_limit(self) -> np.ndarray:
-        """Which joints' actuators are at their force range now (6,) bool."""
-        force = self.data.actuator_force[self._act]
-        return np.abs(force) >= np.abs(self._force_range[:, 1]) * (1 - 1e-6)
-
-    def _inverse(self, q, qd, qdd):
-        """Eq. 1's torques [N m] (n, 6) of this simulation's own model (its masses, armature,
-        damping and friction), with the payload's weight."""
-        from .dynamics import dynamics_for
-
-        dyn, dofs = dynamics_for(self.arm), self.arm.dof_ids
-        payload = self._gravity(q) - dyn.G(q) if self.payload else 0.0
-        return (dyn.inverse(q, qd, qdd, friction=False) + payload
-                + self.model.dof_damping[dofs] * qd + self.model.dof_frictionloss[dofs] * np.sign(qd))
 
     def _hold(self, seconds: float) -> None:
         for _ in range(int(round(seconds / self.model.opt.timestep))):

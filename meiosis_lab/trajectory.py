@@ -1,6 +1,7 @@
 """Joint and Cartesian trajectories the servos can follow (report 5.7).
 
-Every trajectory is a time scaling ``s(tau)``, ``tau = t / T``, of a path::
+Every trajectory is a time scaling ``s(tau)``, ``tau = t / T``, of a path (the scalings live in
+``motion_profile``, the kit's one home of the quintic)::
 
     cubic    s = 3 tau^2 - 2 tau^3                  max s' = 1.5,   max |s''| = 6
     quintic  s = 10 tau^3 - 15 tau^4 + 6 tau^5      max s' = 1.875, max |s''| = 10 / sqrt(3)
@@ -28,17 +29,12 @@ from .checks import as_array, as_choice, as_instance, as_number
 from .errors import InputError, JointLimitError
 from .kinematics import check_q, ik_nearest
 from .model import ArmModel, default_model
+from .motion_profile import SCALINGS
 from .rotations import check_rotation
 
 __all__ = ["Trajectory", "servo_speed", "joint_trajectory", "line", "arc", "check_trajectory"]
 
-_SCALINGS = {  # s, s', s'' on tau in [0, 1]; peak s', peak |s''|
-    "cubic": (lambda u: 3 * u**2 - 2 * u**3, lambda u: 6 * u - 6 * u**2,
-              lambda u: 6 - 12 * u, 1.5, 6.0),
-    "quintic": (lambda u: 10 * u**3 - 15 * u**4 + 6 * u**5,
-                lambda u: 30 * u**2 - 60 * u**3 + 30 * u**4,
-                lambda u: 60 * u - 180 * u**2 + 120 * u**3, 1.875, 10 / math.sqrt(3)),
-}
+_SCALINGS = SCALINGS  # s, s', s'' on tau in [0, 1]; peak s', peak |s''| (motion_profile)
 
 
 @dataclasses.dataclass(frozen=True)

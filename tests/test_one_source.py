@@ -81,3 +81,88 @@ def test_an_edited_model_flows_into_everything_that_reads_the_chain(edited, rng)
     assert np.allclose(trajectory.servo_speed(edited), speed)
     assert [s[0] for s in servo_spans(edited)[:6]] == pytest.approx(list(edited.reductions))
     assert edited.reductions[0] == 1.25 and edited.ax12a["no_load_speed"] == 5.5
+
+
+def _code_and_strings(path: pathlib.Path):
+    """(code without comments and strings, the text of its string literals) of ``path``."""
+    code, strings = [], []
+    for token in tokenize.generate_tokens(io.StringIO(path.read_text(encoding="utf-8")).readline):
+        if token.type == tokenize.STRING or token.type == getattr(tokenize, "FSTRING_MIDDLE", -1):
+            strings.append(token.string)
+        elif token.type != tokenize.COMMENT:
+            code.append(token.string)
+    return " ".join(code), " ".join(strings)
+
+
+_QUINTIC = re.compile(r"\b15\s*/\s*8\b|\b1\.875\b|\b10\s*\*\s*\w+\s*\*\*\s*3\b|\b10\s*-\s*15\s*\*\s*\w+"
+                      r"|\b6\s*\*\s*\w+\s*\*\*\s*5\b|\b30\s*\*\s*\w+\s*\*\*\s*2\s*-\s*60")
+
+
+def test_the_quintic_and_its_peak_ratio_have_one_home():
+    places = sorted(str(p.relative_to(PACKAGE)) for p in PACKAGE.rglob("*.py")
+                    if _QUINTIC.search(_code_and_strings(p)[0]))
+    assert places == ["motion_profile.py"], places
+
+
+def _messages(path: pathlib.Path):
+    """The text of every string and f-string in ``path`` that is not a docstring."""
+    import ast
+
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    docs = {id(node.body[0].value) for node in ast.walk(tree)
+            if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef))
+            and node.body and isinstance(node.body[0], ast.Expr)}
+    inner = {id(v) for node in ast.walk(tree) if isinstance(node, ast.JoinedStr) for v in node.values}
+    return [ast.unparse(node) for node in ast.walk(tree)
+            if (isinstance(node, ast.JoinedStr) or isinstance(node, ast.Constant) and isinstance(node.value, str))
+            and id(node) not in docs and id(node) not in inner]
+
+
+_LIMIT_MESSAGE = re.compile(r"deg\S*\s+is outside its limits")  # the refusal's wording
+
+
+def test_the_joint_limit_message_has_one_home():
+    places = sorted(str(p.relative_to(PACKAGE)) for p in PACKAGE.rglob("*.py")
+                    if any(_LIMIT_MESSAGE.search(m) for m in _messages(p)))
+    assert places == ["joint_limits.py"], places
+
+
+def test_a_copy_of_the_quintic_or_the_message_is_found(tmp_path):
+    """The two checks above fail on a second copy (they are not vacuous)."""
+    copy = tmp_path / "copy.py"
+    copy.write_text("def s(u):\n    return 10 * u**3 - 15 * u**4 + 6 * u**5  # 15 / 8\n")
+    assert _QUINTIC.search(_code_and_strings(copy)[0])
+    copy.write_text("PEAK = 15 / 8\n")
+    assert _QUINTIC.search(_code_and_strings(copy)[0])
+    copy.write_text('raise E(f"{name} = {v:.2f} deg is outside its limits {lo} to {hi}")\n')
+    assert any(_LIMIT_MESSAGE.search(m) for m in _messages(copy))
+    copy.write_text('def f():\n    """q = 1 deg is outside its limits: refused."""\n')
+    assert not any(_LIMIT_MESSAGE.search(m) for m in _messages(copy))
+    copy.write_text('"""s = 10 tau^3 - 15 tau^4 (15/8)"""  # a docstring only\n')
+    assert not _QUINTIC.search(_code_and_strings(copy)[0])
+
+
+_ONE_MESSAGE = (r"joint ?\d: -?\d+\.\d\d deg( at t = \d+\.\d{3} s)? is outside its limits -?\d+\.\d to "
+                r"-?\d+\.\d deg by \d+\.\d\d deg; nothing moved \((sample \d+, |configuration "
+                r"\(\d+,\), )?report 4\.3\.6\.a\)\.")
+
+
+def test_every_limit_refusal_speaks_the_one_message(arm):
+    from meiosis_lab import trajectory
+    from meiosis_lab.arm import check_path
+    from meiosis_lab.hardware.calibration import Calibration
+
+    bad = arm.home.copy()
+    bad[2] = 0.0  # joint 3's range is all negative
+    refusals = {
+        "check_joint_limits": lambda: ml.check_joint_limits(bad),
+        "a batch": lambda: ml.check_joint_limits(np.stack([arm.home, bad])),
+        "check_path": lambda: check_path([0.0, 1.0], [arm.home, bad], arm.limits, 10.0),
+        "joint_trajectory": lambda: trajectory.joint_trajectory(arm.home, bad, model=arm),
+        "a servo goal": lambda: Calibration.default(arm).joints(arm)[2].check(0.0),
+    }
+    for name, refuse in refusals.items():
+        with pytest.raises(ml.JointLimitError) as info:
+            refuse()
+        assert re.fullmatch(_ONE_MESSAGE, str(info.value).split(" These look")[0]), (name, str(info.value))
+        assert "0.00 deg" in str(info.value), name

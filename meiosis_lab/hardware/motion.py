@@ -3,9 +3,9 @@
 For goals ``g`` and present ticks ``p``, servo ``k`` travels ``|g_k - p_k| * resolution`` [rad at
 the horn]. The move follows the quintic ``s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5`` (zero speed
 and acceleration at both ends, as ``SimArm`` moves), streamed to the servos as intermediate
-goals, so that a lightly damped joint is not set swinging by a sudden stop. Its peak speed is
-``PEAK = 15/8`` times the mean, so a duration ``T`` needs ``PEAK * travel_k / T`` at most from
-each servo; without a duration, ``T`` is the shortest that keeps every servo within its limit.
+goals, so that a lightly damped joint is not set swinging by a sudden stop (the profile and
+its peak ratio live in ``meiosis_lab.motion_profile``). Its peak speed is ``PEAK = 15/8`` times
+the mean, so a duration ``T`` needs ``PEAK * travel_k / T`` at most from each servo; without a duration, ``T`` is the shortest that keeps every servo within its limit.
 A plain constant-speed goal (``speeds``, ``travel_k / T`` each) serves moves too short to stream.
 
 Arrival is judged from the servos' own state (``wait_until_still``): the Moving flag and the
@@ -15,16 +15,14 @@ present speed, not the spread of positions, which a busy host's stall can fake.
 from __future__ import annotations
 
 import dataclasses
-import math
 import time
 
 from ..arm import MIN_READINGS, STILL_WINDOW
-from ..errors import SpeedLimitError
+from ..motion_profile import PEAK, check_duration, quintic, shortest_duration
 from .units import speed_to_units
 
-__all__ = ["MovePlan", "plan_move", "quintic", "PEAK", "Sample", "still", "wait_until_still"]
-
-PEAK = 15 / 8  # peak / mean speed of the quintic profile
+__all__ = ["MovePlan", "plan_move", "quintic", "PEAK", "shortest_duration", "Sample", "still",
+           "wait_until_still"]
 
 _POLL = 0.01  # [s] between readings while waiting
 STILL_SPEED = 2  # [units of 0.111 rpm at the horn] "not turning" (arm.STILL_SPEED)
@@ -38,12 +36,6 @@ class MovePlan:
     duration: float
 
 
-def quintic(tau: float) -> float:
-    """Fraction of the way ``s(tau)`` at time fraction ``tau`` in [0, 1] (clipped outside)."""
-    tau = min(max(tau, 0.0), 1.0)
-    return tau ** 3 * (10 - 15 * tau + 6 * tau * tau)
-
-
 def plan_move(travel, limit: float, duration: float | None, names) -> MovePlan:
     """Speeds for a coordinated move.
 
@@ -54,21 +46,14 @@ def plan_move(travel, limit: float, duration: float | None, names) -> MovePlan:
         names: servo names, for messages.
 
     Raises:
-        SpeedLimitError: the duration is not positive, or too short for ``limit`` (an
-            ``InputError`` too).
+        SpeedLimitError: the duration is not a number >= 0, or too short for ``limit`` (an
+            ``InputError`` too; ``motion_profile.check_duration``, the kit's one message).
     """
     travel = [float(t) for t in travel]
-    fastest = PEAK * max(travel) / limit
     if duration is None:
-        duration = fastest
-    elif not (math.isfinite(duration) and duration > 0):
-        raise SpeedLimitError(f"duration = {duration!r} s must be a positive number of seconds.")
-    elif duration < fastest * (1 - 1e-9):
-        k = max(range(len(travel)), key=travel.__getitem__)
-        raise SpeedLimitError(f"duration {duration:.3f} s is too short: {names[k]} would need "
-                         f"{PEAK * travel[k] / duration:.2f} rad/s at its servo, over the speed "
-                         f"limit "
-                         f"{limit:.2f} rad/s; use duration >= {fastest:.3f} s or None.")
+        duration = shortest_duration(travel, limit)
+    else:
+        duration = check_duration(duration, travel, limit, names, " at its servo")
     # a servo with nothing to travel gets the limit, not a crawl: its goal register may still
     # hold a sag correction's aim, a few ticks away, that it must leave promptly
     if duration <= 0:  # nothing to travel

@@ -50,7 +50,7 @@ from .bus import Bus
 from .bus_errors import CorruptReplyError, NoReplyError, ServoError
 from .calibration import SERVOS, Calibration, load_calibration
 from .control_table import LOAD_UNIT, MODEL_NUMBER_AX12A, ControlTable as CT
-from .motion import Sample, plan_move, quintic, wait_until_still
+from .motion import Sample, plan_move, quintic, shortest_duration, wait_until_still
 from .protocol import BROADCAST_ID
 from .status import ServoStatus, read_status
 from .units import signed_from_register, speed_to_units
@@ -400,7 +400,7 @@ class RealArm(Arm):
         q = np.asarray(REST if q is None else q, dtype=float)
         present = self.q
         slow = self.max_speed * _PARK_SPEED  # [rad/s]
-        duration = max(1.0, float(np.max(15 / 8 * np.abs(q - present) / slow)))
+        duration = max(1.0, shortest_duration(q - present, slow))
         self.move_joints(q, duration)
 
     def close(self) -> None:

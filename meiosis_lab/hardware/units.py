@@ -20,6 +20,7 @@ import math
 import numpy as np
 
 from ..errors import InputError, JointLimitError
+from ..joint_limits import TOLERANCE, limit_message
 from .control_table import DIRECTION_BIT, LOAD_UNIT, SPEED_UNIT_RPM, ControlTable
 
 __all__ = ["ServoJoint", "rpm_to_rad_s", "rad_s_to_rpm", "speed_to_units", "units_to_speed",
@@ -27,7 +28,6 @@ __all__ = ["ServoJoint", "rpm_to_rad_s", "rad_s_to_rpm", "speed_to_units", "unit
 
 _TICK_MAX = ControlTable.GOAL_POSITION.high  # 1023
 _SPEED_MAX = ControlTable.MOVING_SPEED.high  # 1023
-_SLACK = 1e-9  # [rad] an IK solution this close to a limit counts as inside it
 
 
 def rpm_to_rad_s(rpm: float) -> float:
@@ -112,11 +112,8 @@ class ServoJoint:
         if not math.isfinite(q):
             raise InputError(f"{self.name} = {float(q)}: a joint angle must be a finite number of "
                              f"radians.")
-        if not self.lower - _SLACK <= q <= self.upper + _SLACK:
-            raise JointLimitError(
-                f"{self.name} = {math.degrees(q):.2f} deg is outside its limits "
-                f"{math.degrees(self.lower):.2f}..{math.degrees(self.upper):.2f} deg; command an "
-                f"angle inside them.")
+        if not self.lower - TOLERANCE <= q <= self.upper + TOLERANCE:  # the kit's one message
+            raise JointLimitError(limit_message(self.name, q, self.lower, self.upper))
         return float(q)
 
     def ticks(self, q: float) -> int:

@@ -17,6 +17,7 @@ import pathlib
 import numpy as np
 
 from ..errors import InputError, JointLimitError
+from ..joint_limits import limit_message
 from ..kinematics import check_q, fk
 from ..model import JOINTS, default_model
 from .geometry import VISIBLE_GROUPS, body_shapes, floor_grid
@@ -170,10 +171,7 @@ class Viewer:
         bad = np.flatnonzero((q < lo - _LIMIT_TOL) | (q > hi + _LIMIT_TOL))
         if bad.size:
             j = bad[0]
-            raise JointLimitError(
-                f"{JOINTS[j]} = {np.degrees(q[j]):.2f} deg is outside its limits "
-                f"[{np.degrees(lo[j]):.1f}, {np.degrees(hi[j]):.1f}] deg (report 4.3.6.a); give "
-                f"an angle inside them.")
+            raise JointLimitError(limit_message(JOINTS[j], float(q[j]), lo[j], hi[j]))
         return q
 
     def _finger(self, width) -> float:

@@ -33,11 +33,11 @@ import pathlib
 import numpy as np
 
 from ..errors import InputError
+from ..motion_profile import quintic, shortest_duration
 
 __all__ = ["FORMAT", "Waypoint", "Waypoints"]
 
 FORMAT = "meiosis-lab waypoints"
-_PEAK = 15 / 8  # peak / mean speed of a quintic
 _SHORTEST = 0.2  # [s] shortest segment, so a tiny step is not a jolt
 
 
@@ -158,10 +158,10 @@ class Waypoints:
         v = fraction * np.broadcast_to(np.asarray(speed, dtype=float), (6,))
         ts, qs, grips, start = [np.zeros(1)], [q[:1]], [np.zeros(1, int)], 0.0
         for k in range(1, len(q)):
-            T = max(_SHORTEST, float(np.max(_PEAK * np.abs(q[k] - q[k - 1]) / v)))
+            T = max(_SHORTEST, shortest_duration(q[k] - q[k - 1], v))
             n = max(1, math.ceil(T / period))
             u = np.arange(1, n + 1) / n
-            s = 10 * u**3 - 15 * u**4 + 6 * u**5
+            s = quintic(u)
             ts.append(start + u * T)
             qs.append(q[k - 1] + s[:, None] * (q[k] - q[k - 1]))
             grips.append(np.where(u < 1, k - 1, k))
