@@ -144,3 +144,41 @@ def test_bad_arguments_name_what_is_wrong(tmp_path):
     bad = cal.Calibration(np.full(6, np.nan), {n: 0.1 for n in LENGTHS}, 0.05)
     with pytest.raises(InputError, match="the calibration's offsets must be six"):
         cal.validate(bad, q, [[0.0, 0.3, 0.1]])
+
+
+def _calibrated_folders(folder):
+    return sorted(p.name for p in folder.glob("meiosis-calibrated-*"))
+
+
+def test_apply_calibration_leaves_no_folder_once_the_model_is_gone(truth, tmp_path, monkeypatch):
+    import gc
+    import tempfile
+
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    kept = cal.apply_calibration(truth[0])
+    assert kept.path.parent.parent == tmp_path and kept.path.is_file()  # alive: its MJCF is there
+    again = cal.apply_calibration(truth[0], kept)  # a calibrated model's path is read again
+    assert again.lengths["l2"] == pytest.approx(truth[0].lengths["l2"])
+    model = cal.apply_calibration(truth[0])
+    folder = model.path.parent
+    assert folder.is_dir() and len(_calibrated_folders(tmp_path)) == 3
+    del model
+    gc.collect()
+    assert not folder.exists() and len(_calibrated_folders(tmp_path)) == 2
+
+
+def test_apply_calibration_leaves_no_folder_when_the_interpreter_exits(tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    script = ("import numpy as np\nfrom meiosis_lab import calibration as cal\nfrom meiosis_lab.model import default_model\n"
+              "arm = default_model()\n"
+              "keep = cal.apply_calibration(cal.Calibration(np.zeros(6), dict(arm.lengths), "
+              "float(arm.marker_tip[1])))\nprint(keep.path.parent.exists())\n")
+    env = dict(os.environ, TMPDIR=str(tmp_path))
+    out = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True,
+                         timeout=600)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "True"  # it existed while the model lived
+    assert _calibrated_folders(tmp_path) == []

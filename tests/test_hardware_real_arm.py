@@ -101,14 +101,14 @@ def test_grip_opens_and_closes(emu, arm):
 
 def limits_text(k):
     lo, hi = np.degrees(MODEL.limits[k])
-    return re.escape(f"{lo:.2f}..{hi:.2f} deg")
+    return re.escape(f"{lo:.1f} to {hi:.1f} deg by")  # the kit's one message (joint_limits)
 
 
 @pytest.mark.parametrize("k, angle", [(2, 0.0), (1, 200.0), (4, 5.0), (0, 181.0)])
 def test_bad_joint_commands_raise_naming_value_and_range(arm, k, angle):
     q = np.degrees(MODEL.home).copy()
     q[k] = angle
-    with pytest.raises(JointLimitError, match=rf"joint{k + 1} = {angle:.2f} deg is outside its "
+    with pytest.raises(JointLimitError, match=rf"joint{k + 1}: {angle:.2f} deg is outside its "
                                               rf"limits {limits_text(k)}"):
         arm.move_joints(np.radians(q))
 
