@@ -48,7 +48,8 @@ def limit_message(joint: str, value: float, lo: float, hi: float, at: str = "",
 
 def check_within(q, limits, describe=None, hint: str = "") -> np.ndarray:
     """``q`` [rad] (..., 6) if every joint is inside ``limits`` [rad] (6, 2), else
-    ``JointLimitError`` (``limit_message``) for the joint farthest outside.
+    ``JointLimitError`` (``limit_message``) naming, in the configuration (or path sample)
+    farthest outside, the first joint outside.
 
     Args:
         describe: ``index -> (at, where)`` texts for the offending element's index (a tuple
@@ -59,8 +60,10 @@ def check_within(q, limits, describe=None, hint: str = "") -> np.ndarray:
     q = np.asarray(q, dtype=float)
     over = limit_excess(q, limits)
     if np.any(over > TOLERANCE):
-        index = np.unravel_index(int(np.argmax(over)), over.shape)
-        j, lead = int(index[-1]), tuple(int(i) for i in index[:-1])
+        worst = over.max(axis=-1)  # the configuration farthest outside, its first joint outside
+        lead = tuple(int(i) for i in np.unravel_index(int(np.argmax(worst)), worst.shape))
+        j = int(np.argmax(over[lead] > TOLERANCE))
+        index = lead + (j,)
         if describe is not None:
             at, where = describe(lead)
         else:
