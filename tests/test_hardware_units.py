@@ -67,7 +67,7 @@ def test_direction_and_offset_map_ticks():
 
 def test_out_of_range_angles_name_value_and_range(joints):
     lo, hi = np.degrees(joints[2].lower), np.degrees(joints[2].upper)
-    with pytest.raises(JointLimitError, match=rf"joint3 = 0\.00 deg .* {lo:.2f}\.\.{hi:.2f} deg"):
+    with pytest.raises(JointLimitError, match=rf"joint3: 0\.00 deg .* {lo:.1f} to {hi:.1f} deg by"):
         joints[2].ticks(0.0)
     with pytest.raises(InputError, match="finite"):
         joints[0].ticks(float("nan"))
