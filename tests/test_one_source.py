@@ -83,15 +83,11 @@ def test_an_edited_model_flows_into_everything_that_reads_the_chain(edited, rng)
     assert edited.reductions[0] == 1.25 and edited.ax12a["no_load_speed"] == 5.5
 
 
-def _code_and_strings(path: pathlib.Path):
-    """(code without comments and strings, the text of its string literals) of ``path``."""
-    code, strings = [], []
-    for token in tokenize.generate_tokens(io.StringIO(path.read_text(encoding="utf-8")).readline):
-        if token.type == tokenize.STRING or token.type == getattr(tokenize, "FSTRING_MIDDLE", -1):
-            strings.append(token.string)
-        elif token.type != tokenize.COMMENT:
-            code.append(token.string)
-    return " ".join(code), " ".join(strings)
+def _code(path: pathlib.Path) -> str:
+    """The code of ``path`` without its comments and string literals (docstrings included)."""
+    skip = {tokenize.COMMENT, tokenize.STRING, getattr(tokenize, "FSTRING_MIDDLE", -1)}
+    tokens = tokenize.generate_tokens(io.StringIO(path.read_text(encoding="utf-8")).readline)
+    return " ".join(token.string for token in tokens if token.type not in skip)
 
 
 _QUINTIC = re.compile(r"\b15\s*/\s*8\b|\b1\.875\b|\b10\s*\*\s*\w+\s*\*\*\s*3\b|\b10\s*-\s*15\s*\*\s*\w+"
@@ -100,7 +96,7 @@ _QUINTIC = re.compile(r"\b15\s*/\s*8\b|\b1\.875\b|\b10\s*\*\s*\w+\s*\*\*\s*3\b|\
 
 def test_the_quintic_and_its_peak_ratio_have_one_home():
     places = sorted(str(p.relative_to(PACKAGE)) for p in PACKAGE.rglob("*.py")
-                    if _QUINTIC.search(_code_and_strings(p)[0]))
+                    if _QUINTIC.search(_code(p)))
     assert places == ["motion_profile.py"], places
 
 
@@ -131,15 +127,15 @@ def test_a_copy_of_the_quintic_or_the_message_is_found(tmp_path):
     """The two checks above fail on a second copy (they are not vacuous)."""
     copy = tmp_path / "copy.py"
     copy.write_text("def s(u):\n    return 10 * u**3 - 15 * u**4 + 6 * u**5  # 15 / 8\n")
-    assert _QUINTIC.search(_code_and_strings(copy)[0])
+    assert _QUINTIC.search(_code(copy))
     copy.write_text("PEAK = 15 / 8\n")
-    assert _QUINTIC.search(_code_and_strings(copy)[0])
+    assert _QUINTIC.search(_code(copy))
     copy.write_text('raise E(f"{name} = {v:.2f} deg is outside its limits {lo} to {hi}")\n')
     assert any(_LIMIT_MESSAGE.search(m) for m in _messages(copy))
     copy.write_text('def f():\n    """q = 1 deg is outside its limits: refused."""\n')
     assert not any(_LIMIT_MESSAGE.search(m) for m in _messages(copy))
     copy.write_text('"""s = 10 tau^3 - 15 tau^4 (15/8)"""  # a docstring only\n')
-    assert not _QUINTIC.search(_code_and_strings(copy)[0])
+    assert not _QUINTIC.search(_code(copy))
 
 
 _ONE_MESSAGE = (r"joint ?\d: -?\d+\.\d\d deg( at t = \d+\.\d{3} s)? is outside its limits -?\d+\.\d to "
