@@ -50,7 +50,7 @@ from .arrival import judge_arrival
 from .bus import Bus
 from .calibration import SERVOS, Calibration, load_calibration
 from .control_table import ControlTable as CT
-from .motion import Sample, plan_move, read_motion, wait_until_still
+from .motion import Sample, plan_move, read_motion, shortest_duration, wait_until_still
 from .sag import sag_aims
 from .streaming import STREAM_PERIOD, quintic_rows, send_timed
 from .protocol import BROADCAST_ID
@@ -380,7 +380,7 @@ class RealArm(Arm):
             raise InputError(f"q must be six joint angles [rad], got shape {q.shape}.")
         present = self.q
         slow = self.max_speed * _PARK_SPEED  # [rad/s]
-        duration = max(1.0, float(np.max(15 / 8 * np.abs(q - present) / slow)))
+        duration = max(1.0, shortest_duration(q - present, slow))
         self.move_joints(q, duration)
 
     def close(self) -> None:

@@ -19,6 +19,7 @@ import numpy as np
 from ..checks import as_flag, as_number, as_path, as_text
 from ..errors import InputError, JointLimitError
 from ..ink import marker_in_tool
+from ..joint_limits import limit_message
 from ..kinematics import check_q, fk
 from ..model import JOINTS, default_model
 from . import camera, inputs
@@ -191,10 +192,7 @@ class Viewer(InkDrawing):
         bad = np.flatnonzero((q < lo - _LIMIT_TOL) | (q > hi + _LIMIT_TOL))
         if bad.size:
             j = bad[0]
-            raise JointLimitError(
-                f"{JOINTS[j]} = {np.degrees(q[j]):.2f} deg is outside its limits "
-                f"[{np.degrees(lo[j]):.1f}, {np.degrees(hi[j]):.1f}] deg (report 4.3.6.a); give "
-                f"an angle inside them.")
+            raise JointLimitError(limit_message(JOINTS[j], float(q[j]), lo[j], hi[j]))
         return q
 
     def _finger(self, width) -> float:
