@@ -201,6 +201,12 @@ LAB = [
         for name, (distance, tilt) in (("in the holder", there), ("back in the stand", back)):
             print(f"{name}: {distance:.1f} mm from the centre, tilted {tilt:.0f} deg")
         print(f"marker score: {marker_score(there, back):.1f} mm")
+        """),
+    code("""
+        # the same landings as yes/no facts (a marker is set down by contact, so the tenths of a
+        # millimetre above change a little from run to run; these do not)
+        for name, (distance, tilt) in (("in the holder", there), ("back in the stand", back)):
+            print(f"{name}: within 3 mm of the centre: {distance < 3}, standing upright: {tilt < 10}")
         """, check=True),
     exercise("13a.4", """
         Make the arm twice as fast (`speed = 1.0`). Predict, then run: what happens to the marker,
