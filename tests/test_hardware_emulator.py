@@ -124,12 +124,12 @@ def test_return_delay_and_status_return_level(emu, bus):
     assert quickest_read() > fast + 400e-6
     bus.write(3, CT.RETURN_DELAY_TIME, 250)
     with Bus(emu.port, status_return_level=1) as quiet:
-        quiet.write(3, CT.STATUS_RETURN_LEVEL, 1)
+        bus.write(3, CT.STATUS_RETURN_LEVEL, 1)  # answered at the old level 2
         with pytest.raises(NoReplyError):
             bus.write(3, CT.LED, 1)  # level 1: writes get no status ...
         quiet.write(3, CT.LED, 1)  # ... and a bus told so does not wait for one
         assert quiet.read(3, CT.LED) == 1
-        quiet.write(3, CT.STATUS_RETURN_LEVEL, 2)
+        quiet.write(3, CT.STATUS_RETURN_LEVEL, 2)  # not answered: the old level is 1
     bus.write(3, CT.LED, 0)
 
 

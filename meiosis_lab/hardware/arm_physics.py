@@ -2,8 +2,13 @@
 
 Each step, every servo with torque on moves its set point toward its goal no faster than its
 moving speed and the AX-12A's no-load speed (``ax12a_no_load_speed``), both taken through the
-joint's reduction; the model's position actuator tracks the set point, its force range scaled by
-the torque-limit register (zero with torque off: the joint goes limp). The present position,
+joint's reduction. Its drive (``emu_drive``) turns the error to the set point into a torque
+through the compliance margin, slope and punch registers (wheel mode: the moving speed is the
+output), at most the torque-limit register's share of the stall torque (zero with torque off:
+the joint goes limp); the model's position actuator applies that torque. A back-driven servo
+loses more in its gears (``emu_drive.braking_friction``, from the model's efficiency). The
+stall torque and the no-load speed scale with the supply voltage (a DC motor), which is
+settable: outside the min/max voltage limits it raises the input-voltage alarm. The present position,
 speed and load registers are read off the simulation through the same ``ServoJoint``
 conversions the real arm uses, with the emulated arm's own calibration (how its servos are
 mounted), which the driver under test does not see.
@@ -20,6 +25,7 @@ import math
 import numpy as np
 
 from .control_table import DIRECTION_BIT, LOAD_UNIT, SPEED_UNIT_RPM, ControlTable as CT, ErrorBit
+from .emu_drive import DriveRegisters, braking_friction, drive_torque
 from .servo_map import model_numeric
 from .units import rad_s_to_rpm, units_to_speed
 
@@ -60,6 +66,7 @@ class ArmPhysics:
         jids = [self.mj.joint(n).id for n in names + ["finger_left"]]
         self.qadr = self.mj.jnt_qposadr[jids]
         self.dadr = self.mj.jnt_dofadr[jids]
+        self._q, self._v, self._u = (_fast(i) for i in (self.qadr, self.dadr, self.act))
         self.turned = np.full(7, -np.inf)  # [s] simulated time each horn last turned
         self.scale = self._actuator_scale()  # actuator length per servo coordinate
         self.reduction = np.array([j.reduction for j in self.joints])
@@ -70,12 +77,23 @@ class ArmPhysics:
         own = np.abs(self.mj.actuator_forcerange[self.act]).max(axis=1)
         self.force_max = np.where(limited, own, self.stall * self.reduction / self.scale)
         self.mj.actuator_forcelimited[self.act] = 1
+        self.mj.actuator_ctrllimited[self.act] = 0  # ctrl carries a torque, not a reachable goal
+        self.kp = self.mj.actuator_gainprm[self.act, 0].copy()
+        self.length0 = self.data.actuator_length[self.act] - self.scale * self.coords()
+        per_tick = np.array([abs(float(j.angle(1) - j.angle(0))) for j in self.joints])
+        self._ticks = self.direction / per_tick  # servo ticks a coordinate, signed
+        self.drive = DriveRegisters(7)
+        self.efficiency = float(model.ax12a["efficiency"])
+        self.friction = self.mj.dof_frictionloss[self.dadr].copy()
+        self.still = _TURNING * SPEED_UNIT_RPM * 2 * math.pi / 60 / self.reduction  # [rad/s]
         self.setpoint = self.coords()
         self.goal = self.setpoint.copy()
         self.speed_limit = np.full(7, self.no_load) / self.reduction
         self.torque = np.zeros(7)  # fraction of force_max each servo may use
         self.ambient = ambient
-        self.supply = supply if supply is not None else model_numeric(model, "ax12a_voltage")
+        self.rated = model_numeric(model, "ax12a_voltage")  # [V] the datasheet numbers hold at
+        self._supply = supply if supply is not None else self.rated
+        self._derive()
         self.heat = np.zeros(7)  # [deg C] above ambient
         self.overload_after = overload_after
         self.stalled = np.zeros(7)  # [s] spent with the force at its limit
@@ -116,10 +134,13 @@ class ArmPhysics:
         for k in range(7) if which is None else which:
             servo, joint = servos[k], self.joints[k]
             self.goal[k] = joint.angle(servo.get(CT.GOAL_POSITION))
-            speed = min(self.no_load, units_to_speed(servo.get(CT.MOVING_SPEED)))
+            self.drive.latch(k, servo)
+            raw = 0 if self.drive.wheel[k] else servo.get(CT.MOVING_SPEED)
+            speed = min(self.no_load, units_to_speed(raw))
             self.speed_limit[k] = speed / joint.reduction
             on = servo.get(CT.TORQUE_ENABLE)
             self.torque[k] = on * servo.get(CT.TORQUE_LIMIT) / CT.TORQUE_LIMIT.high
+        self._derive()
 
     # -- time ------------------------------------------------------------------------------
     def advance(self, now: float, max_steps: int | None = None) -> None:
@@ -137,21 +158,52 @@ class ArmPhysics:
             self._step(dt)
         self.heat *= math.exp(-steps * dt / COOLING_TIME)
 
+    @property
+    def volts(self) -> float:
+        """Supply over the rated voltage: the share of stall torque and no-load speed left."""
+        return max(0.0, self.supply / self.rated)
+
+    @property
+    def supply(self) -> float:
+        """Supply voltage [V]; setting it rescales the servos' stall torque and speed."""
+        return self._supply
+
+    @supply.setter
+    def supply(self, volts: float) -> None:
+        self._supply = float(volts)
+        self._derive()
+
+    def _derive(self) -> None:
+        """The per-step settings that change only with the registers or the supply."""
+        self._stall = self.force_max * self.volts
+        self._limit = self._stall * self.torque
+        self.mj.actuator_forcerange[self.act] = np.stack([-self._limit, self._limit], axis=1)
+        self._cap = self.speed_limit * min(1.0, self.volts)  # [rad/s] the set point's speed
+        self._free = (self.torque <= 0) | self.drive.wheel  # set point = present position
+        self._on = (self.torque > 0).astype(float)  # a servo with torque off has no motor torque
+        self.drive.derive(self._stall, self._limit)
+
     def _step(self, dt: float) -> None:
-        on = self.torque > 0
-        q = self.data.qpos[self.qadr]
-        step = np.clip(self.goal - self.setpoint, -self.speed_limit * dt, self.speed_limit * dt)
-        self.setpoint = np.where(on, self.setpoint + step, q)
-        self.data.ctrl[self.act] = self.setpoint * self.scale
-        limit = self.force_max * self.torque
-        self.mj.actuator_forcerange[self.act] = np.stack([-limit, limit], axis=1)
-        self._mujoco.mj_step(self.mj, self.data)
+        d, m = self.data, self.mj
+        q = d.qpos[self._q].copy()
+        cap = self._cap * dt
+        setpoint = self.setpoint + np.minimum(np.maximum(self.goal - self.setpoint, -cap), cap)
+        np.copyto(setpoint, q, where=self._free)
+        self.setpoint = setpoint
+        # goal - present in the servo's ticks, + where the goal lies CCW (ticks grow CCW)
+        tau = self.direction * drive_torque(self.drive, self._ticks * (setpoint - q))
+        d.ctrl[self._u] = self.length0 + self.scale * q + tau / self.kp
+        motor = d.qfrc_actuator[self._v] + self._on * d.qfrc_damper[self._v]
+        push = motor - d.qfrc_bias[self._v]  # the last step's motor and gravity (no contact)
+        m.dof_frictionloss[self._v] = self.friction + braking_friction(
+            motor, d.qvel[self._v], self.efficiency, self.still, push)
+        self._mujoco.mj_step(m, d)
         if self.hold is not None:
             self.data.qpos[self.qadr] = self.hold
             self.data.qpos[self._right] = self.hold[-1]
             self.data.qvel[self.dadr] = 0.0
         force = np.abs(self.data.actuator_force[self.act])
-        pinned = on & (force >= _SATURATED * limit)
+        pinned = ~self._free & (force >= _SATURATED * self._limit)
         self.stalled = np.where(pinned, self.stalled + dt, 0.0)
 
     # -- simulation -> registers -----------------------------------------------------------
@@ -170,20 +222,28 @@ class ArmPhysics:
         for k in range(7) if which is None else which:
             servo = servos[k]
             servo.put(CT.PRESENT_POSITION, int(ticks[k]))
-            servo.put(CT.PRESENT_SPEED, _signed(horn_rpm[k] / SPEED_UNIT_RPM))
+            wheel = self.drive.wheel[k]  # wheel mode: speed as 0.1 % of the no-load speed
+            unit = rad_s_to_rpm(self.no_load) / (DIRECTION_BIT - 1) if wheel else SPEED_UNIT_RPM
+            servo.put(CT.PRESENT_SPEED, _signed(horn_rpm[k] / unit))
             servo.put(CT.PRESENT_LOAD, _signed(load[k]))
-            servo.put(CT.PRESENT_VOLTAGE, round(self.supply * 10))
+            servo.put(CT.PRESENT_VOLTAGE, min(255, round(self.supply * 10)))
             temperature = self.ambient + self.heat[k]
             servo.put(CT.PRESENT_TEMPERATURE, round(temperature))
             if abs(horn_rpm[k]) > _TURNING * SPEED_UNIT_RPM:
                 self.turned[k] = self.data.time
-            moving = self.torque[k] > 0 and (abs(self.goal[k] - self.setpoint[k]) > 1e-9
-                                             or self.data.time - self.turned[k] < _MOVING_HOLD)
+            turning = self.data.time - self.turned[k] < _MOVING_HOLD
+            moving = self.torque[k] > 0 and (turning or not wheel and abs(
+                self.goal[k] - self.setpoint[k]) > 1e-9)
             servo.put(CT.MOVING, int(moving))
             if temperature > servo.get(CT.TEMPERATURE_LIMIT):
                 servo.raise_alarm(ErrorBit.OVERHEATING)
             else:
                 servo.clear_alarm(ErrorBit.OVERHEATING)
+            volts = round(self.supply * 10)  # [0.1 V], as the registers count
+            if not servo.get(CT.MIN_VOLTAGE_LIMIT) <= volts <= servo.get(CT.MAX_VOLTAGE_LIMIT):
+                servo.raise_alarm(ErrorBit.INPUT_VOLTAGE)
+            else:
+                servo.clear_alarm(ErrorBit.INPUT_VOLTAGE)
             if self.overload_after is not None and self.stalled[k] >= self.overload_after:
                 servo.raise_alarm(ErrorBit.OVERLOAD)
                 self.stalled[k] = 0.0
@@ -195,6 +255,14 @@ class ArmPhysics:
     def cool(self, k: int) -> None:
         """Bring servo ``k`` back to ambient temperature."""
         self.heat[k] = 0.0
+
+
+def _fast(index: np.ndarray):
+    """``index`` as a slice where it is a run of consecutive indices (a view, not a copy)."""
+    index = np.asarray(index)
+    if len(index) and np.array_equal(index, np.arange(index[0], index[0] + len(index))):
+        return slice(int(index[0]), int(index[0]) + len(index))
+    return index
 
 
 def _signed(value: float) -> int:

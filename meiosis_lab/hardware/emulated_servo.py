@@ -7,15 +7,20 @@ writes the present-value registers and reads the goals through ``get`` / ``put``
 Behaviour, after the ROBOTIS e-manual:
 
 - Status return level 0 answers PING only, 1 answers PING and READ, 2 answers everything;
-  broadcast (ID 254) never gets a status packet.
+  broadcast (ID 254) never gets a status packet. The write that changes the level is answered
+  at the old one (the old AX-12 manual's example: the packet is judged as it arrives).
 - A write is all or nothing. It fails with the range error (0x08) if it touches a reserved or
   read-only address, carries a value outside a register's range, or touches the EEPROM (or
   ``lock`` itself) while ``lock`` is set; with the angle-limit error (0x02) if it sets a goal outside the CW..CCW
   angle limits (joint mode). A bad checksum gets the checksum error (0x10), an unknown
-  instruction or ACTION without REG_WRITE the instruction error (0x40).
+  instruction or ACTION without REG_WRITE the instruction error (0x40). In wheel mode (CW = CCW
+  angle limit = 0) the moving speed takes 0-2047 (bit 10: CW), the goal is stored and ignored.
 - Alarm conditions (overload, overheating, input voltage) stay in every status packet while
   they hold. One in the ``shutdown`` mask zeroes the torque limit, as a real AX-12A does; it
-  stays zero until the torque limit is written again.
+  stays zero until the torque limit is written again. One in the ``alarm LED`` mask blinks the
+  LED (``alarm_led``).
+- The EEPROM (addresses 0-23) can be saved and restored (``eeprom`` / ``load_eeprom``): a
+  restart of the emulator is a power cycle that keeps it, as the real servo does.
 - RESET restores the factory table, ID 1 and 1 Mbps included, after replying with the old ID.
 """
 
@@ -28,6 +33,8 @@ from .protocol import BROADCAST_ID, Instruction, Packet, status_packet
 __all__ = ["EmulatedServo"]
 
 _ALARMS = ErrorBit.INPUT_VOLTAGE | ErrorBit.OVERHEATING | ErrorBit.OVERLOAD
+EEPROM_SIZE = CT.TORQUE_ENABLE.address  # [bytes] the EEPROM area ends where the RAM begins
+_WHEEL_SPEED_MAX = 2047  # moving speed in wheel mode: 0-1023 CCW, 1024-2047 CW
 
 
 class EmulatedServo:
@@ -43,6 +50,7 @@ class EmulatedServo:
         self.memory = bytearray(TABLE_SIZE)
         self.alarm = ErrorBit(0)
         self._pending: tuple[int, bytes] | None = None
+        self.eeprom_changed = False  # set by a write to the EEPROM, cleared by whoever saves it
         self.factory_reset()
         self.put(CT.ID, servo_id)
 
@@ -76,6 +84,26 @@ class EmulatedServo:
         self.put(CT.TORQUE_LIMIT, self.get(CT.MAX_TORQUE))
         self._pending = None
         self.alarm = ErrorBit(0)
+        self.eeprom_changed = True
+
+    def eeprom(self) -> bytes:
+        """The EEPROM area's bytes (addresses 0-23)."""
+        return bytes(self.memory[:EEPROM_SIZE])
+
+    def load_eeprom(self, data: bytes) -> None:
+        """Power up with a saved EEPROM: its bytes, the model number and firmware kept, and the
+        torque limit copied from max torque as at power-on."""
+        data = bytes(data)[:EEPROM_SIZE]
+        keep = self.memory[:CT.ID.address]
+        self.memory[:len(data)] = data
+        self.memory[:CT.ID.address] = keep
+        self.put(CT.TORQUE_LIMIT, self.get(CT.MAX_TORQUE))
+        self.eeprom_changed = False
+
+    @property
+    def alarm_led(self) -> bool:
+        """Whether the LED blinks for an alarm (an alarm bit in the alarm-LED mask)."""
+        return bool(self.alarm & self.get(CT.ALARM_LED))
 
     # -- alarms ----------------------------------------------------------------------------
     def raise_alarm(self, bits: ErrorBit) -> None:
@@ -96,6 +124,7 @@ class EmulatedServo:
             The status packet's bytes, or None when no status is due.
         """
         reply_id = self.id
+        answers = self._answers(packet.code)  # at the level before this packet's own write
         params = b""
         if not packet.checksum_ok:
             error = ErrorBit.CHECKSUM
@@ -114,7 +143,7 @@ class EmulatedServo:
             self.factory_reset()
         else:
             error = ErrorBit.INSTRUCTION
-        if packet.id == BROADCAST_ID or not self._answers(packet.code):
+        if packet.id == BROADCAST_ID or not answers:
             return None
         return status_packet(reply_id, int(error | self.alarm), params)
 
@@ -165,8 +194,10 @@ class EmulatedServo:
         after = bytearray(self.memory)
         after[span.start:span.stop] = data
         touched = [r for r in REGISTERS if set(r.addresses) & set(span)]
+        wheel = _value(after, CT.CW_ANGLE_LIMIT) == 0 == _value(after, CT.CCW_ANGLE_LIMIT)
         for reg in touched:
-            if not reg.writable or not reg.low <= _value(after, reg) <= reg.high:
+            high = _WHEEL_SPEED_MAX if wheel and reg is CT.MOVING_SPEED else reg.high
+            if not reg.writable or not reg.low <= _value(after, reg) <= high:
                 return ErrorBit.RANGE
             if self.get(CT.LOCK) and (reg.memory is Memory.EEPROM or reg is CT.LOCK):
                 return ErrorBit.RANGE  # locked until power-off
@@ -178,6 +209,7 @@ class EmulatedServo:
 
     def _store(self, address: int, data: bytes) -> None:
         self.memory[address:address + len(data)] = data
+        self.eeprom_changed |= address < EEPROM_SIZE
         if address <= CT.TORQUE_LIMIT.address < address + len(data) and self.get(CT.TORQUE_LIMIT):
             self.clear_alarm(ErrorBit.OVERLOAD)  # a new torque limit ends an overload shutdown
 

@@ -12,7 +12,9 @@ servos are mounted; default ``Calibration.default``), ``faults`` (``Faults`` fie
 ``overload`` / ``overheat`` (IDs that start in that alarm), ``overload_after`` [s], ``log``
 (file that gets one JSON line per instruction packet received: ``{"t": s, "raw": hex,
 "ok": checksum ok}``), ``control`` (read JSON commands on stdin, answer on stdout; see
-``Emulator.command``).
+``Emulator.command``), ``eeprom`` (JSON file that keeps the servos' EEPROM across restarts, see
+``emu_eeprom``), ``supply`` [V] (the supply voltage; default the model's ``ax12a_voltage``).
+Two servos given one ID both obey a packet to it and their replies collide (``faults.collide``).
 """
 
 from __future__ import annotations
@@ -28,8 +30,9 @@ import time
 import tty
 
 from .control_table import ControlTable as CT, baudrate_of
+from .emu_eeprom import load_eeproms, save_eeproms
 from .emulated_servo import EmulatedServo
-from .faults import Faults
+from .faults import Faults, collide
 from .protocol import BROADCAST_ID, Instruction, PacketReader, sync_write_blocks
 
 __all__ = ["Emulator", "main"]
@@ -56,7 +59,10 @@ class Emulator:
         calibration = load_calibration(cal) if cal else Calibration.default(model, ids)
         self.servos = [EmulatedServo(i) for i in ids]
         self.slots = list(ids)  # each servo by the ID it started with
-        self.physics = ArmPhysics(model, calibration.joints(model),
+        self.eeprom = config.get("eeprom")
+        if self.eeprom:
+            load_eeproms(self.eeprom, self.servos, self.slots)
+        self.physics = ArmPhysics(model, calibration.joints(model), supply=config.get("supply"),
                                   overload_after=config.get("overload_after", 1.0))
         self.physics.publish(self.servos)
         for servo in self.servos:
@@ -134,10 +140,16 @@ class Emulator:
                     and packet.checksum_ok:
                 self._sync_write(listeners, packet.params)
             else:
-                for servo in listeners:
-                    if packet.id in (servo.id, BROADCAST_ID):
-                        self._reply(servo, servo.execute(packet))
+                addressed = [s for s in listeners if packet.id in (s.id, BROADCAST_ID)]
+                replies = [(s, s.execute(packet)) for s in addressed]
+                replies = [(s, r) for s, r in replies if r is not None]
+                if len(replies) > 1:  # one ID, several servos: they talk at once
+                    replies = [(replies[0][0], collide([r for _, r in replies]))]
+                for servo, reply in replies:
+                    self._reply(servo, reply)
             self.physics.latch(self.servos, which)
+        if self.eeprom and any(s.eeprom_changed for s in self.servos):
+            save_eeproms(self.eeprom, self.servos, self.slots)
         if len(self._unlogged) > 4096:
             self.flush_log()
 
@@ -180,7 +192,7 @@ class Emulator:
         Servos are named by the ID they started with (their slot), whatever their ID now.
         Commands: ``state``; ``faults`` (+ ``Faults`` fields); ``overload`` / ``overheat`` /
         ``cool`` (+ ``id``); ``place`` (+ ``q``: seven coordinates [rad, rad.., m], ``hold``);
-        ``release``; ``stop``.
+        ``release``; ``supply`` (+ ``volts``: the supply voltage [V]); ``stop``.
         """
         from .control_table import ErrorBit
 
@@ -193,6 +205,8 @@ class Emulator:
                     "goal": self.physics.goal.tolist(),
                     "registers": {k: s.memory.hex() for k, s in zip(self.slots, self.servos)},
                     "alarms": {k: int(s.alarm) for k, s in zip(self.slots, self.servos)},
+                    "alarm_led": {k: s.alarm_led for k, s in zip(self.slots, self.servos)},
+                    "supply": self.physics.supply,
                     "faults": self.faults.as_dict()}
         if kind == "faults":
             self.faults.update(**{k: v for k, v in cmd.items() if k != "cmd"})
@@ -207,6 +221,9 @@ class Emulator:
             self.physics.place(cmd["q"], hold=bool(cmd.get("hold", False)))
         elif kind == "release":
             self.physics.hold = None
+        elif kind == "supply":
+            self.physics.supply = float(cmd["volts"])
+            self.physics.publish(self.servos)
         elif kind == "stop":
             self.stopping = True
         else:

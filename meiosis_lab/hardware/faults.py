@@ -6,7 +6,11 @@ with ``seed``. A corrupted reply has its checksum byte flipped, so the driver se
 that fails its checksum. A late reply is held ``late`` seconds, past the driver's timeout; a
 ``delay`` slows every reply but stays inside it. ``missing`` servos (by starting ID) are off
 the bus.
+
+``collide`` is what the bus carries when two servos with one ID answer together: their bits
+fight on the one wire, slightly out of step, and the driver reads a garbled packet.
 """
+
 
 from __future__ import annotations
 
@@ -15,7 +19,7 @@ import random
 
 from ..errors import InputError
 
-__all__ = ["Faults"]
+__all__ = ["Faults", "collide"]
 
 
 def _ids(mapping) -> dict[int, int]:
@@ -91,3 +95,26 @@ class Faults:
             reply = reply[:-1] + bytes([reply[-1] ^ 0xFF])
         wait = self.delay + (self.late if self._take(self.late_next, servo_id) else 0.0)
         return reply, wait
+
+
+def collide(replies: list[bytes]) -> bytes:
+    """The bytes on the wire when several status packets are sent at once.
+
+    The TTL bus idles high and a driver pulling it low wins, so the line carries the AND of the
+    senders; no two servos' clocks agree, so each later sender is one bit behind the one before.
+    The result never passes the checksum (its last byte is flipped if it would).
+    """
+    from .protocol import parse_one
+
+    size = max(len(r) for r in replies)
+    line = int.from_bytes(replies[0].ljust(size, b"\xff"), "big")
+    for shift, reply in enumerate(replies[1:], start=1):
+        late = int.from_bytes(reply.ljust(size, b"\xff"), "big") >> shift
+        late |= ((1 << shift) - 1) << (8 * size - shift)  # the line is high before it starts
+        line &= late
+    wire = line.to_bytes(size, "big")
+    try:
+        intact = parse_one(wire).checksum_ok
+    except InputError:
+        intact = False
+    return wire[:-1] + bytes([wire[-1] ^ 0xFF]) if intact else wire

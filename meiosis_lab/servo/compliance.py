@@ -20,7 +20,7 @@ import numpy as np
 from ..checks import as_array, as_number
 from ..errors import InputError
 
-__all__ = ["compliance_torque", "compliance_kp"]
+__all__ = ["compliance_torque", "compliance_kp", "compliance_ramp"]
 
 
 def _check(margin, slope, punch):
@@ -59,9 +59,19 @@ def compliance_torque(error_ticks, stall_torque: float, margin: float = 1, slope
     stall_torque = _positive("stall_torque", stall_torque, "a stall torque [N m]")
     torque_limit = as_number("torque_limit", torque_limit, "a torque limit of 1023", 0, 1023)
     tau_max = stall_torque * torque_limit / 1023.0
-    p = punch / 1023.0
-    ramp = np.minimum(1.0, p + (1.0 - p) * (np.abs(e) - margin) / slope)
-    return np.where(np.abs(e) > margin, np.sign(e) * tau_max * ramp, 0.0)
+    return np.sign(e) * tau_max * compliance_ramp(np.abs(e), margin, slope, punch)
+
+
+def compliance_ramp(error, margin, slope, punch):
+    """Share of ``tau_max`` the servo drives at a position error's size ``|e|`` [ticks].
+
+    The unchecked core of ``compliance_torque`` for callers that checked their registers once
+    (the emulator, every physics step); every argument may be an array of the same shape.
+    Returns 0 inside the margin, else ``min(1, p + (1 - p) (|e| - margin) / slope)``.
+    """
+    p = np.asarray(punch) / 1023.0
+    ramp = np.minimum(1.0, p + (1.0 - p) * (error - margin) / slope)
+    return np.where(error > margin, ramp, 0.0)
 
 
 def compliance_kp(stall_torque: float, resolution: float, slope: float = 32) -> float:
