@@ -37,7 +37,8 @@ class EmulatedBus:
         ids: the seven servo IDs (joint1..joint6, gripper).
         calibration: a calibration TOML path: how the emulated servos are mounted.
         faults: ``Faults`` fields to start with.
-        **config: further emulator config keys (``overload``, ``overheat``, ``overload_after``).
+        **config: further emulator config keys (``overload``, ``overheat``, ``overload_after``,
+            ``eeprom``: a file that keeps the EEPROM across restarts, ``supply`` [V]).
     """
 
     def __init__(self, model=None, ids=None, calibration=None, faults=None, **config) -> None:
