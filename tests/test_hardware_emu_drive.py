@@ -125,14 +125,12 @@ def test_at_the_default_registers_the_drive_is_the_model_s_gain(arm):
 
 
 def test_the_compliance_registers_set_the_sag_under_gravity(rig):
-    """Joint 2 holding the arm: it settles where the chart's torque holds the gravity torque
-    (MuJoCo's): at most all of it plus the model's friction, at least the share ``eta**2`` the
-    back-driven gears leave to the motor. The reviewer found 20-21 ticks whatever the registers
-    were."""
+    """Joint 2 holding the arm: it settles where the chart's torque meets the gravity torque
+    (MuJoCo's), within the model's friction band; the reviewer found 20-21 ticks whatever the
+    registers were."""
     servo, physics = rig.servos[SHOULDER], rig.physics
     stall = physics.force_max[SHOULDER]  # [N m] at the joint
     friction = physics.friction[SHOULDER]
-    eta = rig.model.ax12a["efficiency"]
     sags = {}
     for slope, margin in ((8, 0), (32, 1), (128, 1), (32, 12)):
         servo.put(CT.CW_COMPLIANCE_SLOPE, slope)
@@ -145,10 +143,10 @@ def test_the_compliance_registers_set_the_sag_under_gravity(rig):
         error = abs(servo.get(CT.GOAL_POSITION) - rig.ticks(SHOULDER))
         p = servo.get(CT.PUNCH) / 1023
         band = [margin + slope * ((g / stall) - p) / (1 - p)
-                for g in (eta ** 2 * (gravity - friction), gravity + friction)]
+                for g in (gravity - friction, gravity + friction)]
         assert band[0] - 0.5 <= error <= band[1] + 0.5, (slope, margin, error, band)
         sags[slope, margin] = error
-    assert sags[128, 1] > 2 * sags[8, 0]
+    assert sags[128, 1] > 3 * sags[32, 1] > 9 * sags[8, 0] / 1.5
 
 
 def test_a_goal_inside_the_margin_does_not_move_the_servo(rig):
@@ -184,13 +182,11 @@ def test_the_punch_is_the_least_torque_outside_the_margin(rig):
 # -- gear friction --------------------------------------------------------------------------
 def test_back_driven_gears_lose_the_efficiency_again():
     eta = 0.5
-    motor = np.array([1.0, 1.0, -2.0, 1.0, 0.0, 1.0])
-    velocity = np.array([2.0, -2.0, 3.0, 1e-4, -1.0, 0.0])
-    push = np.array([0.0, 0.0, 0.0, 0.5, 0.0, -0.5])  # at rest: the motor wins, the load wins
-    extra = braking_friction(motor, velocity, eta, 1e-3, push)
-    # motoring: none; braking: |tau|/eta^2 - |tau|; at rest, motoring: none; no torque: none;
-    # at rest with the load pushing back: the gears hold
-    assert extra.tolist() == [0.0, 3.0, 6.0, 0.0, 0.0, 3.0]
+    motor = np.array([1.0, 1.0, -2.0, 1.0, 0.0])
+    velocity = np.array([2.0, -2.0, 3.0, -1e-4, -1.0])
+    extra = braking_friction(motor, velocity, eta, still=1e-3)
+    # motoring: none; braking: |tau|/eta^2 - |tau|; braking at rest: none; no torque: none
+    assert extra.tolist() == [0.0, 3.0, 6.0, 0.0, 0.0]
 
 
 def base_step(rig, ticks):

@@ -27,7 +27,7 @@ import numpy as np
 from .control_table import DIRECTION_BIT, LOAD_UNIT, SPEED_UNIT_RPM, ControlTable as CT, ErrorBit
 from .emu_drive import DriveRegisters, braking_friction, drive_torque
 from .servo_map import model_numeric
-from .units import rad_s_to_rpm, units_to_speed
+from .units import rad_s_to_rpm, rpm_to_rad_s, units_to_speed
 
 __all__ = ["ArmPhysics", "COOLING_TIME"]
 
@@ -36,6 +36,8 @@ _MAX_LAG = 0.25  # [s] of simulated time caught up at once; more is dropped (the
 _SATURATED = 0.98  # fraction of the force limit counted as stalled
 _TURNING = 2  # [units of 0.111 rpm] a horn faster than this is turning (Moving stays 1) ...
 _MOVING_HOLD = 0.05  # [s] ... and for this long after, so a swing's reversal is no arrival
+_GEARS_AT_REST = 10  # [units of 0.111 rpm] slower than this the gears lose the model's friction
+# only: a loaded servo then settles onto its compliance curve within a second, not creeping
 
 
 class ArmPhysics:
@@ -85,7 +87,7 @@ class ArmPhysics:
         self.drive = DriveRegisters(7)
         self.efficiency = float(model.ax12a["efficiency"])
         self.friction = self.mj.dof_frictionloss[self.dadr].copy()
-        self.still = _TURNING * SPEED_UNIT_RPM * 2 * math.pi / 60 / self.reduction  # [rad/s]
+        self.still = rpm_to_rad_s(_GEARS_AT_REST * SPEED_UNIT_RPM) / self.reduction  # [rad/s]
         self.setpoint = self.coords()
         self.goal = self.setpoint.copy()
         self.speed_limit = np.full(7, self.no_load) / self.reduction
@@ -194,9 +196,8 @@ class ArmPhysics:
         tau = self.direction * drive_torque(self.drive, self._ticks * (setpoint - q))
         d.ctrl[self._u] = self.length0 + self.scale * q + tau / self.kp
         motor = d.qfrc_actuator[self._v] + self._on * d.qfrc_damper[self._v]
-        push = motor - d.qfrc_bias[self._v]  # the last step's motor and gravity (no contact)
         m.dof_frictionloss[self._v] = self.friction + braking_friction(
-            motor, d.qvel[self._v], self.efficiency, self.still, push)
+            motor, d.qvel[self._v], self.efficiency, self.still)
         self._mujoco.mj_step(m, d)
         if self.hold is not None:
             self.data.qpos[self.qadr] = self.hold

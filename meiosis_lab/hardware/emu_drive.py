@@ -98,22 +98,19 @@ def drive_torque(regs: DriveRegisters, error_ticks):
     return np.where(regs.wheel, regs.wheel_torque, joint) if regs.any_wheel else joint
 
 
-def braking_friction(motor, velocity, efficiency: float, still, push):
+def braking_friction(motor, velocity, efficiency: float, still):
     """Extra gear friction of back-driven servos (same units as ``motor``), >= 0.
 
-    A servo is back-driven when its joint moves against its motor's torque or, at rest, when
-    the other torques on the joint would move it that way. Its own torque never back-drives it,
-    so an unloaded servo cannot stick; a loaded one holds between the torque that lifts its
-    load and the ``eta**2`` share of it that lets the load down (the gears' hysteresis).
+    A servo is back-driven while its joint moves against its motor's torque. At rest (at or
+    below ``still``) only the model's friction acts: MuJoCo's friction is soft, so a load held
+    by the gears alone would creep; a loaded servo therefore settles where its compliance
+    curve holds the load, and its own torque never sticks it.
 
     Args:
         motor: the torque each servo's motor makes at its joint (command + back-EMF damping).
         velocity: each joint's velocity.
         efficiency: the gearbox efficiency ``eta`` (0..1].
         still: speeds at or below which a joint counts as at rest.
-        push: at rest, the net torque on each joint without friction (motor + load).
     """
-    moving = np.abs(velocity) > still
-    way = np.where(moving, velocity, push)  # where the joint goes, or would go
-    braking = np.multiply(motor, way) < 0
+    braking = (np.multiply(motor, velocity) < 0) & (np.abs(velocity) > still)
     return np.where(braking, (1.0 / efficiency ** 2 - 1.0) * np.abs(motor), 0.0)
