@@ -196,8 +196,9 @@ class ArmPhysics:
         tau = self.direction * drive_torque(self.drive, self._ticks * (setpoint - q))
         d.ctrl[self._u] = self.length0 + self.scale * q + tau / self.kp
         motor = d.qfrc_actuator[self._v] + self._on * d.qfrc_damper[self._v]
+        net = motor - d.qfrc_bias[self._v]  # what the motor does beyond holding the load
         m.dof_frictionloss[self._v] = self.friction + braking_friction(
-            motor, d.qvel[self._v], self.efficiency, self.still)
+            net, d.qvel[self._v], self.efficiency, self.still)
         self._mujoco.mj_step(m, d)
         if self.hold is not None:
             self.data.qpos[self.qadr] = self.hold

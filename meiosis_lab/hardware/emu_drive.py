@@ -101,16 +101,20 @@ def drive_torque(regs: DriveRegisters, error_ticks):
 def braking_friction(motor, velocity, efficiency: float, still):
     """Extra gear friction of back-driven servos (same units as ``motor``), >= 0.
 
-    A servo is back-driven while its joint moves against its motor's torque. At rest (at or
-    below ``still``) only the model's friction acts: MuJoCo's friction is soft, so a load held
-    by the gears alone would creep; a loaded servo therefore settles where its compliance
-    curve holds the load, and its own torque never sticks it.
+    A servo is back-driven while its joint moves against its motor's torque. The loss is
+    counted on the part of that torque which brakes the joint's motion, ``motor`` less what
+    holds the static load: the load itself is left to the compliance curve (MuJoCo's friction
+    is soft, so a load held by the gears would creep on after the servo stopped; a loaded servo
+    settles where the e-manual's curve holds it, as before). At rest (at or below ``still``)
+    only the model's friction acts, so a servo's own torque never sticks it.
 
     Args:
-        motor: the torque each servo's motor makes at its joint (command + back-EMF damping).
+        motor: the braking torque each servo's motor makes at its joint (command + back-EMF
+            damping, less the load it holds).
         velocity: each joint's velocity.
         efficiency: the gearbox efficiency ``eta`` (0..1].
         still: speeds at or below which a joint counts as at rest.
     """
     braking = (np.multiply(motor, velocity) < 0) & (np.abs(velocity) > still)
     return np.where(braking, (1.0 / efficiency ** 2 - 1.0) * np.abs(motor), 0.0)
+
