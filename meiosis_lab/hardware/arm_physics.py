@@ -8,8 +8,8 @@ output), at most the torque-limit register's share of the stall torque (zero wit
 the joint goes limp); the model's position actuator applies that torque. A back-driven servo
 loses more in its gears (``emu_drive.braking_friction``, from the model's efficiency). The
 stall torque and the no-load speed scale with the supply voltage (a DC motor), which is
-settable: outside the min/max voltage limits it raises the input-voltage alarm. The present position,
-speed and load registers are read off the simulation through the same ``ServoJoint``
+settable: outside the min/max voltage limits it raises the input-voltage alarm. The present
+position, speed and load registers are read off the simulation through the same ``ServoJoint``
 conversions the real arm uses, with the emulated arm's own calibration (how its servos are
 mounted), which the driver under test does not see.
 
