@@ -277,22 +277,22 @@ class Teach(LiveArm, WaypointList):
         return moved
 
     def _on_joint(self, change) -> None:
-        if self._busy:
-            return
-        moved = self._changed(self.joints, self._shown_joints)
-        if moved:
-            q = self.goal.copy()
-            q[moved] = np.radians([self.joints[k].value for k in moved])
-            self._command(q)
+        self._on_row(self.joints, self._shown_joints, self.goal, np.radians, self._command)
 
     def _on_pose(self, change) -> None:
+        self._on_row(self.pose, self._shown_pose, self.vector, np.asarray, self.move_to)
+
+    def _on_row(self, widgets, shown, state, unit, move) -> None:
+        """A person changed one of a row of six widgets (the joint sliders [deg] or the pose
+        boxes [mm, deg]): the changed entries of ``state``, converted by ``unit`` to the state's
+        units, go to ``move``; echoes change nothing."""
         if self._busy:
             return
-        moved = self._changed(self.pose, self._shown_pose)
+        moved = self._changed(widgets, shown)
         if moved:
-            vector = self.vector.copy()
-            vector[moved] = [self.pose[k].value for k in moved]
-            self.move_to(vector)
+            target = np.array(state, dtype=float)
+            target[moved] = unit([widgets[k].value for k in moved])
+            move(target)
 
     def _on_gripper(self, change) -> None:
         if not self._busy and self._changed([self.gripper], [self._shown_width]):
