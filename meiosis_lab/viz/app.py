@@ -8,6 +8,15 @@ protocol, and needs nothing but the ``voila`` package (pinned in ``environment.t
 ``lab`` extra). Like the 3-D viewer, it listens on 127.0.0.1 only: the pendant moves a real arm,
 so no other computer on the network may reach it.
 
+**Every page visit gets its own kernel** (and, with ``--emulated``, its own emulated bus, a child
+of that kernel that exits with it). Closing the page shuts its kernel down (Voilà's page sends
+a shutdown beacon on ``beforeunload``); a page that never says goodbye (a killed browser, a lid
+closed, a dropped network) would leave its kernel running, so jupyter-server's **kernel culler**
+is on: a kernel with no page connected and no activity for ``--cull-after`` seconds (default
+``CULL_AFTER``) is shut down, checked every ``cull_interval(...)`` seconds. A connected page is
+never culled (``cull_connected=False``), nor a kernel running code (``cull_busy=False``); a live
+arm that moves sends widget updates, which count as activity, so a replay is not cut short.
+
 The arm is chosen by the environment variable ``MEIOSIS_TEACH_ARM`` that this command sets for
 the kernel: a serial port (the real arm), ``emulated`` (the emulated servo bus, started in the
 kernel and stopped with it), or empty (the simulated arm).
@@ -17,10 +26,12 @@ from __future__ import annotations
 
 import os
 import pathlib
+import signal
 import subprocess
 import sys
 import tempfile
 
+from ..checks import as_number
 from ..errors import MeiosisError
 
 __all__ = ["ARM_VARIABLE", "HOST", "add_arguments", "app_notebook", "connect", "run"]
@@ -28,6 +39,7 @@ __all__ = ["ARM_VARIABLE", "HOST", "add_arguments", "app_notebook", "connect", "
 ARM_VARIABLE = "MEIOSIS_TEACH_ARM"
 HOST = "127.0.0.1"
 DEFAULT_PORT = 8866  # [tcp] Voilà's own default
+CULL_AFTER = 60  # [s] a kernel with no page and no activity this long is shut down
 
 _CELLS = [
     "import os\nos.environ.setdefault('MUJOCO_GL', 'egl')\n"
@@ -75,12 +87,23 @@ def add_arguments(parser) -> None:
     parser.add_argument("--http-port", type=int, default=DEFAULT_PORT,
                         help=f"the web page's port on {HOST} (default {DEFAULT_PORT})")
     parser.add_argument("--no-browser", action="store_true", help="do not open a browser")
+    parser.add_argument("--cull-after", type=int, default=CULL_AFTER, metavar="SECONDS",
+                        help="shut down a pendant whose page is gone after this many idle "
+                             f"seconds (default {CULL_AFTER})")
+
+
+def cull_interval(cull_after: int) -> int:
+    """How often [s] the culler looks: a quarter of ``cull_after`` [s], from 1 to 10 s."""
+    return int(min(10, max(1, cull_after // 4)))
 
 
 def command(args, notebook) -> list[str]:
     """The Voilà command line for ``args``, bound to 127.0.0.1."""
     line = [sys.executable, "-m", "voila", str(notebook), f"--Voila.ip={HOST}",
-            f"--port={args.http_port}", "--Voila.port_retries=0", "--show_tracebacks=True"]
+            f"--port={args.http_port}", "--Voila.port_retries=0", "--show_tracebacks=True",
+            f"--MappingKernelManager.cull_idle_timeout={args.cull_after}",
+            f"--MappingKernelManager.cull_interval={cull_interval(args.cull_after)}",
+            "--MappingKernelManager.cull_connected=False", "--MappingKernelManager.cull_busy=False"]
     if args.no_browser:
         line.append("--no-browser")
     return line
@@ -94,13 +117,26 @@ def run(args) -> int:
         raise MeiosisError("the teach app needs Voilà: pip install 'meiosis-lab[lab]'.")
     if not 0 <= args.http_port <= 65535:
         raise MeiosisError(f"--http-port {args.http_port} is not a port; give 1024..65535.")
+    as_number("--cull-after", args.cull_after, "a time [s] (default 60)", low=1, high=86400)
     env = dict(os.environ, MEIOSIS_TEACH_ARM="emulated" if args.emulated else (args.port or ""))
     env.setdefault("MUJOCO_GL", "egl")
     with tempfile.TemporaryDirectory(prefix="meiosis-teach-") as folder:
         notebook = app_notebook(folder)
         print(f"meiosis-lab teach: the pendant at http://{HOST}:{args.http_port}/ "
               f"(Ctrl+C stops it)", flush=True)
-        try:
-            return subprocess.call(command(args, notebook), env=env, cwd=folder)
-        except KeyboardInterrupt:
-            return 0
+        return _serve(command(args, notebook), env, folder)
+
+
+def _serve(line: list[str], env: dict, folder: str) -> int:
+    """Run Voilà until it ends; Ctrl+C or a SIGTERM to this command stops it with SIGTERM, on
+    which Voilà shuts every kernel (and so every emulated bus) down before it exits."""
+    proc = subprocess.Popen(line, env=env, cwd=folder)
+    previous = signal.signal(signal.SIGTERM, lambda signum, frame: proc.terminate())
+    try:
+        while True:
+            try:
+                return proc.wait()
+            except KeyboardInterrupt:
+                proc.terminate()
+    finally:
+        signal.signal(signal.SIGTERM, previous)
