@@ -9,8 +9,13 @@ return at once. A worker thread owns the arm and, every ``period`` [s] (the serv
    arm's speed limit ``v`` [rad/s] (``arm.path_bounds()``): ``c += clip(g - c, -v dt, v dt)``,
    and sends it with the arm's own non-blocking command (``RealArm.move_joints(c, wait=False)``,
    ``SimArm.advance(c, dt)``, else a plain ``move_joints``);
-3. reads the measured joints ``arm.q`` and hands ``(measured, commanded, error)`` to
+3. reads the measured joints ``arm.q`` and leaves ``(measured, commanded, error)`` for
    ``on_state``.
+
+``on_state`` (the pendant's view and widgets) runs in a second thread, on the newest state
+(latest wins): drawing waits on the meshcat server and the browser (a round trip each, 0.2 s
+and more on a busy machine), and the arm's loop must not wait on the view. No refusal is lost
+between two looks: one cleared before the view thread looked is handed over first.
 
 A goal reached and left alone for ``SETTLE`` seconds gets one blocking ``move_joints`` on an
 arm that streams without waiting (``RealArm``): its arrival corrects the servos' compliance sag,
@@ -57,9 +62,12 @@ class Streamer:
         self._goal, self._grip, self._halt, self._reached = None, None, False, None
         self._lock, self._jobs = threading.Lock(), queue.Queue()
         self._closed, self._idle = threading.Event(), threading.Event()
+        self._state, self._unseen, self._fresh = None, None, threading.Event()
         self._non_blocking = "wait" in inspect.signature(arm.move_joints).parameters
         self._thread = threading.Thread(target=self._run, name="meiosis-pendant", daemon=True)
+        self._view = threading.Thread(target=self._show, name="meiosis-pendant-view", daemon=True)
         self._thread.start()
+        self._view.start()
 
     # -- what the kernel calls (each returns at once) ---------------------------------------
     def goal(self, q) -> None:
@@ -109,8 +117,10 @@ class Streamer:
     def close(self) -> None:
         """Stop the worker (the arm is left as it is; ``arm.close()`` is the owner's call)."""
         self._closed.set()
-        if self._thread is not threading.current_thread():
-            self._thread.join(timeout=5)
+        self._fresh.set()
+        for thread in (self._thread, self._view):
+            if thread is not threading.current_thread():
+                thread.join(timeout=5)
 
     # -- the worker -------------------------------------------------------------------------
     def _run(self) -> None:
@@ -214,8 +224,27 @@ class Streamer:
         self._report()
 
     def _report(self) -> None:
-        if self.on_state is not None:
+        """Leave the newest state for the view thread (it never waits for the view)."""
+        with self._lock:
+            self._state = (self.measured.copy(), self.commanded.copy(), self.error)
+            self._unseen = self.error if self.error is not None else self._unseen
+        self._fresh.set()
+
+    def _show(self) -> None:
+        """The view thread: ``on_state`` on the newest state, each time there is a new one."""
+        while True:
+            self._fresh.wait()
+            if self._closed.is_set():
+                return
+            self._fresh.clear()
+            with self._lock:
+                state, unseen, self._unseen = self._state, self._unseen, None
+            if self.on_state is None or state is None:
+                continue
+            measured, commanded, error = state
             try:
-                self.on_state(self.measured.copy(), self.commanded.copy(), self.error)
-            except Exception:  # a broken display must not stop the arm's worker
+                if unseen is not None and unseen is not error:  # refused, then cleared
+                    self.on_state(measured, commanded, unseen)
+                self.on_state(measured, commanded, error)
+            except Exception:  # a broken display must not stop the view's thread
                 pass
