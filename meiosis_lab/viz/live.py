@@ -4,7 +4,8 @@ A mixin of ``teach.Teach`` (it uses the pendant's state, lock and widgets): ``_o
 the worker thread (``streamer.Streamer``) after each tick, draws the *measured* arm and the goal
 as a ghost where they differ by more than ``GHOST_AT``, keeps a refusal on screen until the next
 successful move, and, with the torque off, lets the goal follow the arm moved by hand (recorded
-every ``1 / rate`` seconds while teaching by hand). Replays run as one ``Arm.follow`` job.
+every ``1 / rate`` seconds while teaching by hand; a pose pushed past a joint limit is recorded
+at the limit and the pendant says so). Replays run as one ``Arm.follow`` job.
 """
 
 from __future__ import annotations
@@ -67,12 +68,17 @@ class LiveArm:
                 return
             self.waypoints = Waypoints()
             self._render_waypoints()
-            self._recording = [time.monotonic(), -np.inf]
+            self._recording = [time.monotonic(), -np.inf, 0, 0.0]
             self.set_torque(False)
         else:
-            self._recording = None
+            recording, self._recording = self._recording, None
             self.set_torque(True)
             self._render_waypoints()
+            if recording is not None and recording[2]:
+                past = np.degrees(recording[3])
+                self._say(f"{recording[2]} recorded poses were up to {past:.2f}° past a joint "
+                          "limit (the hand pushed the arm beyond it): they are recorded at the "
+                          "limit, so the replay stays inside it.")
 
     def _on_arm(self, measured, commanded, error) -> None:
         """After a worker tick: draw the measured arm and the ghost (only the worker draws a
@@ -109,11 +115,18 @@ class LiveArm:
             self.readout.value = readout_html(self)  # computed outside the lock
 
     def _record(self, measured) -> None:
-        start, last = self._recording
+        """Record ``measured`` [rad] (6,) if ``1 / rate`` s have passed since the last pose; a
+        pose a hand pushed past a joint limit is recorded at the limit, and counted."""
+        start, last = self._recording[:2]
         now = time.monotonic()
         if now - last >= 1.0 / self.rate - 1e-3:
+            inside = np.clip(measured, *self.model.limits.T)
+            past = float(np.abs(inside - measured).max())
+            if past > 0:
+                self._recording[2] += 1
+                self._recording[3] = max(self._recording[3], past)
             self._recording[1] = now
-            self.waypoints.add(measured, self.width, t=round(now - start, 3))
+            self.waypoints.add(inside, self.width, t=round(now - start, 3))
 
     def _torque_job(self, on: bool) -> None:
         if on:
