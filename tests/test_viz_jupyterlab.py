@@ -5,6 +5,7 @@ end: one counts the view's updates, one prints the kernel's state. The test runs
 Run menu, then types into the pendant's boxes as a person would.
 """
 
+import contextlib
 import os
 import pathlib
 import re
@@ -45,6 +46,14 @@ def lab(tmp_path_factory):
     nb = nbformat.read(LAB, as_version=4)
     nb.cells += [nbformat.v4.new_code_cell(COUNT), nbformat.v4.new_code_cell(STATE)]
     nbformat.write(nb, root / LAB.name)
+    with run_all_in_jupyterlab(root, LAB.name) as page:
+        yield page, root
+
+
+@contextlib.contextmanager
+def run_all_in_jupyterlab(root, name):
+    """JupyterLab on 127.0.0.1 serving ``root``, notebook ``name`` open in headless Chromium
+    and run from the Run menu (Run All Cells); yields the page, stops both after."""
     port = free_port()
     env = dict(os.environ, MUJOCO_GL="egl", JUPYTER_CONFIG_DIR=str(root / ".config"),
                JUPYTER_RUNTIME_DIR=str(root / ".runtime"))
@@ -53,32 +62,37 @@ def lab(tmp_path_factory):
          f"--ServerApp.port={port}", "--ServerApp.port_retries=0", f"--ServerApp.root_dir={root}",
          f"--IdentityProvider.token={TOKEN}", "--LabApp.news_url=", "--allow-root"],
         env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline:
-        try:
-            socket.create_connection(("127.0.0.1", port), 1).close()
-            break
-        except OSError:
-            time.sleep(0.5)
-    with playwright.sync_playwright() as pw:
-        browser = pw.chromium.launch(executable_path=CHROMIUM, args=ARGS)
-        page = browser.new_page(viewport={"width": 1400, "height": 1000})
-        page.goto(f"http://127.0.0.1:{port}/lab/tree/{LAB.name}?token={TOKEN}", timeout=120_000)
-        page.wait_for_selector(".jp-Notebook", timeout=120_000)
-        time.sleep(2)
-        dialog = page.locator(".jp-Dialog button.jp-mod-accept")
-        if dialog.count():
-            dialog.first.click()
-        page.locator(".lm-MenuBar-itemLabel", has_text="Run").first.click()
-        page.locator(".lm-Menu-itemLabel", has_text="Run All Cells").first.click()
-        wait_idle(page)
-        yield page, root
-        browser.close()
-    os.killpg(proc.pid, signal.SIGTERM)
-    proc.wait(timeout=30)
+    try:
+        deadline = time.monotonic() + 300  # a busy machine imports JupyterLab slowly
+        while time.monotonic() < deadline:
+            try:
+                socket.create_connection(("127.0.0.1", port), 1).close()
+                break
+            except OSError:
+                time.sleep(0.5)
+        with playwright.sync_playwright() as pw:
+            browser = pw.chromium.launch(executable_path=CHROMIUM, args=ARGS)
+            try:
+                page = browser.new_page(viewport={"width": 1400, "height": 1000})
+                page.goto(f"http://127.0.0.1:{port}/lab/tree/{name}?token={TOKEN}",
+                          timeout=300_000)
+                page.wait_for_selector(".jp-Notebook", timeout=300_000)
+                time.sleep(2)
+                dialog = page.locator(".jp-Dialog button.jp-mod-accept")
+                if dialog.count():
+                    dialog.first.click()
+                page.locator(".lm-MenuBar-itemLabel", has_text="Run").first.click()
+                page.locator(".lm-Menu-itemLabel", has_text="Run All Cells").first.click()
+                wait_idle(page)
+                yield page
+            finally:
+                browser.close()
+    finally:
+        os.killpg(proc.pid, signal.SIGTERM)
+        proc.wait(timeout=30)
 
 
-def wait_idle(page, timeout=240):
+def wait_idle(page, timeout=600):
     time.sleep(2)
     page.wait_for_selector(".jp-Notebook-ExecutionIndicator[data-status='idle']",
                            timeout=timeout * 1000)
@@ -92,17 +106,22 @@ def pendant(page):
     return box
 
 
-def state(page):
-    """Run the last cell (the kernel's state) and parse its output."""
+def run_last_cell(page, marker: str) -> str:
+    """Run the last cell holding ``marker`` (at the notebook's end) and return its text."""
     page.locator(".jp-WindowedPanel-outer").first.evaluate("e => e.scrollTop = e.scrollHeight")
     time.sleep(1.5)  # the notebook draws the cells now on screen
-    cell = page.locator(".jp-CodeCell", has_text="print('STATE'").last
+    cell = page.locator(".jp-CodeCell", has_text=marker).last
     cell.scroll_into_view_if_needed()
     cell.locator(".jp-InputArea-editor").click()
     page.keyboard.press("Shift+Enter")
     wait_idle(page)
     time.sleep(1)
-    text = cell.inner_text()
+    return cell.inner_text()
+
+
+def state(page):
+    """Run the last cell (the kernel's state) and parse its output."""
+    text = run_last_cell(page, "print('STATE'")
     match = re.search(r"STATE (\d+) (\S+) (\S+) '(.*)' \[(.*)\]", text)
     assert match, text
     n, box, vector, message, q = match.groups()
