@@ -141,7 +141,8 @@ def test_a_closed_page_ends_its_kernel_and_its_emulator(app):
                 seen_emulators |= emulators
                 page.close(run_before_unload=goodbye)
                 # the beacon ends it at once; the culler within CULL_AFTER + its interval
-                gone = until(lambda: not alive(seen_kernels | seen_emulators), 4 * CULL_AFTER + 60)
+                gone = until(lambda: not alive(seen_kernels | seen_emulators),
+                             4 * CULL_AFTER + 60)
                 assert gone, f"still running after the page closed (goodbye={goodbye}): " \
                              f"{alive(seen_kernels | seen_emulators)}"
         finally:
