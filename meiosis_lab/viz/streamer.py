@@ -63,6 +63,7 @@ class Streamer:
         self._lock, self._jobs = threading.Lock(), queue.Queue()
         self._closed, self._idle = threading.Event(), threading.Event()
         self._state, self._unseen, self._fresh = None, None, threading.Event()
+        self._reported = self._shown = 0  # states left for the view thread, and shown by it
         self._non_blocking = "wait" in inspect.signature(arm.move_joints).parameters
         self._thread = threading.Thread(target=self._run, name="meiosis-pendant", daemon=True)
         self._view = threading.Thread(target=self._show, name="meiosis-pendant-view", daemon=True)
@@ -101,8 +102,9 @@ class Streamer:
         return not self._idle.is_set()
 
     def wait(self, timeout: float = 30.0, tolerance: float | None = None) -> bool:
-        """Block until the goal is sent and the jobs are done, and (given ``tolerance`` [rad])
-        until every measured joint is within it of the commanded point; False on ``timeout`` [s].
+        """Block until the goal is sent and the jobs are done, (given ``tolerance`` [rad]) until
+        every measured joint is within it of the commanded point, and until the view thread has
+        shown the state of that moment; False on ``timeout`` [s].
         For scripts and tests: the pendant itself never waits."""
         deadline = time.monotonic() + timeout
 
@@ -112,14 +114,19 @@ class Streamer:
 
         while busy() and time.monotonic() < deadline:
             time.sleep(self.period)
-        return not busy()
+        if busy():
+            return False
+        reported = self._reported  # and the view has shown the state of that moment
+        while self._shown < reported and time.monotonic() < deadline:
+            time.sleep(self.period)
+        return self._shown >= reported
 
     def close(self) -> None:
         """Stop the worker (the arm is left as it is; ``arm.close()`` is the owner's call)."""
         self._closed.set()
-        self._fresh.set()
-        for thread in (self._thread, self._view):
+        for thread in (self._thread, self._view):  # the worker first: the view shows its last
             if thread is not threading.current_thread():
+                self._fresh.set()
                 thread.join(timeout=5)
 
     # -- the worker -------------------------------------------------------------------------
@@ -228,23 +235,26 @@ class Streamer:
         with self._lock:
             self._state = (self.measured.copy(), self.commanded.copy(), self.error)
             self._unseen = self.error if self.error is not None else self._unseen
+            self._reported += 1
         self._fresh.set()
 
     def _show(self) -> None:
         """The view thread: ``on_state`` on the newest state, each time there is a new one."""
         while True:
-            self._fresh.wait()
-            if self._closed.is_set():
-                return
+            if not self._fresh.wait(0.1):
+                if self._closed.is_set() and not self._thread.is_alive():
+                    return  # closed, and the worker's last state shown
+                continue
             self._fresh.clear()
             with self._lock:
                 state, unseen, self._unseen = self._state, self._unseen, None
-            if self.on_state is None or state is None:
-                continue
-            measured, commanded, error = state
-            try:
-                if unseen is not None and unseen is not error:  # refused, then cleared
-                    self.on_state(measured, commanded, unseen)
-                self.on_state(measured, commanded, error)
-            except Exception:  # a broken display must not stop the view's thread
-                pass
+                number = self._reported
+            if self.on_state is not None and state is not None:
+                measured, commanded, error = state
+                try:
+                    if unseen is not None and unseen is not error:  # refused, then cleared
+                        self.on_state(measured, commanded, unseen)
+                    self.on_state(measured, commanded, error)
+                except Exception:  # a broken display must not stop the view's thread
+                    pass
+            self._shown = number
