@@ -40,6 +40,7 @@ __all__ = ["PERIOD", "Streamer"]
 
 PERIOD = 0.02  # [s] one tick: the rate RealArm streams goals at
 SETTLE = 0.3  # [s] a goal left alone this long gets one blocking move, which corrects sag
+VIEW_PERIOD = 1 / 30  # [s] the view is drawn at most this often: the worker keeps the GIL
 
 
 class Streamer:
@@ -246,6 +247,7 @@ class Streamer:
                     return  # closed, and the worker's last state shown
                 continue
             self._fresh.clear()
+            started = time.monotonic()
             with self._lock:
                 state, unseen, self._unseen = self._state, self._unseen, None
                 number = self._reported
@@ -258,3 +260,4 @@ class Streamer:
                 except Exception:  # a broken display must not stop the view's thread
                     pass
             self._shown = number
+            self._closed.wait(max(0.0, VIEW_PERIOD - (time.monotonic() - started)))
