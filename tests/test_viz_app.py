@@ -21,6 +21,8 @@ playwright = pytest.importorskip("playwright.sync_api")
 psutil = pytest.importorskip("psutil")
 Image = pytest.importorskip("PIL.Image")
 
+from tests.test_viz_jupyterlab import wait_for_port  # noqa: E402
+
 CHROMIUM = "/usr/bin/chromium"
 ARGS = ["--no-sandbox", "--disable-gpu", "--use-gl=swiftshader", "--enable-unsafe-swiftshader"]
 ACCENT = np.array([0.96, 0.47, 0.12]) * 255  # the model's orange PLA parts
@@ -44,13 +46,7 @@ def app(tmp_path):
                              "--cull-after", str(CULL_AFTER)], env=env,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                             start_new_session=True)
-    deadline = time.monotonic() + 90
-    while time.monotonic() < deadline:
-        try:
-            socket.create_connection(("127.0.0.1", port), 1).close()
-            break
-        except OSError:
-            time.sleep(0.5)
+    wait_for_port(port, 300)  # a busy machine starts Voilà slowly
     yield proc, port
     os.killpg(proc.pid, signal.SIGTERM)
     proc.wait(timeout=30)
