@@ -1,6 +1,7 @@
 # MEIOSIS Lab: `make lab` and `make test` set everything up from scratch on a machine with Python 3.11.
 # make lab   the classroom set (environment.txt) and the kit, then JupyterLab on lab 00 in work/
-# make test  adds the development set (environment-dev.txt, the kit editable), then every test
+# make test  adds the development set (environment-dev.txt, the kit editable), then ruff and mypy
+#            (make check), then every test
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
@@ -9,7 +10,7 @@ PIP    := $(BIN)/python -m pip install --no-compile --progress-bar on
 KIT    := $(shell find meiosis_lab models notebooks assignments -type f -not -path '*/__pycache__/*' \
                  -not -path '*/.ipynb_checkpoints/*' 2>/dev/null)
 
-.PHONY: setup lab-setup test lab bench demo clean
+.PHONY: setup lab-setup check test lab bench demo clean
 
 setup: $(VENV)/.dev
 lab-setup: $(VENV)/.kit
@@ -39,7 +40,14 @@ $(VENV)/.dev: $(VENV)/.lab environment-dev.txt pyproject.toml setup.py
 		$(VENV)/etc/jupyter/jupyter_server_config.d/meiosis_lab.json
 	touch $@ $(VENV)/.kit
 
-test: $(VENV)/.dev
+# lint, format and types (configured in pyproject.toml); `make test` runs them first
+LINTED := meiosis_lab tests benchmarks
+check: $(VENV)/.dev
+	$(BIN)/ruff check $(LINTED)
+	$(BIN)/ruff format --check $(LINTED)
+	$(BIN)/mypy meiosis_lab
+
+test: $(VENV)/.dev check
 	MUJOCO_GL=egl $(BIN)/python -m pytest tests notebooks $(wildcard assignments) $(wildcard instructor/answer_keys) --nbval-lax -p no:cacheprovider
 
 lab: $(VENV)/.kit
