@@ -230,7 +230,7 @@ def check_path(t, q, limits, speed):
     lo, hi = np.asarray(limits, dtype=float).T
     over = np.maximum(lo - q, q - hi)
     if np.any(over > 1e-9):
-        k, j = np.unravel_index(int(np.argmax(over)), over.shape)
+        k, j = map(int, np.unravel_index(int(np.argmax(over)), over.shape))
         raise JointLimitError(
             f"joint {j + 1}: {math.degrees(q[k, j]):.2f} deg at t = {t[k]:.3f} s is outside its "
             f"limits {math.degrees(lo[j]):.1f} to {math.degrees(hi[j]):.1f} deg by "
@@ -239,7 +239,7 @@ def check_path(t, q, limits, speed):
     if len(t) > 1:
         ratio = np.abs(np.diff(q, axis=0)) / dt[:, None] / speed
         if ratio.max() > 1 + 1e-6:
-            k, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
+            k, j = map(int, np.unravel_index(int(np.argmax(ratio)), ratio.shape))
             raise SpeedLimitError(
                 f"joint {j + 1} would turn at {ratio[k, j] * speed[j]:.3f} rad/s between "
                 f"t = {t[k]:.3f} and {t[k + 1]:.3f} s, over its limit {speed[j]:.3f} rad/s; "

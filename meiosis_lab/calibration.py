@@ -25,6 +25,7 @@ from __future__ import annotations
 import dataclasses
 import os
 import pathlib
+import sys
 import tempfile
 
 import numpy as np
@@ -297,10 +298,10 @@ def save(calibration: Calibration, path) -> pathlib.Path:
 
 def load(path) -> Calibration:
     """Read a calibration TOML written by ``save``; ``InputError`` names what is missing."""
-    try:
+    if sys.version_info >= (3, 11):
         import tomllib
-    except ImportError:  # Python < 3.11
-        import tomli as tomllib  # type: ignore[no-redef]
+    else:  # Python 3.10
+        import tomli as tomllib
     path = as_path("path", path)
     try:
         doc = tomllib.loads(path.read_text())

@@ -16,6 +16,7 @@ import math
 import os
 import pathlib
 import sys
+import types
 import warnings
 
 import numpy as np
@@ -159,7 +160,8 @@ def as_instance(name: str, value, kind, expects: str, allow_none: bool = False):
 def _caller_level() -> int:
     """The ``stacklevel`` of the first frame outside the package, so warnings point at the
     student's line."""
-    frame, level = sys._getframe(1), 1
+    frame: types.FrameType | None = sys._getframe(1)
+    level = 1
     while frame is not None and frame.f_code.co_filename.startswith(_PACKAGE):
         frame, level = frame.f_back, level + 1
     return level

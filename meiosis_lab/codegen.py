@@ -263,7 +263,7 @@ class Program:
         return needed
 
     def _branch_dependence(self):
-        depends = {}
+        depends: dict[object, set[object]] = {}  # symbol -> the branch symbols it depends on
         for symbol, expr in self.assignments:
             deps = {s for s in expr.free_symbols if s in self.branches}
             for s in expr.free_symbols:

@@ -74,7 +74,7 @@ def dynamic_numbers(model: ArmModel, fingers=None) -> dict:
     data.qpos[ids] = values
     mujoco.mj_kinematics(mj, data)
     links = [mj.body(b).id for b in _BODIES]
-    owner = {}
+    owner: dict[int, list[int]] = {}  # link body -> the bodies welded to it
     for b in range(1, mj.nbody):
         a = b
         while a and a not in links:
@@ -91,9 +91,9 @@ def dynamic_numbers(model: ArmModel, fingers=None) -> dict:
             parts.append((mj.body_mass[b], R.T @ (data.xipos[b] - origin),
                           Rb @ np.diag(mj.body_inertia[b]) @ Rb.T))
         m = sum(p[0] for p in parts)
-        c = sum(p[0] * p[1] for p in parts) / m
-        inertia = sum(I + mb * ((cb - c) @ (cb - c) * np.eye(3) - np.outer(cb - c, cb - c))
-                      for mb, cb, I in parts)
+        c = np.sum([p[0] * p[1] for p in parts], axis=0) / m
+        inertia = np.sum([I + mb * ((cb - c) @ (cb - c) * np.eye(3) - np.outer(cb - c, cb - c))
+                          for mb, cb, I in parts], axis=0)
         scale = np.trace(inertia)
         numbers[f"m{i}"] = float(m)
         for k, axis in enumerate("xyz"):

@@ -65,8 +65,8 @@ class Kinematics:
         if q.ndim == 1:
             out = np.array(self.math.fk_jac(*q.tolist()))
             return out[:3], out[3:12].reshape(3, 3), out[12:].reshape(6, 6)
-        out = np.broadcast_arrays(*self.np.fk_jac(*np.moveaxis(q, -1, 0)))
-        out = np.stack(out, axis=-1)
+        parts = np.broadcast_arrays(*self.np.fk_jac(*np.moveaxis(q, -1, 0)))
+        out = np.stack(parts, axis=-1)
         shape = q.shape[:-1]
         return out[..., :3], out[..., 3:12].reshape(shape + (3, 3)), out[..., 12:].reshape(shape + (6, 6))
 
@@ -173,7 +173,8 @@ class Kinematics:
                 f"{near * 1e3:.1f} to {far * 1e3:.1f} mm from it). Move the target closer "
                 f"to the arm's working shell." + aim
                 + _also(millimetres_hint(p, self._shoulder(), self._reach())))
-        best, worst = None, None
+        best: tuple[np.ndarray, np.ndarray] | None = None
+        worst = np.inf
         for row in rows:
             # each angle at the whole-turn shift nearest to its range
             q = np.array(row[:6])
@@ -183,6 +184,7 @@ class Kinematics:
             q, over = shifted[k, range(6)], excess[k, range(6)]
             if best is None or over.sum() < worst:
                 best, worst = (q, over), over.sum()
+        assert best is not None  # rows is not empty: its first row was read above
         q, over = best
         j = int(np.argmax(over))
         n_more = int(np.count_nonzero(over)) - 1

@@ -69,7 +69,9 @@ class Server:
 
     def __init__(self, path: str, seed: int, names, uid: int | None = None, mode: int = 0o600):
         self.path, self.seed, self.names = path, seed, set(names)
-        self.records, self.report, self._lock = {}, None, threading.Lock()
+        self.records: dict[str, dict] = {}
+        self.report: str | None = None
+        self._lock = threading.Lock()
         self._sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
         self._sock.bind(path)
         if uid is not None:
@@ -112,7 +114,7 @@ class Server:
             with self._lock:
                 self.report = str(message.get("xml", ""))[:MAX_REPORT]
             return {"ok": True}
-        if name not in self.names:
+        if not isinstance(name, str) or name not in self.names:
             return {"error": f"no check {str(name)[:40]!r} in this assignment"}
         check = CHECKS[name]
         if op == "inputs":

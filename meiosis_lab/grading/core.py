@@ -124,7 +124,7 @@ class Check:
     points: int
     draw: Callable
     judge: Callable
-    encode: Callable = None
+    encode: Callable | None = None
     time_limit: float = 10.0
 
     def inputs(self, seed_value: int) -> list:
@@ -172,7 +172,7 @@ class Check:
                 return partial.points, str(partial)
         return worst
 
-    def score(self, seed_value: int, outputs: list) -> tuple[int, str | None]:
+    def score(self, seed_value: int, outputs: object) -> tuple[int, str | None]:
         """Judge recorded ``outputs`` against the reference: the points earned and the reason
         (``None`` if fully right), by the same rule as ``evaluate``."""
         inputs, worst = self.inputs(seed_value), None

@@ -138,8 +138,8 @@ def _uncovered(target, ink, step: float = 5e-4) -> np.ndarray:
     for a, b in zip(target[:-1], target[1:]):
         n = max(1, int(np.ceil(np.linalg.norm(b - a) / step)))
         samples.append(a + (b - a) * (np.arange(1, n + 1) / n)[:, None])
-    samples = np.concatenate(samples)
-    return np.array([np.min(np.linalg.norm(ink - x, axis=1)) for x in samples]) * 1e3
+    points = np.concatenate(samples)
+    return np.array([np.min(np.linalg.norm(ink - x, axis=1)) for x in points]) * 1e3
 
 
 def _width(points) -> float:

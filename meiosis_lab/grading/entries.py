@@ -33,13 +33,14 @@ def open_regular(path) -> int:
     return fd
 
 
-def _in_folder(folder: str, assignment: str):
+def _in_folder(folder: str, assignment: str) -> tuple[str | None, str | None]:
     """(notebook path or None, problem) of a student's folder."""
     try:
         names = sorted(os.listdir(folder))
     except OSError as error:
         return None, f"the folder cannot be read ({error.strerror})"
-    books, odd = [], []
+    books: list[tuple[str, int]] = []
+    odd: list[tuple[str, int]] = []
     for name in names:
         if not name.endswith(".ipynb") or name.startswith("."):
             continue
@@ -62,12 +63,12 @@ def find_submissions(folder, assignment: str) -> list:
     ``student`` is printable text (undecodable bytes and control characters escaped).
     """
     folder = os.fspath(folder)
-    found = []
+    found: list[tuple[str, str, str | None, str | None]] = []
     for raw in sorted(os.listdir(folder), key=os.fsencode):
         path = os.path.join(folder, raw)
         name = display_name(raw)
         mode = os.lstat(path).st_mode
-        key, notebook, problem = name, None, None
+        key, notebook, problem = name, None, None  # student, notebook path, what is wrong
         if raw.startswith("."):
             problem = "a hidden entry (its name starts with a dot): not graded; rename it if it is a submission"
         elif stat.S_ISDIR(mode):
@@ -78,9 +79,9 @@ def find_submissions(folder, assignment: str) -> list:
             key, notebook = display_name(raw[:-len(".ipynb")]), path
         else:
             problem = "not a notebook (.ipynb): not graded"
-        found.append([key, name + ("/" if stat.S_ISDIR(mode) else ""), notebook, problem])
+        found.append((key, name + ("/" if stat.S_ISDIR(mode) else ""), notebook, problem))
     keys = [key for key, *_ in found]
-    rows = []
+    rows: list[tuple[str, str | None, str | None]] = []
     for key, shown, notebook, problem in found:
         if keys.count(key) > 1:
             others = ", ".join(s for k, s, *_ in found if k == key)

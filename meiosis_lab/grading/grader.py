@@ -162,7 +162,8 @@ def grade_folder(folder, assignment_path, secret: int, workers: int = 2, limits:
         raise SubmissionError(f"{assignment_path}: no checks, or unknown checks {unknown}")
     stem = pathlib.Path(assignment_path).stem
     submissions = find_submissions(folder, stem)
-    rows, notes = [], {}
+    rows: list[Row] = []
+    notes: dict[str, list] = {}
     done = journal.done if journal is not None else {}
     for student, (old_rows, old_notes) in done.items():
         rows.extend(Row(**row) for row in old_rows)

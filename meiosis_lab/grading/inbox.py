@@ -29,7 +29,7 @@ def nbval_command(notebook: str, cell_timeout: float) -> list:
             "--junitxml=report.xml", "-c", "pytest.ini", "--rootdir=."]
 
 
-_STATUS = []
+_STATUS: list[int] = []
 
 
 def pytest_sessionfinish(session, exitstatus):

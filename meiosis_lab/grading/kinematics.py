@@ -115,7 +115,7 @@ def _judge_ik(args, output):
         raise Failure(f"ik should return an array (k, 6) of solutions, got {type(output).__name__}")
     for q in solutions:
         _judge_solution("ik", q, p, R)
-    distinct = {tuple(np.round(q, 6)) for q in solutions}
+    distinct = {tuple(row) for row in np.round(solutions, 6).tolist()}
     if len(distinct) != len(expected):
         raise Failure(f"found {len(distinct)} distinct solution(s) for {_pose_text(p, R)}, "
                       f"there are {len(expected)} inside the limits")

@@ -151,7 +151,8 @@ def merge(pristine, submission, stem: str = "") -> Merged:
     """
     from .scan import scan
 
-    merged, notes, taken, flags = copy.deepcopy(pristine), [], set(), {}
+    merged, notes, flags = copy.deepcopy(pristine), [], {}
+    taken: set[int] = set()  # indices of the submission's cells already matched
     cells = submission.get("cells", [])
     for cell in merged.cells:
         if cell.cell_type != "code" or "answer" not in _tags(cell):

@@ -39,7 +39,7 @@ def write_csv(rows, path) -> None:
 
 def totals(rows) -> dict:
     """``{student: (points, max_points)}``."""
-    result = {}
+    result: dict[str, tuple[int, int]] = {}
     for row in rows:
         got, most = result.get(row.student, (0, 0))
         result[row.student] = (got + row.points, most + row.max_points)

@@ -29,7 +29,7 @@ class _LockOnImport:
 
             lock(os.environ.get("MEIOSIS_GRADING_ASSIGNMENT", ""))
 
-        spec.loader.exec_module = exec_module
+        spec.loader.exec_module = exec_module  # type: ignore[method-assign]  # wraps the loader's own
         return spec
 
 

@@ -146,7 +146,7 @@ check_reach_ring = register(Check("reach_ring", 2, _rings, _judge_ring))
 
 def _targets(rng, n=5):
     """Reachable hand points (x, y, a, b) [mm], made by the reference FK (elbow never straight)."""
-    cases = [(300.0, 200.0, 250.0, 280.0)]
+    cases: list[tuple[float, ...]] = [(300.0, 200.0, 250.0, 280.0)]
     for s, e, a, b in _arms(rng, n)[1:]:
         e = np.sign(e) * max(abs(e), 5.0)
         cases.append((*map(float, hand_reference(s, e, a, b)), a, b))

@@ -32,7 +32,7 @@ def _judge_jacobian(args, output):
 
 def _away_from_singularities(rng, n=6):
     """Configurations with |det J| clearly non-zero, and a random twist [m/s, rad/s]."""
-    cases = []
+    cases: list[tuple[np.ndarray, np.ndarray]] = []
     while len(cases) < n:
         q = random_q(rng, 1)[0]
         if abs(np.linalg.det(reference.jacobian(q))) > 1e-4:

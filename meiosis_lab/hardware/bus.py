@@ -22,6 +22,7 @@ except ImportError:  # pragma: no cover - Windows
     TermiosError = OSError  # type: ignore[misc,assignment]
 import threading
 from collections.abc import Mapping, Sequence
+from typing import Any
 
 from ..errors import InputError
 from .bus_errors import CorruptReplyError, NoReplyError, PortError, ServoError
@@ -70,7 +71,7 @@ class Bus:
         self.latency_ms = sdk_latency_for(port, latency_ms, sysfs_root)
         self._lock = threading.RLock()
         self._port = handler
-        self._ph = None
+        self._ph: Any = None  # the SDK's Protocol1PacketHandler, made by open()
         self.exclusive = exclusive
         self.open(baudrate)
 
@@ -260,10 +261,10 @@ class Bus:
     def _raw(self, servo_id, instruction, params, register, action) -> None:
         packet = [0, 0, servo_id, len(params) + 2, int(instruction), *params, 0]
         if servo_id == BROADCAST_ID or self.status_return_level < 2:
-            def call():
+            def send():
                 comm = self._ph.txPacket(self._port, list(packet))
                 return None, comm, 0
-            self._transact(call, servo_id, register, action)
+            self._transact(send, servo_id, register, action)
             return
 
         def call():
@@ -311,7 +312,8 @@ class Bus:
                     status = late_status(self._port, self._ph, servo_id, pause)
                 taken = late(status) if status is not None else None
                 if taken is not None:
-                    return self._checked(*taken, servo_id, register, action, tolerate)
+                    late_value, late_error = taken
+                    return self._checked(late_value, late_error, servo_id, register, action, tolerate)
                 pause = 0.0  # late_status has waited already
             with self._lock:
                 try:

@@ -64,9 +64,11 @@ class ServoError(_ServoFailure):
     Attributes:
         bits: the error byte (``ErrorBit`` flags).
         words: the bits in words.
+        value: what the instruction read, if the packet carried data besides the error (else None).
     """
 
     hint = "see the AX-12A e-manual, status packet error bits"
+    value: int | list[int] | None = None
 
     def __init__(self, servo_id, register, action, bits: int) -> None:
         self.bits = ErrorBit(bits & 0x7F)

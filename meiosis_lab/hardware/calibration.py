@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import dataclasses
 import pathlib
+import sys
 
 import tomli_w
 
@@ -21,10 +22,10 @@ from ..errors import InputError
 from .control_table import ControlTable
 from .units import ServoJoint
 
-try:
+if sys.version_info >= (3, 11):
     import tomllib
-except ModuleNotFoundError:  # Python 3.10
-    import tomli as tomllib  # type: ignore[no-redef]
+else:  # Python 3.10
+    import tomli as tomllib
 
 __all__ = ["ServoCalibration", "Calibration", "save_calibration", "load_calibration",
            "SERVOS", "CENTRE_TICK"]

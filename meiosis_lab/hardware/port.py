@@ -32,7 +32,7 @@ def quiet_port_handler(port: str, exclusive: bool = False):
             replies; a shared one (``scan``, bring-up) coexists with other shared ones."""
             import serial
 
-            if self.is_open:
+            if self.is_open:  # type: ignore[has-type]  # the SDK's attribute, set in its __init__
                 self.closePort()
             self.ser = serial.Serial(port=self.port_name, baudrate=self.baudrate,
                                      bytesize=serial.EIGHTBITS, timeout=0)

@@ -106,7 +106,7 @@ class PacketReader:
     def feed(self, data: bytes) -> list[Packet]:
         """Add ``data`` and return every complete packet it finishes."""
         self._buffer += data
-        packets = []
+        packets: list[Packet] = []
         while True:
             start = self._buffer.find(HEADER)
             if start < 0:

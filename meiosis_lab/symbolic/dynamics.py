@@ -204,7 +204,7 @@ def _let_sym(prog, M, name):
 def _crba(prog, R, p, inertia, armature):
     """H by composite rigid bodies in body frames: ``J_i^c = J_i + X_{i+1}ᵀ J_{i+1}^c X_{i+1}``."""
     e = [sympy.eye(3)[:, a] for a in AXES]
-    comp = [None] * 5 + [inertia[5]]
+    comp: list = [None] * 5 + [inertia[5]]  # (m, h, J) of the composite from link i on
     for i in range(4, -1, -1):
         (mc, hc, Jc), (mi, hi, Ji), Rn, pn = comp[i + 1], inertia[i], R[i + 1], p[i + 1]
         hr = prog.let_matrix(Rn * hc, "h")                     # child's composite, rotated
@@ -292,7 +292,8 @@ def solve_program():
         iD[j] = prog.let(1 / D[j], "iD")
         for i in range(j + 1, 6):
             L[i][j] = prog.let((A[i][j] - sum(L[i][k] * LD[k] for k in range(j))) * iD[j], "L")
-    y, x = [], [0] * 6
+    y: list = []
+    x: list = [0] * 6
     for i in range(6):
         y.append(prog.let(rhs[i] - sum(L[i][k] * y[k] for k in range(i)), "y"))
     for i in range(5, -1, -1):
