@@ -63,7 +63,7 @@ def run(kind: str, n: int, seed: int) -> int:
     tick = joint_resolution()  # [rad] one servo tick at each joint
     landed, refused, over, began = [], 0, 0, time.monotonic()
     try:
-        for q, target in poses(n, seed):
+        for _q, target in poses(n, seed):
             try:
                 arm.home()
                 arm.move_to(target)

@@ -59,7 +59,8 @@ def main(argv=None) -> int:
     scores = sorted(got for got, _ in totals(rows).values())
     goal = GOAL * args.n / 30
     print(f"grading {args.n} submissions of {args.assignment} on {args.workers} workers: {seconds:.1f} s "
-          f"({seconds / args.n:.2f} s per submission; goal < {goal:.0f} s: {'met' if seconds < goal else 'MISSED'})")
+          f"({seconds / args.n:.2f} s per submission; goal < {goal:.0f} s: "
+          f"{'met' if seconds < goal else 'MISSED'})")
     print(f"scores: lowest {scores[0]}, highest {scores[-1]}, {len(rows)} rows")
     print(f"load average (1 min) before {load_before[0]:.1f}, after {os.getloadavg()[0]:.1f}, on "
           f"{os.cpu_count()} cores")

@@ -151,7 +151,7 @@ def _pose_panel(ax, model, p, R):
         heading = size >= 13
         y -= 0.03 if heading and y < 1.0 else 0.0
         ax.text(0.0, y, text, fontsize=size, color=colour, va="top", transform=ax.transAxes,
-                family="monospace" if text.startswith("    joint") or text.startswith("    [") else None)
+                family="monospace" if text.startswith(("    joint", "    [")) else None)
         y -= 0.047
 
 

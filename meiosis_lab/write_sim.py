@@ -10,6 +10,7 @@ drawn?), in millimetres.
 from __future__ import annotations
 
 import dataclasses
+import itertools
 
 import numpy as np
 
@@ -84,7 +85,7 @@ def simulate_writing(plan, sim: SimArm | None = None) -> WritingResult:
 
 def _densify(points, step):
     out = [points[:1]]
-    for a, b in zip(points[:-1], points[1:]):
+    for a, b in itertools.pairwise(points):
         n = max(1, int(np.ceil(np.linalg.norm(b - a) / step)))
         out.append(a + (b - a) * (np.arange(1, n + 1) / n)[:, None])
     return np.concatenate(out)

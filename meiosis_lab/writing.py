@@ -11,6 +11,7 @@ an error that names the letter and says by how much.
 from __future__ import annotations
 
 import dataclasses
+import itertools
 
 import numpy as np
 
@@ -251,7 +252,7 @@ def _resample(points, down, owners, step):
     """Points every ``step`` [m] along the polyline; a sample is pen-down if its segment is, and
     belongs to the stroke of the segment's end (None before the first stroke)."""
     out, flags, whose = [points[0]], [down[0]], [owners[0]]
-    for k, (a, b) in enumerate(zip(points[:-1], points[1:])):
+    for k, (a, b) in enumerate(itertools.pairwise(points)):
         n = max(1, int(np.ceil(np.linalg.norm(b - a) / step)))
         for s in np.arange(1, n + 1) / n:
             out.append(a + (b - a) * s)

@@ -46,7 +46,7 @@ def test_the_table_drives_all_and_holds_every_exception():
     assert ml.__all__ == sorted(ml.API)
     for name in errors.__all__:
         assert name in ml.API and getattr(ml, name) is getattr(errors, name), name
-    with pytest.raises(AttributeError, match="meiosis_lab.API"):
+    with pytest.raises(AttributeError, match=r"meiosis_lab\.API"):
         ml.dynamics_for  # noqa: B018 - a name of a module, not of the public API
 
 

@@ -118,7 +118,7 @@ def test_bad_input(tmp_path, arm, rng):
     with pytest.raises(InputError):
         cal.calibrate(q[:2], np.zeros((2, 3)))          # 6 equations for 13 parameters
     (tmp_path / "bad.toml").write_text("[offsets]\njoint1 = 0.0\n")
-    with pytest.raises(InputError, match="joint2|lengths"):
+    with pytest.raises(InputError, match=r"joint2|lengths"):
         cal.load(tmp_path / "bad.toml")
     with pytest.raises(InputError):
         cal.load(tmp_path / "missing.toml")

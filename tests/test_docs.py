@@ -220,7 +220,8 @@ def test_the_safety_page_covers_people_around_the_arm():
 
 
 def _kit_source() -> str:
-    """The package's source with adjacent string literals joined, so a message split over lines reads whole."""
+    """The package's source with adjacent string literals joined, so a message split over lines
+    reads whole."""
     text = "\n".join(p.read_text(encoding="utf-8") for p in (ROOT / "meiosis_lab").rglob("*.py"))
     return re.sub(r"\"\s*\n\s*f?\"", "", text)
 

@@ -31,10 +31,16 @@ def test_body_jacobians_give_body_angular_velocity(arm, dyn, rng):
     Js = sd.body_jacobians(c)
     q0, qd = random_q(arm, rng, 1)[0], rng.normal(size=6)
     dt = 1e-6  # [s]
-    at = lambda q: sd.symbol_values(dyn.numbers, q)
+    def at(q):
+        return sd.symbol_values(dyn.numbers, q)
+
     for k, J in enumerate(Js):
-        T = lambda q: np.array(c.T[k].xreplace(at(q)), dtype=float)
-        r = lambda q: np.array(c.r[min(k, 4)].xreplace(at(q)), dtype=float).ravel()
+        def T(q, k=k):
+            return np.array(c.T[k].xreplace(at(q)), dtype=float)
+
+        def r(q, k=k):
+            return np.array(c.r[min(k, 4)].xreplace(at(q)), dtype=float).ravel()
+
         Tdot = (T(q0 + dt * qd) - T(q0 - dt * qd)) / (2 * dt)
         S = T(q0).T @ Tdot
         twist = np.array(J.xreplace(at(q0)), dtype=float) @ qd

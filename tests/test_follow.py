@@ -178,6 +178,6 @@ def test_a_writing_plan_runs_on_realarm_against_the_emulated_bus(emu, plan):
     assert took < plan.t[-1] + 1.0 + arm.timeout + plan.t[-1] * 0.5 + 2.0
     assert isinstance(tracking, ml.arm.Tracking) and tracking.max_mm < 5.0
     error = np.abs(final - plan.q[-1]) / TICK
-    print(f"RealArm on the emulated bus, ME: {len(expected)} goals in {streamed:.2f} s, {took:.2f} s with arrival "
-          f"(plan {plan.t[-1]:.2f} s); end within {error.max():.1f} ticks")
+    print(f"RealArm on the emulated bus, ME: {len(expected)} goals in {streamed:.2f} s, "
+          f"{took:.2f} s with arrival (plan {plan.t[-1]:.2f} s); end within {error.max():.1f} ticks")
     assert error.max() <= 3.0

@@ -59,7 +59,8 @@ HALF_RIGHT = [
                                    "    return np.degrees([[s, e], [s, -e]])\n"),
     ("pose_vectors", "pose_down_at", "def pose_down_at(x, y, z):\n    return np.array([x, y, z, -90.0, 0.0, 0.0])\n"),
     ("draw_a_shape", "square", "def square(centre, side):\n    cx, cy = centre\n"
-                               "    return np.array([[cx, cy], [cx + side, cy], [cx + side, cy + side], [cx, cy + side], [cx, cy]])\n"),
+                               "    return np.array([[cx, cy], [cx + side, cy], [cx + side, cy + side],\n"
+                               "                     [cx, cy + side], [cx, cy]])\n"),
 ]
 
 

@@ -139,7 +139,8 @@ def test_a_loop_and_a_crash_cost_only_what_they_break(graded):
 
 def test_corrupt_submission_says_why(graded):
     assert set(_reasons(graded, "corrupt").values()) == {
-        "not a notebook: the file is not valid JSON (Unterminated string starting at: line 1 column 44 (char 43))"}
+        "not a notebook: the file is not valid JSON "
+        "(Unterminated string starting at: line 1 column 44 (char 43))"}
 
 
 def test_a_notebook_without_cells_says_why(graded):

@@ -20,7 +20,8 @@ COPIES = {
     "kit_call": "def fk(q):\n    return ml.fk(q)\n",
     "alias": "from meiosis_lab import fk as f\ndef fk(q):\n    return f(q)\n",
     "by_name": "def fk(q):\n    return getattr(ml, 'fk')(q)\n",
-    "hidden": "import operator\ndef fk(q):\n    return operator.attrgetter('fk')(ml)(q)\n",  # the scan misses it
+    # the scan misses it
+    "hidden": "import operator\ndef fk(q):\n    return operator.attrgetter('fk')(ml)(q)\n",
 }
 
 

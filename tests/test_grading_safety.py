@@ -240,7 +240,8 @@ def test_seeds_differ_per_student_and_repeat():
 
 
 def test_a_report_with_entities_is_refused():
-    bomb = '<?xml version="1.0"?><!DOCTYPE x [<!ENTITY a "aaaa">]><testsuite><testcase name="Cell 0"/></testsuite>'
+    bomb = ('<?xml version="1.0"?><!DOCTYPE x [<!ENTITY a "aaaa">]>'
+            '<testsuite><testcase name="Cell 0"/></testsuite>')
     assert parse_report(bomb) == {}
     assert parse_report('<testsuite><testcase name="Cell 3"/></testsuite>') == {3: None}
 

@@ -98,7 +98,7 @@ def test_error_status_without_data_is_an_error_not_an_indexerror(bus, handler):
 
 def test_alarms_raise_with_the_value_or_are_tolerated(bus, servos):
     servos[0].raise_alarm(ErrorBit.OVERLOAD)
-    with pytest.raises(OverloadError, match="servo 1.*overload.*restore_torque") as info:
+    with pytest.raises(OverloadError, match=r"servo 1.*overload.*restore_torque") as info:
         bus.read(1, CT.PRESENT_TEMPERATURE)
     assert info.value.value == servos[0].get(CT.PRESENT_TEMPERATURE)
     assert bus.read(1, CT.TORQUE_LIMIT, tolerate=ErrorBit.OVERLOAD) == 0
@@ -120,7 +120,7 @@ def test_stuck_is_using_flag_is_recovered(bus, handler):
 
 
 def test_missing_servo_times_out_after_the_retries(bus, handler):
-    with pytest.raises(NoReplyError, match="servo 9, reading ID .* after 3 attempt") as info:
+    with pytest.raises(NoReplyError, match=r"servo 9, reading ID .* after 3 attempt") as info:
         bus.read(9, CT.ID)
     assert info.value.attempts == 3 and len(handler.sent) == 3
     assert "meiosis-lab hw scan" in str(info.value)
@@ -152,7 +152,7 @@ def test_corrupt_replies_are_retried_then_reported(servos):
     with Bus("loopback", handler=handler, latency_ms=1, retries=3) as bus:
         assert bus.read(1, CT.ID) == 1 and len(handler.sent) == 3
         bad["left"] = 5
-        with pytest.raises(CorruptReplyError, match="servo 2.*corrupt 3 time"):
+        with pytest.raises(CorruptReplyError, match=r"servo 2.*corrupt 3 time"):
             bus.read(2, CT.ID)
 
 
@@ -202,7 +202,7 @@ def test_sdk_latency_constant_is_lowered(bus):
 
 
 def test_port_errors_say_what_to_do(tmp_path):
-    with pytest.raises(PortError, match="no such device|could not open"):
+    with pytest.raises(PortError, match=r"no such device|could not open"):
         Bus(str(tmp_path / "ttyUSB9"))
     with pytest.raises(InputError, match="does not accept 250000"):
         Bus("loopback", 250_000, handler=LoopbackHandler([]))

@@ -44,7 +44,7 @@ def test_a_dropped_reply_is_retried(emu, bus):
 
 def test_replies_dropped_every_time_raise_no_reply(emu, bus):
     emu.inject(drop_next={4: 3})
-    with pytest.raises(NoReplyError, match="servo 4, reading present position.*3 attempt"):
+    with pytest.raises(NoReplyError, match=r"servo 4, reading present position.*3 attempt"):
         bus.read(4, CT.PRESENT_POSITION)
     still_usable(bus)
 
@@ -57,7 +57,7 @@ def test_a_corrupted_reply_is_retried(emu, bus):
 
 def test_replies_corrupted_every_time_raise_corrupt_reply(emu, bus):
     emu.inject(corrupt_next={5: 3})
-    with pytest.raises(CorruptReplyError, match="servo 5.*corrupt 3 time"):
+    with pytest.raises(CorruptReplyError, match=r"servo 5.*corrupt 3 time"):
         bus.read(5, CT.TORQUE_LIMIT)
     still_usable(bus)
 
@@ -102,7 +102,7 @@ def test_a_missing_servo(emu, bus):
 
 def test_overload_shuts_the_servo_down_until_the_torque_limit_is_restored(emu, bus):
     emu.command("overload", id=2)
-    with pytest.raises(OverloadError, match="servo 2.*overload.*restore_torque") as info:
+    with pytest.raises(OverloadError, match=r"servo 2.*overload.*restore_torque") as info:
         bus.read(2, CT.PRESENT_POSITION)
     assert info.value.bits & ErrorBit.OVERLOAD and info.value.value is not None
     assert emu.register(2, CT.TORQUE_LIMIT) == 0  # as a real AX-12A does on shutdown
@@ -113,7 +113,7 @@ def test_overload_shuts_the_servo_down_until_the_torque_limit_is_restored(emu, b
 
 def test_overheating_raises_until_the_servo_cools(emu, bus):
     emu.command("overheat", id=4)
-    with pytest.raises(OverheatingError, match="servo 4.*overheating.*cool"):
+    with pytest.raises(OverheatingError, match=r"servo 4.*overheating.*cool"):
         bus.ping(4)
     assert bus.read(4, CT.PRESENT_TEMPERATURE, tolerate=0x7F) > bus.read(
         4, CT.TEMPERATURE_LIMIT, tolerate=0x7F)
@@ -126,11 +126,11 @@ def test_overheating_raises_until_the_servo_cools(emu, bus):
 def test_real_arm_reports_overload_by_joint_and_restores_torque(emu, bus):
     with RealArm(emu.port, exclusive=False) as arm:  # beside the test's own Bus
         emu.command("overload", id=3)
-        with pytest.raises(OverloadError, match="joint3: servo 3.*overload"):
+        with pytest.raises(OverloadError, match=r"joint3: servo 3.*overload"):
             arm.move_joints(arm.q)
         (s3,) = [s for s in arm.status() if s.id == 3]
         assert s3.shut_down and "overload" in s3.errors
-        with pytest.raises(HardwareError, match="torque limit 0.*restore_torque"):
+        with pytest.raises(HardwareError, match=r"torque limit 0.*restore_torque"):
             arm.torque_on()
         arm.restore_torque()
         assert all(not s.shut_down and s.errors == "no error" for s in arm.status())

@@ -119,7 +119,7 @@ def test_error_bits_in_words_and_baud_rates():
     assert describe_errors(0x24) == "overheating, overload"
     assert describe_errors(ErrorBit.CHECKSUM) == "checksum error in the instruction"
     assert baudrate_of(1) == 1_000_000 and baud_register_for(57_600) == 34
-    with pytest.raises(InputError, match="250000|nearest"):
+    with pytest.raises(InputError, match=r"250000|nearest"):
         baud_register_for(921_600)
 
 

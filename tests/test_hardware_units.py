@@ -72,7 +72,7 @@ def test_out_of_range_angles_name_value_and_range(joints):
     with pytest.raises(InputError, match="finite"):
         joints[0].ticks(float("nan"))
     off = ServoJoint("j", 1.0, 0.01, offset=1000, direction=1, lower=-1, upper=1)
-    with pytest.raises(JointLimitError, match="tick 1050, outside the servo's 0..1023.*recalib"):
+    with pytest.raises(JointLimitError, match=r"tick 1050, outside the servo's 0\.\.1023.*recalib"):
         off.ticks(0.5)
 
 
@@ -80,7 +80,7 @@ def test_speed_and_load_units():
     assert speed_to_units(rpm_to_rad_s(SPEED_UNIT_RPM * 100)) == 100
     assert units_to_speed(0) == math.inf
     assert units_to_speed(100) == pytest.approx(rpm_to_rad_s(11.1))
-    with pytest.raises(InputError, match="1..1023"):
+    with pytest.raises(InputError, match=r"1\.\.1023"):
         speed_to_units(rpm_to_rad_s(200))
     with pytest.raises(InputError, match="positive"):
         speed_to_units(0.0)

@@ -9,7 +9,7 @@ from tests.conftest import random_q
 
 
 def _numeric(expr, chain, arm, q):
-    values = {s: v for s, v in zip(chain.q, q)}
+    values = dict(zip(chain.q, q))
     values.update({chain.lengths[k]: v for k, v in arm.lengths.items()})
     return np.array(expr.subs(values).evalf(), dtype=float)
 

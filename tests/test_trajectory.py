@@ -82,7 +82,7 @@ def test_arc_stays_on_its_circle():
 
 def test_unreachable_line_and_bad_scaling():
     p0, R0 = ml.fk(ARM.home)
-    with pytest.raises(ml.MeiosisError, match="out of reach|outside the joint limits"):
+    with pytest.raises(ml.MeiosisError, match=r"out of reach|outside the joint limits"):
         line(p0, R0, p0 + [0, 2.0, 0], R0, ARM.home, model=ARM)
     with pytest.raises(ml.InputError, match="time scaling"):
         joint_trajectory(ARM.home, ARM.home, kind="septic", model=ARM)

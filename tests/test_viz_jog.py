@@ -15,7 +15,7 @@ def test_a_joint_jog_turns_one_joint_and_stops_at_its_limit(arm):
     np.testing.assert_allclose(out - Q, np.radians([0, 0, 5, 0, 0, 0]))
     with pytest.raises(ml.JointLimitError, match="q3 would go to"):
         jog_joint(Q, 2, np.radians(90), arm.limits)  # q3 must stay below -19.3 deg
-    with pytest.raises(ml.InputError, match="0..5"):
+    with pytest.raises(ml.InputError, match=r"0\.\.5"):
         jog_joint(Q, 6, 0.1, arm.limits)
 
 

@@ -27,7 +27,7 @@ def test_add_delete_and_reorder(three):
     np.testing.assert_array_equal(removed.q, first)
     three.add(first, 20.0, at=0)
     assert len(three) == 3 and three[0].gripper == 20.0
-    with pytest.raises(ml.InputError, match="outside 0..2"):
+    with pytest.raises(ml.InputError, match=r"outside 0\.\.2"):
         three.delete(3)
 
 

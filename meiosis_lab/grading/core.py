@@ -68,7 +68,7 @@ def as_array(value, shape: tuple, what: str) -> np.ndarray:
     try:
         array = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
-        raise Failure(f"{what} should be numbers of shape {shape}, got {type(value).__name__}")
+        raise Failure(f"{what} should be numbers of shape {shape}, got {type(value).__name__}") from None
     if array.shape != shape:
         raise Failure(f"{what} should have shape {shape}, got shape {array.shape}")
     if not np.all(np.isfinite(array)):
@@ -167,7 +167,7 @@ class Check:
         except Partial as partial:
             if not 0 <= partial.points < self.points:
                 raise ValueError(f"{self.name}: partial credit {partial.points} is outside 0 to "
-                                 f"{self.points - 1} points; fix the judge")
+                                 f"{self.points - 1} points; fix the judge") from partial
             if worst is None or partial.points < worst[0]:
                 return partial.points, str(partial)
         return worst

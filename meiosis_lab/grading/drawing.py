@@ -14,6 +14,7 @@ deterministic, so the grader's re-judging sees the same ink.
 from __future__ import annotations
 
 import functools
+import itertools
 
 import numpy as np
 
@@ -94,7 +95,7 @@ def _judge_shape(name, where, output, target, size, measure_size, what_size, hin
     try:
         line = np.asarray(output, dtype=float)
     except (TypeError, ValueError):
-        raise Failure(f"{name} should return numbers of shape (n, 2), got {type(output).__name__}")
+        raise Failure(f"{name} should return numbers of shape (n, 2), got {type(output).__name__}") from None
     if line.ndim != 2 or line.shape[1] != 2 or len(line) < 3:
         raise Failure(f"{name} should return points of shape (n, 2) with n >= 3, got shape {line.shape}")
     line = as_array(line, line.shape, f"{name} for {where}")
@@ -105,8 +106,8 @@ def _judge_shape(name, where, output, target, size, measure_size, what_size, hin
         size_ok = abs(measure_size(line) - size) * 1e3 <= SIZE_TOL
         message = f"the {name} for {where} cannot be drawn: {str(error)[:200].rstrip('.')}"
         if size_ok:
-            raise Partial(f"{message}. Its {what_size} is right, but it is in the wrong place. Hint: {hint_place}", 1)
-        raise Failure(message)
+            raise Partial(f"{message}. Its {what_size} is right, but it is in the wrong place. Hint: {hint_place}", 1) from error
+        raise Failure(message) from error
     ink = result.ink[:, :2]
     middle = (ink.min(0) + ink.max(0)) / 2
     off = float(np.linalg.norm(middle - centre)) * 1e3
@@ -135,7 +136,7 @@ def _ink_to(ink, target) -> np.ndarray:
 def _uncovered(target, ink, step: float = 5e-4) -> np.ndarray:
     """Distance [mm] from each point of the true shape (every ``step`` [m]) to the nearest ink."""
     samples = [target[:1]]
-    for a, b in zip(target[:-1], target[1:]):
+    for a, b in itertools.pairwise(target):
         n = max(1, int(np.ceil(np.linalg.norm(b - a) / step)))
         samples.append(a + (b - a) * (np.arange(1, n + 1) / n)[:, None])
     points = np.concatenate(samples)

@@ -112,7 +112,7 @@ def _judge_ik(args, output):
     try:
         solutions = np.asarray(output, dtype=float).reshape(-1, 6)
     except (TypeError, ValueError):
-        raise Failure(f"ik should return an array (k, 6) of solutions, got {type(output).__name__}")
+        raise Failure(f"ik should return an array (k, 6) of solutions, got {type(output).__name__}") from None
     for q in solutions:
         _judge_solution("ik", q, p, R)
     distinct = {tuple(row) for row in np.round(solutions, 6).tolist()}

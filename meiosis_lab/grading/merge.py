@@ -54,13 +54,13 @@ def read_submission(path) -> nbformat.NotebookNode:
         with os.fdopen(open_regular(path), "rb") as stream:
             raw = stream.read(MAX_BYTES + 1)
     except OSError as error:
-        raise SubmissionError(f"cannot read the file ({error.strerror or error})")
+        raise SubmissionError(f"cannot read the file ({error.strerror or error})") from error
     if len(raw) > MAX_BYTES:
         raise SubmissionError(f"the file is larger than {MAX_BYTES // 1_000_000} MB")
     try:
         data = json.loads(raw.decode("utf-8"))
     except (UnicodeDecodeError, ValueError) as error:
-        raise SubmissionError(f"not a notebook: the file is not valid JSON ({str(error)[:80]})")
+        raise SubmissionError(f"not a notebook: the file is not valid JSON ({str(error)[:80]})") from error
     if not isinstance(data, dict) or not isinstance(data.get("cells"), list):
         raise SubmissionError("not a notebook: it has no list of cells")
     if not any(isinstance(c, dict) and c.get("cell_type") == "code" for c in data["cells"]):

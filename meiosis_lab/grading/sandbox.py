@@ -88,7 +88,7 @@ def _prepare(host: str, merged: str, stem: str, uid) -> None:
     for source in cache_dir().glob("meiosis_*.py"):
         shutil.copy2(source, os.path.join(host, "cache-ro", source.name))
     if uid is not None:
-        for folder, dirs, files in os.walk(host):
+        for folder, _dirs, files in os.walk(host):
             os.chown(folder, uid, uid)
             for name in files:
                 os.chown(os.path.join(folder, name), uid, uid)

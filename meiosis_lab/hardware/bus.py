@@ -20,6 +20,7 @@ try:  # a POSIX serial port fails with TermiosError; Windows has no termios
     from termios import error as TermiosError
 except ImportError:  # pragma: no cover - Windows
     TermiosError = OSError  # type: ignore[misc,assignment]
+import itertools
 import threading
 from collections.abc import Mapping, Sequence
 from typing import Any
@@ -173,7 +174,7 @@ class Bus:
         regs = tuple(registers)
         first = regs[0].address
         length = regs[-1].address + regs[-1].size - first
-        if any(b.address < a.address + a.size for a, b in zip(regs, regs[1:])) or length > 60:
+        if any(b.address < a.address + a.size for a, b in itertools.pairwise(regs)) or length > 60:
             raise InputError(f"read_span takes registers in address order within 60 bytes; got "
                              f"{[r.name for r in regs]}.")
 
@@ -228,7 +229,7 @@ class Bus:
             InputError: before any byte is sent, if a value is out of its register's range.
         """
         regs = (registers,) if isinstance(registers, Register) else tuple(registers)
-        for a, b in zip(regs, regs[1:]):
+        for a, b in itertools.pairwise(regs):
             if b.address != a.address + a.size:
                 raise InputError(f"{a.name} and {b.name} are not adjacent; one SYNC_WRITE "
                                  f"writes one block of addresses.")

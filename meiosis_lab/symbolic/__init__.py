@@ -6,7 +6,7 @@ MuJoCo model's values and turns the result into cached numeric code.
 
 from .chain import Chain, chain, jacobian, joint_symbols, length_symbols, kinematics_program
 from .inverse import InverseKinematics, inverse_kinematics, ik_program, wrist_matrix
-from . import dynamics  # the equations of motion (report 5.5): meiosis_lab.symbolic.dynamics
+from . import dynamics as dynamics  # the equations of motion (report 5.5): meiosis_lab.symbolic.dynamics
 
 __all__ = [
     "Chain",
