@@ -31,7 +31,7 @@ from typing import Callable
 import numpy as np
 
 __all__ = ["Check", "CHECKS", "Failure", "Partial", "PRACTICE_SEED", "SEED_ENV", "RESULTS_ENV", "INCOMPLETE", "seed",
-           "register", "verdict_pass", "as_array", "fmt"]
+           "register", "check", "verdict_pass", "as_array", "judge_number", "fmt"]
 
 SEED_ENV = "MEIOSIS_GRADING_SEED"
 RESULTS_ENV = "MEIOSIS_GRADING_RESULTS"
@@ -74,6 +74,25 @@ def as_array(value, shape: tuple, what: str) -> np.ndarray:
     if not np.all(np.isfinite(array)):
         raise Failure(f"{what} contains NaN or inf: {fmt(array)}")
     return array
+
+
+def judge_number(output, expected: float, what: str, wrong: str, *, rel: float = 0.0, atol: float = 0.0,
+                 unit: str = "", digits: int = 6) -> float:
+    """``output`` as a float, or ``Failure`` unless it is within ``max(atol, rel |expected|)`` of
+    ``expected``.
+
+    Args:
+        what: names the output in a shape failure, e.g. ``"zeta_from_overshoot(5)"``.
+        wrong: the failure's words before ``: got ..., expected ...``, e.g. ``"wrong damping ratio
+            for 5 % overshoot"``.
+        rel, atol: the relative and the absolute tolerance (in the output's unit).
+        unit: written after both numbers, e.g. ``" rad/s"``.
+        digits: significant digits of the numbers in the failure.
+    """
+    value = float(as_array(output, (), what))
+    if not abs(value - expected) <= max(atol, rel * abs(expected)):
+        raise Failure(f"{wrong}: got {value:.{digits}g}{unit}, expected {expected:.{digits}g}{unit}")
+    return value
 
 
 def fmt(value, scale: float = 1.0) -> str:
@@ -229,3 +248,20 @@ def register(check: Check) -> Check:
         raise ValueError(f"two checks are named {check.name!r}")
     CHECKS[check.name] = check
     return check
+
+
+def check(points: int, draw: Callable, *, name: str | None = None, **options) -> Callable[[Callable], Check]:
+    """Decorator: the judge below becomes the registered ``Check`` of the function it is named for.
+
+    ``@check(2, _angles)`` on ``def check_rotz(args, output)`` registers ``Check("rotz", 2, _angles,
+    judge)`` and binds it to ``check_rotz``, the name the assignment calls; ``name`` overrides the
+    graded function's name, ``options`` are ``Check``'s ``encode`` and ``time_limit``.
+    """
+
+    def make(judge: Callable) -> Check:
+        graded = name or judge.__name__.removeprefix("check_")
+        if graded == judge.__name__:
+            raise ValueError(f"a judge is named check_<graded function>, got {judge.__name__!r}")
+        return register(Check(graded, points, draw, judge, **options))
+
+    return make

@@ -19,7 +19,7 @@ import itertools
 import numpy as np
 
 from ..errors import MeiosisError
-from .core import Check, Failure, Partial, as_array, fmt, register
+from .core import Failure, Partial, as_array, check, fmt
 
 __all__ = ["check_square", "check_circle", "square_reference", "circle_reference", "ink_of",
            "PLACE_TOL", "SIZE_TOL", "INK_TOL"]
@@ -148,22 +148,29 @@ def _width(points) -> float:
     return float(np.mean(points.max(0) - points.min(0)))
 
 
-def _judge_square(args, output):
+def _squares(rng):
+    """(centre [m], side [m]) of squares 40 to 60 mm wide."""
+    return _cases(rng, (0.04, 0.06))
+
+
+def _circles(rng):
+    """(centre [m], radius [m]) of circles 40 to 60 mm across."""
+    return [(c, s / 2) for c, s in _cases(rng, (0.04, 0.06))]
+
+
+@check(3, _squares, time_limit=120.0)
+def check_square(args, output):
     centre, side = args
     _judge_shape("square", f"centre {fmt(centre * 1e3)} mm, side {side * 1e3:.1f} mm", output,
                  square_reference(centre, side), side, _width, "width",
                  "the corners are centre + (+-side/2, +-side/2)", "each corner is side/2 from the centre along x and y")
 
 
-def _judge_circle(args, output):
+@check(3, _circles, time_limit=120.0)
+def check_circle(args, output):
     centre, radius = args
     _judge_shape("circle", f"centre {fmt(centre * 1e3)} mm, radius {radius * 1e3:.1f} mm", output,
                  circle_reference(centre, radius), 2 * radius, _width, "diameter",
                  "x = cx + r cos(t), y = cy + r sin(t)", "the diameter is twice the radius; t runs from 0 to 2 pi "
                  "(radians) to close the circle")
 
-
-check_square = register(Check("square", 3, lambda rng: _cases(rng, (0.04, 0.06)), _judge_square,
-                              time_limit=120.0))
-check_circle = register(Check("circle", 3, lambda rng: [(c, s / 2) for c, s in _cases(rng, (0.04, 0.06))],
-                              _judge_circle, time_limit=120.0))

@@ -13,7 +13,7 @@ import numpy as np
 
 from .. import kinematics
 from ..dynamics import dynamics_for
-from .core import Check, Failure, as_array, fmt, register
+from .core import Failure, as_array, check, fmt, judge_number
 from .kinematics import configurations, random_q, where_q
 
 __all__ = ["check_potential_energy", "check_gravity_torque", "check_wrist_inertia",
@@ -24,13 +24,14 @@ TORQUE_TOL = 1e-6  # [N m]: room for a central difference of U with h ~ 1e-6 rad
 INERTIA_TOL = 1e-9  # [kg m^2]
 
 
-def _scalar(name, q, output, expected, tol, unit, what):
-    value = float(as_array(output, (), f"{name} at {where_q(q)}"))
-    if abs(value - expected) > tol * max(1.0, abs(expected)):
-        raise Failure(f"wrong {what} at {where_q(q)}: got {value:.8g}, expected {expected:.8g} ({unit})")
+def _scalar(name, q, output, expected, tol, unit, what, extra=""):
+    """Judge one number at ``q`` [rad] within ``tol * max(1, |expected|)`` (in ``unit``)."""
+    judge_number(output, expected, f"{name} at {where_q(q)}{extra}", f"wrong {what} at {where_q(q)}{extra}",
+                 rel=tol, atol=tol, unit=f" {unit}", digits=8)
 
 
-def _judge_potential(args, output):
+@check(3, configurations)
+def check_potential_energy(args, output):
     (q,) = args
     _scalar("potential_energy", q, output, float(dynamics_for().potential(q)), ENERGY_TOL, "J",
             "potential energy")
@@ -45,12 +46,14 @@ def _judge_torques(name, q, output, expected, extra=""):
                       f"expected {fmt(expected)} (N m)")
 
 
-def _judge_gravity(args, output):
+@check(2, configurations)
+def check_gravity_torque(args, output):
     (q,) = args
     _judge_torques("gravity_torque", q, output, dynamics_for().G(q))
 
 
-def _judge_wrist_inertia(args, output):
+@check(2, configurations)
+def check_wrist_inertia(args, output):
     (q,) = args
     _scalar("wrist_inertia", q, output, float(dynamics_for().H(q)[4, 4]), INERTIA_TOL, "kg m^2",
             "H[4, 4] (joint 5)")
@@ -61,14 +64,11 @@ def _states(rng, n=6):
     return [(q, rng.normal(0.0, 1.5, 6)) for q in random_q(rng, n)]
 
 
-def _judge_kinetic(args, output):
+@check(1, _states)
+def check_kinetic_energy(args, output):
     q, qd = args
-    extra = f", qd = {fmt(qd)} rad/s"
-    expected = float(dynamics_for().kinetic(q, qd))
-    value = float(as_array(output, (), f"kinetic_energy at {where_q(q)}{extra}"))
-    if abs(value - expected) > ENERGY_TOL * max(1.0, abs(expected)):
-        raise Failure(f"wrong kinetic energy at {where_q(q)}{extra}: got {value:.8g}, "
-                      f"expected {expected:.8g} (J)")
+    _scalar("kinetic_energy", q, output, float(dynamics_for().kinetic(q, qd)), ENERGY_TOL, "J",
+            "kinetic energy", extra=f", qd = {fmt(qd)} rad/s")
 
 
 def _payloads(rng, n=6):
@@ -85,14 +85,8 @@ def holding_reference(q, mass):
     return dyn.G(q) + kinematics.jacobian(q)[:3].T @ weight
 
 
-def _judge_holding(args, output):
+@check(2, _payloads)
+def check_holding_torque(args, output):
     q, mass = args
     _judge_torques("holding_torque", q, output, holding_reference(q, mass),
                    f" with {mass * 1000:.1f} g at the tool point")
-
-
-check_potential_energy = register(Check("potential_energy", 3, configurations, _judge_potential))
-check_gravity_torque = register(Check("gravity_torque", 2, configurations, _judge_gravity))
-check_wrist_inertia = register(Check("wrist_inertia", 2, configurations, _judge_wrist_inertia))
-check_kinetic_energy = register(Check("kinetic_energy", 1, _states, _judge_kinetic))
-check_holding_torque = register(Check("holding_torque", 2, _payloads, _judge_holding))

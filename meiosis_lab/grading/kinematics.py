@@ -11,7 +11,7 @@ import numpy as np
 from .. import kinematics as reference
 from ..model import default_model
 from ..rotations import eigen_angle
-from .core import Check, Failure, fmt, as_array, register
+from .core import Failure, as_array, check, fmt
 from .rotations import judge_rotation
 
 __all__ = ["check_tool_orientation", "check_wrist_centre", "check_fk", "check_wrist_centre_of",
@@ -44,17 +44,20 @@ def _judge_point(name, q, got, expected):
                       f"{fmt(expected, 1000)} (mm)")
 
 
-def _judge_tool_orientation(args, output):
+@check(2, configurations)
+def check_tool_orientation(args, output):
     (q,) = args
     judge_rotation("tool_orientation", where_q(q), output, reference.fk(q)[1])
 
 
-def _judge_wrist_centre(args, output):
+@check(2, configurations)
+def check_wrist_centre(args, output):
     (q,) = args
     _judge_point("wrist_centre", q, output, reference.fk_frames(q)[0][4])
 
 
-def _judge_fk(args, output):
+@check(3, configurations)
+def check_fk(args, output):
     (q,) = args
     if not isinstance(output, (tuple, list)) or len(output) != 2:
         raise Failure("fk should return two things, (p, R)")
@@ -63,9 +66,6 @@ def _judge_fk(args, output):
     judge_rotation("fk: R", where_q(q), output[1], R)
 
 
-check_tool_orientation = register(Check("tool_orientation", 2, configurations, _judge_tool_orientation))
-check_wrist_centre = register(Check("wrist_centre", 2, configurations, _judge_wrist_centre))
-check_fk = register(Check("fk", 3, configurations, _judge_fk))
 
 
 def _poses(rng, n=6):
@@ -79,7 +79,8 @@ def _pose_text(p, R) -> str:
     return f"pose {fmt(pose_to_vector(p, R))} (mm, deg)"
 
 
-def _judge_wrist_centre_of(args, output):
+@check(2, _poses)
+def check_wrist_centre_of(args, output):
     p, R = args
     expected = p - default_model().lengths["l5"] * R[:, 1]
     got = as_array(output, (3,), f"wrist_centre_of at {_pose_text(p, R)}")
@@ -88,7 +89,6 @@ def _judge_wrist_centre_of(args, output):
                       f"expected {fmt(expected, 1000)} (mm)")
 
 
-check_wrist_centre_of = register(Check("wrist_centre_of", 2, _poses, _judge_wrist_centre_of))
 
 
 def _judge_solution(name, q, p, R):
@@ -106,7 +106,8 @@ def _judge_solution(name, q, p, R):
                       f"{miss * 1000:.3f} mm and {np.degrees(turn):.3f} deg")
 
 
-def _judge_ik(args, output):
+@check(4, _poses)
+def check_ik(args, output):
     p, R = args
     expected = reference.ik(p, R)
     try:
@@ -130,7 +131,8 @@ def _targets_and_references(rng, n=6):
     return cases
 
 
-def _judge_ik_nearest(args, output):
+@check(2, _targets_and_references)
+def check_ik_nearest(args, output):
     p, R, q_ref = args
     q = as_array(output, (6,), f"ik_nearest for {_pose_text(p, R)}")
     _judge_solution("ik_nearest", q, p, R)
@@ -138,7 +140,3 @@ def _judge_ik_nearest(args, output):
     if np.linalg.norm(q - q_ref) > np.linalg.norm(best - q_ref) + ANGLE_TOL:
         raise Failure(f"solution {fmt(q, 180 / np.pi)} deg is not the one nearest q_ref = "
                       f"{fmt(q_ref, 180 / np.pi)} deg; {fmt(best, 180 / np.pi)} deg is nearer")
-
-
-check_ik = register(Check("ik", 4, _poses, _judge_ik))
-check_ik_nearest = register(Check("ik_nearest", 2, _targets_and_references, _judge_ik_nearest))

@@ -16,7 +16,7 @@ from .. import kinematics, pose as reference
 from ..model import default_model
 from ..rotations import eigen_angle, rpy_to_matrix
 from ..writing import marker_orientation
-from .core import Check, Failure, Partial, as_array, fmt, register
+from .core import Failure, Partial, as_array, check, fmt
 
 __all__ = ["check_split_pose", "check_pose_down_at", "check_pose_of"]
 
@@ -33,7 +33,8 @@ def _vectors(rng, n=5):
     return [(v,) for v in cases]
 
 
-def _judge_split(args, output):
+@check(2, _vectors)
+def check_split_pose(args, output):
     (v,) = args
     where = f"the pose vector {fmt(v)}"
     if not isinstance(output, (tuple, list)) or len(output) != 2:
@@ -92,7 +93,8 @@ def _judge_orientation(name, where, v, p_expected, R_expected, points, axis_cred
     raise Failure(message)
 
 
-def _judge_down(args, output):
+@check(3, _points)
+def check_pose_down_at(args, output):
     x, y, z = args
     v = as_array(output, (6,), f"pose_down_at for ({x:.1f}, {y:.1f}, {z:.1f}) mm")
     p = np.array([x, y, z]) * 1e-3
@@ -106,7 +108,8 @@ def _configurations(rng, n=5):
     return [(np.zeros(6),)] + [(rng.uniform(limits[:, 0], limits[:, 1]),) for _ in range(n)]
 
 
-def _judge_pose_of(args, output):
+@check(2, _configurations)
+def check_pose_of(args, output):
     (q,) = args
     where = f"q = {fmt(q)} deg"
     v = as_array(output, (6,), f"pose_of at {where}")
@@ -127,8 +130,3 @@ def _judge_pose_of(args, output):
 
 def _angles_right(v, R) -> bool:
     return np.degrees(float(eigen_angle(rpy_to_matrix(*np.radians(v[3:])), R))) <= ANGLE_TOL
-
-
-check_split_pose = register(Check("split_pose", 2, _vectors, _judge_split))
-check_pose_down_at = register(Check("pose_down_at", 3, _points, _judge_down))
-check_pose_of = register(Check("pose_of", 2, _configurations, _judge_pose_of))

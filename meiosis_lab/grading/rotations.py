@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import rotations as reference
-from .core import Check, Failure, fmt, as_array, register
+from .core import Failure, as_array, check, fmt
 
 __all__ = ["check_rotx", "check_roty", "check_rotz", "check_rpy_to_matrix", "check_matrix_to_rpy",
            "check_eigen_angle", "judge_rotation"]
@@ -38,7 +38,7 @@ def _elementary(name):
     def judge(args, output):
         judge_rotation(name, f"angle = {args[0]:.4f} rad", output, function(args[0]))
 
-    return register(Check(name, 1, _angles, judge))
+    return check(1, _angles, name=name)(judge)
 
 
 check_rotx = _elementary("rotx")
@@ -52,19 +52,20 @@ def _rpy(rng, n=6):
     return [tuple(float(a) for a in row) for row in angles]
 
 
-def _judge_rpy_to_matrix(args, output):
+@check(2, _rpy)
+def check_rpy_to_matrix(args, output):
     where = "(roll, pitch, yaw) = " + fmt(args) + " rad"
     judge_rotation("rpy_to_matrix", where, output, reference.rpy_to_matrix(*args))
 
 
-check_rpy_to_matrix = register(Check("rpy_to_matrix", 2, _rpy, _judge_rpy_to_matrix))
 
 
 def _matrices(rng, n=6):
     return [(reference.rpy_to_matrix(*angles),) for angles in _rpy(rng, n)]
 
 
-def _judge_matrix_to_rpy(args, output):
+@check(2, _matrices)
+def check_matrix_to_rpy(args, output):
     (R,) = args
     where = "R = rpy_to_matrix" + fmt(reference.matrix_to_rpy(R))
     angles = as_array(output, (3,), f"matrix_to_rpy at {where}")
@@ -74,7 +75,6 @@ def _judge_matrix_to_rpy(args, output):
                       f"orientation (eigen angle {np.degrees(reference.eigen_angle(back, R)):.2f} deg)")
 
 
-check_matrix_to_rpy = register(Check("matrix_to_rpy", 2, _matrices, _judge_matrix_to_rpy))
 
 
 def _pairs(rng, n=6):
@@ -87,12 +87,10 @@ def _pairs(rng, n=6):
     return pairs
 
 
-def _judge_eigen_angle(args, output):
+@check(2, _pairs)
+def check_eigen_angle(args, output):
     expected = float(reference.eigen_angle(*args))
     angle = float(as_array(output, (), "eigen_angle"))
     if abs(angle - expected) > TOL:
         raise Failure(f"wrong angle between R_a = {fmt(args[0])} and R_b = {fmt(args[1])}: "
                       f"got {angle:.6f} rad, expected {expected:.6f} rad")
-
-
-check_eigen_angle = register(Check("eigen_angle", 2, _pairs, _judge_eigen_angle))

@@ -13,12 +13,13 @@ import math
 
 import numpy as np
 
-from .core import Check, Failure, as_array, fmt, register
+from .core import Failure, as_array, check, fmt, judge_number
 
 __all__ = ["check_percent_overshoot", "check_zeta_from_overshoot", "check_natural_frequency",
            "check_alpha_beta", "check_identify_servo"]
 
 REL_TOL = 1e-6
+ATOL = 1e-9  # in the output's unit: room for round-off near zero
 OVERSHOOT_TOL = 1e-4  # relative: the last sample instead of the tail's mean is close enough
 
 
@@ -30,7 +31,7 @@ def _servo():
 
 
 def _close(value, expected, rel: float = REL_TOL) -> bool:
-    return abs(value - expected) <= 1e-9 + rel * abs(expected)
+    return abs(value - expected) <= max(ATOL, rel * abs(expected))
 
 
 def _steps(rng, n=5):
@@ -44,27 +45,24 @@ def _steps(rng, n=5):
     return cases
 
 
-def _judge_overshoot(args, output):
+@check(2, _steps)
+def check_percent_overshoot(args, output):
     t, position = args
     m = _servo().step_metrics(t, position)
-    value = float(as_array(output, (), "percent_overshoot"))
-    if not _close(value, m.overshoot, OVERSHOOT_TOL):
-        raise Failure(f"wrong overshoot for a step from {m.start:.4f} to {m.final:.4f} rad peaking at "
-                      f"{m.peak:.4f} rad ({len(t)} samples): got {value:.6g} %, expected "
-                      f"{m.overshoot:.6g} %")
+    judge_number(output, m.overshoot, "percent_overshoot",
+                 f"wrong overshoot for a step from {m.start:.4f} to {m.final:.4f} rad peaking at "
+                 f"{m.peak:.4f} rad ({len(t)} samples)", rel=OVERSHOOT_TOL, atol=ATOL, unit=" %")
 
 
 def _percents(rng, n=6):
     return [(float(p),) for p in [50.0, 5.0, *rng.uniform(1.0, 80.0, n)]]
 
 
-def _judge_zeta(args, output):
+@check(1, _percents)
+def check_zeta_from_overshoot(args, output):
     (percent,) = args
-    expected = _servo().zeta_from_overshoot(percent)
-    value = float(as_array(output, (), f"zeta_from_overshoot({percent:.4g})"))
-    if not _close(value, expected):
-        raise Failure(f"wrong damping ratio for {percent:.4g} % overshoot: got {value:.6g}, "
-                      f"expected {expected:.6g}")
+    judge_number(output, _servo().zeta_from_overshoot(percent), f"zeta_from_overshoot({percent:.4g})",
+                 f"wrong damping ratio for {percent:.4g} % overshoot", rel=REL_TOL, atol=ATOL)
 
 
 def _peaks(rng, n=6):
@@ -76,20 +74,20 @@ def natural_frequency_reference(peak_time, zeta):
     return math.pi / (peak_time * math.sqrt(1 - zeta**2))
 
 
-def _judge_wn(args, output):
+@check(1, _peaks)
+def check_natural_frequency(args, output):
     tp, zeta = args
-    expected = natural_frequency_reference(tp, zeta)
-    value = float(as_array(output, (), f"natural_frequency({tp:.4g}, {zeta:.4g})"))
-    if not _close(value, expected):
-        raise Failure(f"wrong natural frequency for T_p = {tp:.4g} s, zeta = {zeta:.4g}: got "
-                      f"{value:.6g} rad/s, expected {expected:.6g} rad/s")
+    judge_number(output, natural_frequency_reference(tp, zeta), f"natural_frequency({tp:.4g}, {zeta:.4g})",
+                 f"wrong natural frequency for T_p = {tp:.4g} s, zeta = {zeta:.4g}", rel=REL_TOL, atol=ATOL,
+                 unit=" rad/s")
 
 
 def _zeta_wn(rng, n=6):
     return [(float(z), float(w)) for z, w in zip(rng.uniform(0.1, 0.9, n), rng.uniform(5.0, 50.0, n))]
 
 
-def _judge_alpha_beta(args, output):
+@check(1, _zeta_wn)
+def check_alpha_beta(args, output):
     zeta, wn = args
     expected = np.array([2 * zeta * wn, wn**2])
     value = as_array(output, (2,), f"alpha_beta({zeta:.4g}, {wn:.4g})")
@@ -109,17 +107,11 @@ def _experiments(rng, n=5):
     return cases
 
 
-def _judge_identify(args, output):
+@check(3, _experiments)
+def check_identify_servo(args, output):
     loads, pairs = args
     expected = _servo().identify(loads, [tuple(p) for p in pairs]).x
     value = as_array(output, (3,), "identify_servo")
     if not all(_close(v, e) for v, e in zip(value, expected)):
         raise Failure(f"wrong (a, c, k) for loads {fmt(loads * 1e3)} g m^2: got {fmt(value * [1e3, 1, 1])}, "
                       f"expected {fmt(expected * [1e3, 1, 1])} (a in g m^2, c in N m s/rad, k in N m/rad)")
-
-
-check_percent_overshoot = register(Check("percent_overshoot", 2, _steps, _judge_overshoot))
-check_zeta_from_overshoot = register(Check("zeta_from_overshoot", 1, _percents, _judge_zeta))
-check_natural_frequency = register(Check("natural_frequency", 1, _peaks, _judge_wn))
-check_alpha_beta = register(Check("alpha_beta", 1, _zeta_wn, _judge_alpha_beta))
-check_identify_servo = register(Check("identify_servo", 3, _experiments, _judge_identify))

@@ -19,7 +19,7 @@ import numpy as np
 
 from .. import kinematics as reference
 from ..model import default_model
-from .core import Check, Failure, Partial, as_array, fmt, register
+from .core import Failure, Partial, as_array, check, fmt
 
 __all__ = ["check_elbow_point", "check_hand_point", "check_wrist_in_plane", "check_reach_ring",
            "check_two_link_ik", "check_can_reach", "check_shoulder_elbow", "hand_reference",
@@ -75,7 +75,13 @@ def _arms(rng, n=5):
     return cases
 
 
-def _judge_elbow(args, output):
+def _elbow_cases(rng):
+    """(shoulder angle, upper arm length) of the arms of ``_arms``."""
+    return [(s, a) for s, _, a, _ in _arms(rng)]
+
+
+@check(2, _elbow_cases)
+def check_elbow_point(args, output):
     s, a = args
     expected = a * np.array([np.cos(np.radians(s)), np.sin(np.radians(s))])
     radians_slip = a * np.array([np.cos(s), np.sin(s)])
@@ -83,7 +89,8 @@ def _judge_elbow(args, output):
               [(radians_slip, "np.cos and np.sin take radians: convert with np.radians(shoulder)")])
 
 
-def _judge_hand(args, output):
+@check(3, _arms)
+def check_hand_point(args, output):
     s, e, a, b = args
     sr, er = np.radians(s), np.radians(e)
     expected = hand_reference(s, e, a, b)
@@ -104,7 +111,8 @@ def _planes(rng, n=5):
     return cases
 
 
-def _judge_wrist(args, output):
+@check(3, _planes)
+def check_wrist_in_plane(args, output):
     q2, q3 = args
     expected = wrist_reference(q2, q3)
     shoulder = _lengths()[2]
@@ -120,7 +128,8 @@ def _rings(rng, n=5):
     return [(250.0, 280.0)] + [(float(rng.uniform(50, 300)), float(rng.uniform(50, 300))) for _ in range(n)]
 
 
-def _judge_ring(args, output):
+@check(2, _rings)
+def check_reach_ring(args, output):
     a, b = args
     expected = np.array([abs(a - b), a + b])
     got = as_array(output, (2,), f"reach_ring for a = {a:.1f}, b = {b:.1f} mm")
@@ -138,11 +147,6 @@ def _judge_ring(args, output):
     raise Failure(f"wrong ring for {where}: got {fmt(got)}, expected {fmt(expected)} (mm)")
 
 
-check_elbow_point = register(Check("elbow_point", 2, lambda rng: [(s, a) for s, _, a, _ in _arms(rng)], _judge_elbow))
-check_hand_point = register(Check("hand_point", 3, _arms, _judge_hand))
-check_wrist_in_plane = register(Check("wrist_in_plane", 3, _planes, _judge_wrist))
-check_reach_ring = register(Check("reach_ring", 2, _rings, _judge_ring))
-
 
 def _targets(rng, n=5):
     """Reachable hand points (x, y, a, b) [mm], made by the reference FK (elbow never straight)."""
@@ -157,7 +161,8 @@ def _branch_reaches(row, x, y, a, b) -> bool:
     return bool(np.all(np.abs(hand_reference(row[0], row[1], a, b) - [x, y]) <= 1e-5))
 
 
-def _judge_two_link_ik(args, output):
+@check(4, _targets)
+def check_two_link_ik(args, output):
     x, y, a, b = args
     where = f"the point ({x:.3f}, {y:.3f}) mm with a = {a:.1f}, b = {b:.1f} mm"
     rows = as_array(output, (2, 2), f"two_link_ik for {where}")
@@ -188,7 +193,13 @@ def _reach_cases(rng, n=8):
     return cases
 
 
-def _judge_can_reach(args, output):
+def _truth(output):
+    """A yes or no answer as ``True``/``False`` for the result file, anything else as its text."""
+    return bool(output) if isinstance(output, (bool, np.bool_, int)) else repr(output)[:80]
+
+
+@check(1, _reach_cases, encode=_truth)
+def check_can_reach(args, output):
     x, y, a, b = args
     expected = abs(a - b) <= np.hypot(x, y) <= a + b
     if not isinstance(output, (bool, np.bool_)) and output not in (0, 1):
@@ -204,7 +215,8 @@ def _wrist_targets(rng, n=5):
     return [tuple(map(float, wrist_reference(q2, q3))) for q2, q3 in _planes(rng, n)]
 
 
-def _judge_shoulder_elbow(args, output):
+@check(3, _wrist_targets)
+def check_shoulder_elbow(args, output):
     y, z = args
     where = f"the wrist centre at reach {y:.3f} mm, height {z:.3f} mm"
     q2, q3 = as_array(output, (2,), f"shoulder_elbow for {where}")
@@ -224,7 +236,3 @@ def _judge_shoulder_elbow(args, output):
                   f"with the distance from the shoulder gives q3 (negative)")
 
 
-check_two_link_ik = register(Check("two_link_ik", 4, _targets, _judge_two_link_ik))
-check_can_reach = register(Check("can_reach", 1, _reach_cases, _judge_can_reach,
-                                 encode=lambda out: bool(out) if isinstance(out, (bool, np.bool_, int)) else repr(out)[:80]))
-check_shoulder_elbow = register(Check("shoulder_elbow", 3, _wrist_targets, _judge_shoulder_elbow))

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import kinematics as reference
-from .core import Check, Failure, fmt, as_array, register
+from .core import Failure, as_array, check, fmt
 from .kinematics import configurations, random_q, where_q
 
 __all__ = ["check_jacobian", "check_joint_rates", "check_manipulability"]
@@ -17,7 +17,8 @@ __all__ = ["check_jacobian", "check_joint_rates", "check_manipulability"]
 TOL = 1e-6  # [m/rad] and [rad/rad]
 
 
-def _judge_jacobian(args, output):
+@check(4, configurations)
+def check_jacobian(args, output):
     (q,) = args
     J = as_array(output, (6, 6), f"jacobian at {where_q(q)}")
     expected = reference.jacobian(q)
@@ -40,7 +41,8 @@ def _away_from_singularities(rng, n=6):
     return cases
 
 
-def _judge_joint_rates(args, output):
+@check(2, _away_from_singularities)
+def check_joint_rates(args, output):
     q, twist = args
     qd = as_array(output, (6,), f"joint_rates at {where_q(q)}")
     expected = np.linalg.solve(reference.jacobian(q), twist)
@@ -49,14 +51,10 @@ def _judge_joint_rates(args, output):
                       f"{fmt(qd)}, expected {fmt(expected)} (rad/s)")
 
 
-def _judge_manipulability(args, output):
+@check(2, configurations)
+def check_manipulability(args, output):
     (q,) = args
     value = float(as_array(output, (), f"manipulability at {where_q(q)}"))
     expected = abs(float(np.linalg.det(reference.jacobian(q))))
     if abs(value - expected) > 1e-9 + 1e-6 * expected:
         raise Failure(f"wrong value at {where_q(q)}: got {value:.6g}, expected {expected:.6g} (m^3)")
-
-
-check_jacobian = register(Check("jacobian", 4, configurations, _judge_jacobian))
-check_joint_rates = register(Check("joint_rates", 2, _away_from_singularities, _judge_joint_rates))
-check_manipulability = register(Check("manipulability", 2, configurations, _judge_manipulability))

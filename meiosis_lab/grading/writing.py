@@ -15,7 +15,7 @@ import numpy as np
 
 from .. import writing as reference
 from ..model import default_model
-from .core import Check, Failure, as_array, fmt, register
+from .core import Failure, as_array, check, fmt, judge_number
 from .rotations import judge_rotation
 
 __all__ = ["check_place_on_sheet", "check_azimuth", "check_marker_orientation", "check_tool_point",
@@ -57,7 +57,8 @@ def place_reference(points, height, origin, z):
     return np.column_stack([np.asarray(points) * height + origin, np.full(len(points), z)])
 
 
-def _judge_place(args, output):
+@check(2, _letters)
+def check_place_on_sheet(args, output):
     points, height, origin, z = args
     expected = place_reference(*args)
     where = f"a letter of {len(points)} points, height {height * 1000:.1f} mm, origin {fmt(origin, 1000)} mm"
@@ -73,7 +74,8 @@ def _points(rng, n=6):
     return [(p,) for p in _tips(rng, n)] + [(np.array([0.2, 0.0, 0.0]),), (np.array([-0.1, -0.2, 0.0]),)]
 
 
-def _judge_azimuth(args, output):
+@check(1, _points)
+def check_azimuth(args, output):
     (p,) = args
     expected = float(np.arctan2(-p[0], p[1]))
     value = float(as_array(output, (), f"azimuth at {_where(p)}"))
@@ -82,7 +84,8 @@ def _judge_azimuth(args, output):
                       f"{np.degrees(expected) + 0.0:.4f} deg")
 
 
-def _judge_orientation(args, output):
+@check(2, _points)
+def check_marker_orientation(args, output):
     (p,) = args
     judge_rotation("marker_orientation", _where(p), output, reference.marker_orientation(p))
 
@@ -91,7 +94,8 @@ def _tip_and_rotation(rng, n=6):
     return [(tip, reference.marker_orientation(tip)) for tip in _tips(rng, n)]
 
 
-def _judge_tool_point(args, output):
+@check(2, _tip_and_rotation)
+def check_tool_point(args, output):
     tip, R = args
     expected = tip - R @ default_model().marker_tip
     got = as_array(output, (3,), f"tool_point for the tip at {_where(tip)}")
@@ -105,17 +109,10 @@ def _strokes(rng, n=5):
     return [(np.array([[0.0, 0.3, 0.0], [0.03, 0.34, 0.0]]), 0.025)] + cases
 
 
-def _judge_stroke_time(args, output):
+@check(1, _strokes)
+def check_stroke_time(args, output):
     points, speed = args
     expected = float(np.sum(np.linalg.norm(np.diff(points, axis=0), axis=1)) / speed)
-    value = float(as_array(output, (), "stroke_time"))
-    if abs(value - expected) > 1e-9 + 1e-9 * expected:
-        raise Failure(f"wrong time for a stroke of {len(points)} points at {speed * 1000:.1f} mm/s: "
-                      f"got {value:.6g} s, expected {expected:.6g} s")
-
-
-check_place_on_sheet = register(Check("place_on_sheet", 2, _letters, _judge_place))
-check_azimuth = register(Check("azimuth", 1, _points, _judge_azimuth))
-check_marker_orientation = register(Check("marker_orientation", 2, _points, _judge_orientation))
-check_tool_point = register(Check("tool_point", 2, _tip_and_rotation, _judge_tool_point))
-check_stroke_time = register(Check("stroke_time", 1, _strokes, _judge_stroke_time))
+    judge_number(output, expected, "stroke_time",
+                 f"wrong time for a stroke of {len(points)} points at {speed * 1000:.1f} mm/s",
+                 rel=1e-9, atol=1e-9, unit=" s")
