@@ -45,6 +45,7 @@ import dataclasses
 import math
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .errors import ArrivalError, InputError, JointLimitError, SpeedLimitError, TorqueLimitError
 
@@ -275,13 +276,13 @@ class Arm(abc.ABC):
         """Measured joint angles [rad], shape (6,)."""
 
     @abc.abstractmethod
-    def move_joints(self, q, duration: float | None = None) -> None:
+    def move_joints(self, q: ArrayLike, duration: float | None = None) -> None:
         """Move to joint angles ``q`` [rad], shape (6,), in ``duration`` seconds (None: as fast
         as the servos' speed limits allow). Raises ``JointLimitError`` before anything moves if
         a joint is outside its limits."""
 
     @abc.abstractmethod
-    def move_to(self, pose_vector, duration: float | None = None) -> None:
+    def move_to(self, pose_vector: ArrayLike, duration: float | None = None) -> None:
         """Move the tool to the report's pose vector ``[x, y, z, roll, pitch, yaw]``
         (mm and degrees, base frame), through the IK solution nearest the present ``q``."""
 
@@ -297,7 +298,7 @@ class Arm(abc.ABC):
     def close(self) -> None:
         """Leave the arm safe (torque off on the real arm) and release its resources."""
 
-    def path_bounds(self):
+    def path_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """The joint limits [rad] (6, 2) and speed limits [rad/s] (6,) that ``follow`` checks
         a path against. Default: the kit's model and its servos' no-load speed."""
         from .model import default_model
@@ -305,7 +306,7 @@ class Arm(abc.ABC):
         model = default_model()
         return model.limits, model.ax12a["no_load_speed"] / model.reductions
 
-    def follow(self, t, q):
+    def follow(self, t: ArrayLike, q: ArrayLike) -> None:
         """Track the timed joint path ``t`` [s] (n,), ``q`` [rad] (n, 6): every sample checked
         against the limits and the servos' speed before anything moves (``check_path``).
 
@@ -315,10 +316,10 @@ class Arm(abc.ABC):
         outruns its limit): correct on any ``Arm``, but slow, and it stops at every sample.
         ``SimArm`` and ``RealArm`` override it and stream the path at its own times.
         """
-        t, q = check_path(t, q, *self.path_bounds())
-        self.move_joints(q[0])
-        for k in range(1, len(t)):
-            self.move_joints(q[k], _PEAK * float(t[k] - t[k - 1]))
+        times, path = check_path(t, q, *self.path_bounds())
+        self.move_joints(path[0])
+        for k in range(1, len(times)):
+            self.move_joints(path[k], _PEAK * float(times[k] - times[k - 1]))
 
     def __enter__(self):
         return self

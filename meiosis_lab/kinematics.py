@@ -12,6 +12,7 @@ import functools
 import math
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .checks import (LARGEST, as_array, as_flag, degrees_hint, millimetres_hint, warn_if_degrees,
                      warn_if_millimetres)
@@ -298,7 +299,7 @@ def kinematics_for(model: ArmModel | None = None) -> Kinematics:
     return _cached_for(model)
 
 
-def fk_frames(q, model: ArmModel | None = None):
+def fk_frames(q: ArrayLike, model: ArmModel | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Every link point r1..r6 (..., 6, 3) [m] and frame T1..T6 (..., 6, 3, 3) (report 5.2).
 
     r5 is the wrist centre and r6 the tool point; q is (..., 6) [rad].
@@ -306,12 +307,13 @@ def fk_frames(q, model: ArmModel | None = None):
     return kinematics_for(model).frames(q)
 
 
-def check_joint_limits(q, model: ArmModel | None = None) -> np.ndarray:
+def check_joint_limits(q: ArrayLike, model: ArmModel | None = None) -> np.ndarray:
     """Return ``q`` (..., 6) [rad] if inside the joint limits, else raise ``JointLimitError``."""
     return kinematics_for(model).check_limits(q)
 
 
-def fk(q, tool=None, model: ArmModel | None = None):
+def fk(q: ArrayLike, tool: str | ArrayLike | None = None,
+       model: ArmModel | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Forward kinematics (report 5.2): tool point (..., 3) [m] and rotation (..., 3, 3).
 
     Args:
@@ -332,12 +334,12 @@ def fk(q, tool=None, model: ArmModel | None = None):
     return p, R
 
 
-def jacobian(q, model: ArmModel | None = None) -> np.ndarray:
+def jacobian(q: ArrayLike, model: ArmModel | None = None) -> np.ndarray:
     """Geometric Jacobian (..., 6, 6) at the tool point, rows [v; w] in the base frame (5.3)."""
     return kinematics_for(model).fk_jac(q)[2]
 
 
-def ik(p, R, within_limits: bool = True, model: ArmModel | None = None) -> np.ndarray:
+def ik(p: ArrayLike, R: ArrayLike, within_limits: bool = True, model: ArmModel | None = None) -> np.ndarray:
     """Every closed-form solution (k, 6) [rad], k <= 8, for one pose (report 5.4).
 
     Args:
@@ -354,12 +356,12 @@ def ik(p, R, within_limits: bool = True, model: ArmModel | None = None) -> np.nd
     return kinematics_for(model).ik(p, R, within_limits)
 
 
-def ik_nearest(p, R, q_ref, model: ArmModel | None = None) -> np.ndarray:
+def ik_nearest(p: ArrayLike, R: ArrayLike, q_ref: ArrayLike, model: ArmModel | None = None) -> np.ndarray:
     """The solution (6,) [rad] inside the limits closest to ``q_ref`` [rad]."""
     return kinematics_for(model).ik_nearest(p, R, q_ref)
 
 
-def ik_batch(p, R, model: ArmModel | None = None):
+def ik_batch(p: ArrayLike, R: ArrayLike, model: ArmModel | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Many poses at once: q (..., 8, 6) [rad] and ok (..., 8), the branches inside the limits.
 
     Branch b is ``(shoulder, elbow, wrist)`` signs in the order of

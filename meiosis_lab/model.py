@@ -16,6 +16,7 @@ import pathlib
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .chain_table import CHAIN, ChainTable
 from .errors import ModelError
@@ -82,7 +83,7 @@ class ArmModel:
         """Each joint's top speed [rad/s], shape (6,): the AX-12A's no-load speed through its reduction."""
         return self.ax12a["no_load_speed"] / self.reductions
 
-    def numeric(self, name: str, default=None):
+    def numeric(self, name: str, default: float | None = None) -> float | np.ndarray:
         """The model's ``<custom>`` number ``name``; ``ModelError`` if it has none (see ``custom_number``)."""
         return custom_number(self.mj_model, name, default)
 
@@ -102,13 +103,13 @@ class ArmModel:
         h.update(mujoco.__version__.encode())
         return h.hexdigest()
 
-    def width_to_finger(self, width):
+    def width_to_finger(self, width: ArrayLike) -> np.ndarray:
         """Finger joint position [m] that gives a pad gap of ``width`` [m] (linear coupling)."""
         w0, w1 = self.gripper_width_range
         lo, hi = self._finger_range
         return lo + (np.asarray(width, dtype=float) - w0) * (hi - lo) / (w1 - w0)
 
-    def finger_to_width(self, finger):
+    def finger_to_width(self, finger: ArrayLike) -> np.ndarray:
         """Pad gap [m] of the finger joint position ``finger`` [m]."""
         w0, w1 = self.gripper_width_range
         lo, hi = self._finger_range
@@ -176,7 +177,7 @@ def custom_number(model, name: str, default=None):
     return float(values[0]) if size == 1 else values.copy()
 
 
-def load_model(path=None) -> ArmModel:
+def load_model(path: str | pathlib.Path | None = None) -> ArmModel:
     """Compile the arm's MJCF and read its numbers.
 
     Args:

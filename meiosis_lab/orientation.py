@@ -16,6 +16,7 @@ point: "left" is counter-clockwise seen from above.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .checks import as_array, as_number
 from .errors import InputError
@@ -41,7 +42,7 @@ def _vector3(name: str, value) -> np.ndarray:
     return as_array(name, value, (3,), "three finite numbers [x, y, z] [mm]")
 
 
-def pointing(direction: str, at, jaw: float = 0.0, toward=None) -> np.ndarray:
+def pointing(direction: str, at: ArrayLike, jaw: float = 0.0, toward: ArrayLike | None = None) -> np.ndarray:
     """The pose vector that puts the tool point at ``at`` with the gripper pointing ``direction``.
 
     Args:
@@ -68,9 +69,10 @@ def pointing(direction: str, at, jaw: float = 0.0, toward=None) -> np.ndarray:
     if direction == "toward":
         if toward is None:
             raise InputError('pointing("toward", ...) needs the point: toward=[x, y, z] in mm.')
-        offset = _vector3("toward", toward) - at
+        target = _vector3("toward", toward)
+        offset = target - at
         if np.linalg.norm(offset) < 1e-6:
-            raise InputError(f"toward={list(toward)} mm is the tool point itself: name a point elsewhere.")
+            raise InputError(f"toward={target.tolist()} mm is the tool point itself: name a point elsewhere.")
         approach = offset / np.linalg.norm(offset)
     elif direction in approaches:
         if toward is not None:
@@ -126,7 +128,7 @@ def _jaw_words(jaw_axis) -> str:
     return f"jaws tilted {5 * round(tilt / 5):.0f}° from level"
 
 
-def orientation_words(R, at=None) -> str:
+def orientation_words(R: ArrayLike, at: ArrayLike | None = None) -> str:
     """Where the gripper points and how its jaws lie, in words, computed from ``R``.
 
     Args:

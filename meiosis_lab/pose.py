@@ -11,6 +11,7 @@ form also says where the gripper points (``describe_pose``), because three angle
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .checks import as_array
 from .errors import InputError
@@ -45,7 +46,7 @@ class PoseVector(np.ndarray):
         return f"{plain} ({self._words()})" if self.shape == (6,) else plain
 
 
-def describe_pose(v) -> str:
+def describe_pose(v: ArrayLike) -> str:
     """Where a pose vector ``[x, y, z (mm), roll, pitch, yaw (deg)]`` puts the tool, in words.
 
     For example ``describe_pose([0, 300, 100, -90, 0, 0])`` is ``"tool point at (0, 300, 100) mm,
@@ -57,7 +58,7 @@ def describe_pose(v) -> str:
     return f"tool point at ({x}, {y}, {z}) mm, {orientation_words(R, at=v[:3])}"
 
 
-def pose_to_vector(p, R) -> PoseVector:
+def pose_to_vector(p: ArrayLike, R: ArrayLike) -> PoseVector:
     """Tool point ``p`` (..., 3) [m] and rotation ``R`` (..., 3, 3) to pose vectors (..., 6)
     ``[x, y, z] mm, [roll, pitch, yaw] deg``. At gimbal lock (pitch = +-90 deg) roll is 0.
 
@@ -75,7 +76,7 @@ def pose_to_vector(p, R) -> PoseVector:
     return v.view(PoseVector)
 
 
-def vector_to_pose(v):
+def vector_to_pose(v: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     """Pose vectors (..., 6) ``[x, y, z] mm, [roll, pitch, yaw] deg`` to ``(p [m], R)``."""
     v = as_array("the pose vector", v, (..., 6),
                  "six elements [x, y, z (mm), roll, pitch, yaw (deg)] (report 4.4.2.a)")

@@ -10,10 +10,21 @@ right-handed elementary rotations, each proven orthonormal with determinant +1 i
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, TypeAlias
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .checks import as_array, as_number
 from .errors import InputError
+
+if TYPE_CHECKING:
+    import sympy
+
+# an angle [rad]: a number, an array of them, or a sympy expression (the derivations)
+Angle: TypeAlias = "ArrayLike | sympy.Expr"
+# a rotation: a numpy array (..., 3, 3), or a sympy.Matrix for symbolic angles
+Rotation: TypeAlias = "np.ndarray | sympy.Matrix"
 
 __all__ = [
     "rotx",
@@ -68,22 +79,22 @@ def _entries(c, s, one, zero, axis):
     return [[c, -s, zero], [s, c, zero], [zero, zero, one]]
 
 
-def rotx(angle):
+def rotx(angle: Angle) -> Rotation:
     """Rotation about x by ``angle`` [rad]: ``[[1,0,0],[0,c,-s],[0,s,c]]``."""
     return _elementary(angle, 0)
 
 
-def roty(angle):
+def roty(angle: Angle) -> Rotation:
     """Rotation about y by ``angle`` [rad]: ``[[c,0,s],[0,1,0],[-s,0,c]]``."""
     return _elementary(angle, 1)
 
 
-def rotz(angle):
+def rotz(angle: Angle) -> Rotation:
     """Rotation about z by ``angle`` [rad]: ``[[c,-s,0],[s,c,0],[0,0,1]]``."""
     return _elementary(angle, 2)
 
 
-def rpy_to_matrix(roll, pitch, yaw):
+def rpy_to_matrix(roll: Angle, pitch: Angle, yaw: Angle) -> Rotation:
     """Fixed-axis roll-pitch-yaw [rad] to ``R = Rz(yaw) @ Ry(pitch) @ Rx(roll)`` (report 4.4.2.a)."""
     if any(_is_symbolic(a) for a in (roll, pitch, yaw)):
         return rotz(yaw) * roty(pitch) * rotx(roll)
@@ -98,7 +109,7 @@ def rpy_to_matrix(roll, pitch, yaw):
     return rotz(yaw) @ roty(pitch) @ rotx(roll)
 
 
-def matrix_to_rpy(R, gimbal_tol: float = 1e-9) -> np.ndarray:
+def matrix_to_rpy(R: ArrayLike, gimbal_tol: float = 1e-9) -> np.ndarray:
     """Roll, pitch, yaw [rad] of rotation matrices ``R`` (..., 3, 3), shape (..., 3).
 
     ``R = Rz(yaw) Ry(pitch) Rx(roll)`` gives ``R[2,0] = -sin(pitch)``. Pitch lies in
@@ -150,7 +161,7 @@ def _axis(R, v, sin_a, cos_a):
     return np.where((sin_a < 1e-15)[..., None] & ~near_pi[..., None], [1.0, 0.0, 0.0], axis)
 
 
-def eigen_angle(R_a, R_b) -> np.ndarray:
+def eigen_angle(R_a: ArrayLike, R_b: ArrayLike) -> np.ndarray:
     """Angle [rad] of the rotation that takes orientation ``R_a`` to ``R_b``, in [0, pi].
 
     The "eigen angle" of the report's accuracy requirements (4.3.3, 4.3.4): the angle of the

@@ -15,8 +15,10 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .kinematics import check_q, kinematics_for
+from .model import ArmModel
 
 __all__ = ["Singularity", "singularities", "manipulability"]
 
@@ -45,12 +47,12 @@ class Singularity:
         return found
 
 
-def manipulability(q, model=None) -> np.ndarray:
+def manipulability(q: ArrayLike, model: ArmModel | None = None) -> np.ndarray:
     """Yoshikawa's measure ``sqrt(det(J J^T)) = |det J|`` at ``q`` [rad], shape (...)."""
     return np.abs(np.linalg.det(kinematics_for(model).fk_jac(q)[2]))
 
 
-def singularities(q, model=None) -> Singularity:
+def singularities(q: ArrayLike, model: ArmModel | None = None) -> Singularity:
     """How far configurations ``q`` (..., 6) [rad] are from each singular set."""
     q = check_q(q, angles=False)
     kin = kinematics_for(model)
