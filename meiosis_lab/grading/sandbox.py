@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import dataclasses
 import os
-import resource
 import shutil
 import signal
 import subprocess
@@ -19,6 +18,7 @@ import sys
 import threading
 import xml.etree.ElementTree as ET
 
+from ..errors import MeiosisError
 from . import box, cgroups
 from .channel import Server
 
@@ -135,9 +135,11 @@ def _bind_staged(staged: dict) -> None:
 
 def _child_setup(group, uid, memory_mb: int, pids: int, cpu: float, staged=None):
     """The ``preexec_fn`` of the box (as root, before exec): join the group, bind what the box's
-    user cannot reach, drop to ``uid``."""
+    user cannot reach, drop to ``uid``. ``resource`` is Unix-only: imported here, in the child,
+    so the module imports on every platform."""
     def apply():
         import ctypes
+        import resource
 
         if group is not None:
             group.join()
@@ -183,6 +185,10 @@ def run(host: str, merged: str, stem: str, seed: int, names, backend: str, limit
         name: a unique, safe name of this run (its control group is named after it).
         image: the container image (docker/podman).
     """
+    if os.name != "posix":
+        raise MeiosisError(f"grading in a box needs Linux or macOS (process limits, a private mount "
+                           f"namespace, a Unix socket); this is {sys.platform}. Grade on a Linux machine, "
+                           f"or in the course's container.")
     root = os.geteuid() == 0
     uid = box.BOX_UID if root and backend == "bwrap" else None  # --unsafe runs as you, as it says
     _prepare(host, merged, stem, uid)
