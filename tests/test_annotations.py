@@ -42,8 +42,11 @@ def _public_functions():
 def _missing(function) -> list[str]:
     """The parameters without an annotation, and ``return`` if the return has none."""
     sig = inspect.signature(function)
-    gaps = [p.name for p in sig.parameters.values()
-            if p.annotation is inspect.Parameter.empty and p.name not in ("self", "cls")]
+    gaps = [
+        p.name
+        for p in sig.parameters.values()
+        if p.annotation is inspect.Parameter.empty and p.name not in ("self", "cls")
+    ]
     if sig.return_annotation is inspect.Signature.empty and function.__name__ != "__init__":
         gaps.append("return")
     return gaps
@@ -62,12 +65,16 @@ def test_the_check_sees_a_missing_annotation():
 
 
 def test_every_public_function_is_annotated():
-    missing = {qualified: gaps for owner, qualified, function in _public_functions()
-               if owner not in PENDING and (gaps := _missing(function))}
+    missing = {
+        qualified: gaps
+        for owner, qualified, function in _public_functions()
+        if owner not in PENDING and (gaps := _missing(function))
+    }
     assert not missing, f"annotate these parameters and returns: {missing}"
 
 
 def test_the_pending_list_only_shrinks():
-    done = {owner for owner in PENDING
-            if not any(_missing(f) for o, _, f in _public_functions() if o == owner)}
+    done = {
+        owner for owner in PENDING if not any(_missing(f) for o, _, f in _public_functions() if o == owner)
+    }
     assert not done, f"{sorted(done)} are fully annotated now: take them off PENDING"

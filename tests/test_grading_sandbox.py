@@ -38,17 +38,21 @@ except ModuleNotFoundError:
 
 
 def test_every_grading_module_imports_without_the_unix_modules():
-    run = subprocess.run([sys.executable, "-c", WITHOUT_UNIX], capture_output=True, text=True, cwd=ROOT,
-                         timeout=300)
+    run = subprocess.run(
+        [sys.executable, "-c", WITHOUT_UNIX], capture_output=True, text=True, cwd=ROOT, timeout=300
+    )
     assert run.returncode == 0, run.stderr[-2000:]
     count = int(run.stdout.split()[1])
     assert run.stdout.startswith("ok") and count == len(list((ROOT / "meiosis_lab/grading").glob("[!_]*.py")))
 
 
 def test_no_unix_only_module_is_imported_at_module_level_in_grading():
-    offenders = [path.name for path in (ROOT / "meiosis_lab/grading").glob("*.py")
-                 for line in path.read_text().splitlines()
-                 if re.match(rf"(import|from) ({'|'.join(UNIX_ONLY)})\b", line)]
+    offenders = [
+        path.name
+        for path in (ROOT / "meiosis_lab/grading").glob("*.py")
+        for line in path.read_text().splitlines()
+        if re.match(rf"(import|from) ({'|'.join(UNIX_ONLY)})\b", line)
+    ]
     assert offenders == []
 
 
