@@ -47,7 +47,9 @@ check: $(VENV)/.dev
 	$(BIN)/ruff format --check $(LINTED)
 	$(BIN)/mypy meiosis_lab
 
-test: $(VENV)/.dev check
+# ruff and mypy before the tests
+test: check
+test: $(VENV)/.dev
 	MUJOCO_GL=egl $(BIN)/python -m pytest tests notebooks $(wildcard assignments) $(wildcard instructor/answer_keys) --nbval-lax -p no:cacheprovider
 
 lab: $(VENV)/.kit
