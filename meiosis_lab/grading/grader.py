@@ -4,8 +4,8 @@ Points are given for a check only if nbval passed its cell (the PASS verdict was
 *and* the grader itself judged right the outputs that came back for the inputs it sent into the
 box for that check (``channel``), *and* the answer does not let the kit answer (``scan``). Every
 entry of the folder gets one row per check, whatever went wrong with it, and the batch goes on.
-A partly right answer (a check's judge says so with ``Partial``) prints a verdict other than PASS, so nbval fails its cell; it earns the points the
-grader's own judging gave it.
+A partly right answer (a check's judge says so with ``Partial``) prints a verdict other than
+PASS, so nbval fails its cell; it earns the points the grader's own judging gave it.
 """
 
 from __future__ import annotations
