@@ -45,6 +45,7 @@ import dataclasses
 import math
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .checks import as_array, as_number
 from .errors import ArrivalError, InputError, SpeedLimitError, TorqueLimitError
@@ -243,7 +244,7 @@ def check_path(t, q, limits, speed):
     if len(t) > 1:
         ratio = np.abs(np.diff(q, axis=0)) / dt[:, None] / speed
         if ratio.max() > 1 + 1e-6:
-            k, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
+            k, j = map(int, np.unravel_index(int(np.argmax(ratio)), ratio.shape))
             raise SpeedLimitError(
                 f"joint {j + 1} would turn at {ratio[k, j] * speed[j]:.3f} rad/s between "
                 f"t = {t[k]:.3f} and {t[k + 1]:.3f} s, over its limit {speed[j]:.3f} rad/s; "
@@ -279,13 +280,13 @@ class Arm(abc.ABC):
         """Measured joint angles [rad], shape (6,)."""
 
     @abc.abstractmethod
-    def move_joints(self, q, duration: float | None = None) -> None:
+    def move_joints(self, q: ArrayLike, duration: float | None = None) -> None:
         """Move to joint angles ``q`` [rad], shape (6,), in ``duration`` seconds (None: as fast
         as the servos' speed limits allow). Raises ``JointLimitError`` before anything moves if
         a joint is outside its limits."""
 
     @abc.abstractmethod
-    def move_to(self, pose_vector, duration: float | None = None) -> None:
+    def move_to(self, pose_vector: ArrayLike, duration: float | None = None) -> None:
         """Move the tool to the report's pose vector ``[x, y, z, roll, pitch, yaw]``
         (mm and degrees, base frame), through the IK solution nearest the present ``q``."""
 
@@ -301,7 +302,7 @@ class Arm(abc.ABC):
     def close(self) -> None:
         """Leave the arm safe (torque off on the real arm) and release its resources."""
 
-    def path_bounds(self):
+    def path_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """The joint limits [rad] (6, 2) and speed limits [rad/s] (6,) that ``follow`` checks
         a path against. Default: the kit's model and its servos' no-load speed."""
         from .model import default_model
@@ -309,7 +310,7 @@ class Arm(abc.ABC):
         model = default_model()
         return model.limits, model.ax12a["no_load_speed"] / model.reductions
 
-    def follow(self, t, q):
+    def follow(self, t: ArrayLike, q: ArrayLike) -> None:
         """Track the timed joint path ``t`` [s] (n,), ``q`` [rad] (n, 6): every sample checked
         against the limits and the servos' speed before anything moves (``check_path``).
 

@@ -12,6 +12,7 @@ import functools
 import math
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .checks import (LARGEST, as_array, as_flag, degrees_hint, millimetres_hint, warn_if_degrees,
                      warn_if_millimetres)
@@ -66,8 +67,8 @@ class Kinematics:
         if q.ndim == 1:
             out = np.array(self.math.fk_jac(*q.tolist()))
             return out[:3], out[3:12].reshape(3, 3), out[12:].reshape(6, 6)
-        out = np.broadcast_arrays(*self.np.fk_jac(*np.moveaxis(q, -1, 0)))
-        out = np.stack(out, axis=-1)
+        parts = np.broadcast_arrays(*self.np.fk_jac(*np.moveaxis(q, -1, 0)))
+        out = np.stack(parts, axis=-1)
         shape = q.shape[:-1]
         return out[..., :3], out[..., 3:12].reshape(shape + (3, 3)), out[..., 12:].reshape(shape + (6, 6))
 
@@ -164,7 +165,8 @@ class Kinematics:
                 f"{near * 1e3:.1f} to {far * 1e3:.1f} mm from it). Move the target closer "
                 f"to the arm's working shell." + aim
                 + _also(millimetres_hint(p, self._shoulder(), self._reach())))
-        best, worst = None, None
+        best: tuple[np.ndarray, np.ndarray] | None = None
+        worst = np.inf
         for row in rows:
             # each angle at the whole-turn shift nearest to its range
             q = np.array(row[:6])
@@ -174,6 +176,7 @@ class Kinematics:
             q, over = shifted[k, range(6)], excess[k, range(6)]
             if best is None or over.sum() < worst:
                 best, worst = (q, over), over.sum()
+        assert best is not None  # rows is not empty: its first row was read above
         q, over = best
         j = int(np.argmax(over))
         n_more = int(np.count_nonzero(over)) - 1
@@ -287,7 +290,7 @@ def kinematics_for(model: ArmModel | None = None) -> Kinematics:
     return _cached_for(model)
 
 
-def fk_frames(q, model: ArmModel | None = None):
+def fk_frames(q: ArrayLike, model: ArmModel | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Every link point r1..r6 (..., 6, 3) [m] and frame T1..T6 (..., 6, 3, 3) (report 5.2).
 
     r5 is the wrist centre and r6 the tool point; q is (..., 6) [rad].
@@ -295,12 +298,13 @@ def fk_frames(q, model: ArmModel | None = None):
     return kinematics_for(model).frames(q)
 
 
-def check_joint_limits(q, model: ArmModel | None = None) -> np.ndarray:
+def check_joint_limits(q: ArrayLike, model: ArmModel | None = None) -> np.ndarray:
     """Return ``q`` (..., 6) [rad] if inside the joint limits, else raise ``JointLimitError``."""
     return kinematics_for(model).check_limits(q)
 
 
-def fk(q, tool=None, model: ArmModel | None = None):
+def fk(q: ArrayLike, tool: str | ArrayLike | None = None,
+       model: ArmModel | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Forward kinematics (report 5.2): tool point (..., 3) [m] and rotation (..., 3, 3).
 
     Args:
@@ -321,12 +325,12 @@ def fk(q, tool=None, model: ArmModel | None = None):
     return p, R
 
 
-def jacobian(q, model: ArmModel | None = None) -> np.ndarray:
+def jacobian(q: ArrayLike, model: ArmModel | None = None) -> np.ndarray:
     """Geometric Jacobian (..., 6, 6) at the tool point, rows [v; w] in the base frame (5.3)."""
     return kinematics_for(model).fk_jac(q)[2]
 
 
-def ik(p, R, within_limits: bool = True, model: ArmModel | None = None) -> np.ndarray:
+def ik(p: ArrayLike, R: ArrayLike, within_limits: bool = True, model: ArmModel | None = None) -> np.ndarray:
     """Every closed-form solution (k, 6) [rad], k <= 8, for one pose (report 5.4).
 
     Args:
@@ -343,12 +347,12 @@ def ik(p, R, within_limits: bool = True, model: ArmModel | None = None) -> np.nd
     return kinematics_for(model).ik(p, R, within_limits)
 
 
-def ik_nearest(p, R, q_ref, model: ArmModel | None = None) -> np.ndarray:
+def ik_nearest(p: ArrayLike, R: ArrayLike, q_ref: ArrayLike, model: ArmModel | None = None) -> np.ndarray:
     """The solution (6,) [rad] inside the limits closest to ``q_ref`` [rad]."""
     return kinematics_for(model).ik_nearest(p, R, q_ref)
 
 
-def ik_batch(p, R, model: ArmModel | None = None):
+def ik_batch(p: ArrayLike, R: ArrayLike, model: ArmModel | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Many poses at once: q (..., 8, 6) [rad] and ok (..., 8), the branches inside the limits.
 
     Branch b is ``(shoulder, elbow, wrist)`` signs in the order of

@@ -14,11 +14,12 @@ deterministic, so the grader's re-judging sees the same ink.
 from __future__ import annotations
 
 import functools
+import itertools
 
 import numpy as np
 
 from ..errors import MeiosisError
-from .core import Check, Failure, Partial, as_array, fmt, register
+from .core import Failure, Partial, as_array, check, fmt
 
 __all__ = ["check_square", "check_circle", "square_reference", "circle_reference", "ink_of",
            "PLACE_TOL", "SIZE_TOL", "INK_TOL"]
@@ -94,7 +95,7 @@ def _judge_shape(name, where, output, target, size, measure_size, what_size, hin
     try:
         line = np.asarray(output, dtype=float)
     except (TypeError, ValueError):
-        raise Failure(f"{name} should return numbers of shape (n, 2), got {type(output).__name__}")
+        raise Failure(f"{name} should return numbers of shape (n, 2), got {type(output).__name__}") from None
     if line.ndim != 2 or line.shape[1] != 2 or len(line) < 3:
         raise Failure(f"{name} should return points of shape (n, 2) with n >= 3, got shape {line.shape}")
     line = as_array(line, line.shape, f"{name} for {where}")
@@ -105,8 +106,8 @@ def _judge_shape(name, where, output, target, size, measure_size, what_size, hin
         size_ok = abs(measure_size(line) - size) * 1e3 <= SIZE_TOL
         message = f"the {name} for {where} cannot be drawn: {str(error)[:200].rstrip('.')}"
         if size_ok:
-            raise Partial(f"{message}. Its {what_size} is right, but it is in the wrong place. Hint: {hint_place}", 1)
-        raise Failure(message)
+            raise Partial(f"{message}. Its {what_size} is right, but it is in the wrong place. Hint: {hint_place}", 1) from error
+        raise Failure(message) from error
     ink = result.ink[:, :2]
     middle = (ink.min(0) + ink.max(0)) / 2
     off = float(np.linalg.norm(middle - centre)) * 1e3
@@ -135,11 +136,11 @@ def _ink_to(ink, target) -> np.ndarray:
 def _uncovered(target, ink, step: float = 5e-4) -> np.ndarray:
     """Distance [mm] from each point of the true shape (every ``step`` [m]) to the nearest ink."""
     samples = [target[:1]]
-    for a, b in zip(target[:-1], target[1:]):
+    for a, b in itertools.pairwise(target):
         n = max(1, int(np.ceil(np.linalg.norm(b - a) / step)))
         samples.append(a + (b - a) * (np.arange(1, n + 1) / n)[:, None])
-    samples = np.concatenate(samples)
-    return np.array([np.min(np.linalg.norm(ink - x, axis=1)) for x in samples]) * 1e3
+    points = np.concatenate(samples)
+    return np.array([np.min(np.linalg.norm(ink - x, axis=1)) for x in points]) * 1e3
 
 
 def _width(points) -> float:
@@ -147,22 +148,29 @@ def _width(points) -> float:
     return float(np.mean(points.max(0) - points.min(0)))
 
 
-def _judge_square(args, output):
+def _squares(rng):
+    """(centre [m], side [m]) of squares 40 to 60 mm wide."""
+    return _cases(rng, (0.04, 0.06))
+
+
+def _circles(rng):
+    """(centre [m], radius [m]) of circles 40 to 60 mm across."""
+    return [(c, s / 2) for c, s in _cases(rng, (0.04, 0.06))]
+
+
+@check(3, _squares, time_limit=120.0)
+def check_square(args, output):
     centre, side = args
     _judge_shape("square", f"centre {fmt(centre * 1e3)} mm, side {side * 1e3:.1f} mm", output,
                  square_reference(centre, side), side, _width, "width",
                  "the corners are centre + (+-side/2, +-side/2)", "each corner is side/2 from the centre along x and y")
 
 
-def _judge_circle(args, output):
+@check(3, _circles, time_limit=120.0)
+def check_circle(args, output):
     centre, radius = args
     _judge_shape("circle", f"centre {fmt(centre * 1e3)} mm, radius {radius * 1e3:.1f} mm", output,
                  circle_reference(centre, radius), 2 * radius, _width, "diameter",
                  "x = cx + r cos(t), y = cy + r sin(t)", "the diameter is twice the radius; t runs from 0 to 2 pi "
                  "(radians) to close the circle")
 
-
-check_square = register(Check("square", 3, lambda rng: _cases(rng, (0.04, 0.06)), _judge_square,
-                              time_limit=120.0))
-check_circle = register(Check("circle", 3, lambda rng: [(c, s / 2) for c, s in _cases(rng, (0.04, 0.06))],
-                              _judge_circle, time_limit=120.0))

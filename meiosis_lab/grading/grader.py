@@ -3,9 +3,9 @@
 Points are given for a check only if nbval passed its cell (the PASS verdict was printed there)
 *and* the grader itself judged right the outputs that came back for the inputs it sent into the
 box for that check (``channel``), *and* the answer does not let the kit answer (``scan``). Every
-entry of the folder gets one row per check, whatever went wrong with it, and the batch goes on. A partly right answer (a check's judge says so with
-``Partial``) prints a verdict other than PASS, so nbval fails its cell; it earns the points the
-grader's own judging gave it.
+entry of the folder gets one row per check, whatever went wrong with it, and the batch goes on.
+A partly right answer (a check's judge says so with ``Partial``) prints a verdict other than
+PASS, so nbval fails its cell; it earns the points the grader's own judging gave it.
 """
 
 from __future__ import annotations
@@ -162,7 +162,8 @@ def grade_folder(folder, assignment_path, secret: int, workers: int = 2, limits:
         raise SubmissionError(f"{assignment_path}: no checks, or unknown checks {unknown}")
     stem = pathlib.Path(assignment_path).stem
     submissions = find_submissions(folder, stem)
-    rows, notes = [], {}
+    rows: list[Row] = []
+    notes: dict[str, list] = {}
     done = journal.done if journal is not None else {}
     for student, (old_rows, old_notes) in done.items():
         rows.extend(Row(**row) for row in old_rows)

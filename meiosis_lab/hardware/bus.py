@@ -23,8 +23,10 @@ try:  # a POSIX serial port fails with TermiosError; Windows has no termios
     from termios import error as TermiosError
 except ImportError:  # pragma: no cover - Windows
     TermiosError = OSError  # type: ignore[misc,assignment]
+import itertools
 import threading
 from collections.abc import Mapping, Sequence
+from typing import Any
 
 from ..errors import InputError
 from .bus_errors import CorruptReplyError, NoReplyError, PortError, ServoError
@@ -75,7 +77,7 @@ class Bus:
         self.latency_ms = sdk_latency_for(port, latency_ms, sysfs_root)
         self._lock = threading.RLock()
         self._port = handler
-        self._ph = None
+        self._ph: Any = None  # the SDK's Protocol1PacketHandler, made by open()
         self._owed: dict[int, int] = {}  # servo ID -> replies it may still send (timeouts)
         self.dropped = 0  # late replies dropped by ``resync`` so far
         self.exclusive = exclusive
@@ -186,7 +188,7 @@ class Bus:
         regs = tuple(registers)
         first = regs[0].address
         length = regs[-1].address + regs[-1].size - first
-        if any(b.address < a.address + a.size for a, b in zip(regs, regs[1:])) or length > 60:
+        if any(b.address < a.address + a.size for a, b in itertools.pairwise(regs)) or length > 60:
             raise InputError(f"read_span takes registers in address order within 60 bytes; got "
                              f"{[r.name for r in regs]}.")
 
@@ -241,7 +243,7 @@ class Bus:
             InputError: before any byte is sent, if a value is out of its register's range.
         """
         regs = (registers,) if isinstance(registers, Register) else tuple(registers)
-        for a, b in zip(regs, regs[1:]):
+        for a, b in itertools.pairwise(regs):
             if b.address != a.address + a.size:
                 raise InputError(f"{a.name} and {b.name} are not adjacent; one SYNC_WRITE "
                                  f"writes one block of addresses.")
@@ -274,10 +276,10 @@ class Bus:
     def _raw(self, servo_id, instruction, params, register, action) -> None:
         packet = [0, 0, servo_id, len(params) + 2, int(instruction), *params, 0]
         if servo_id == BROADCAST_ID or self.status_return_level < 2:
-            def call():
+            def send():
                 comm = self._ph.txPacket(self._port, list(packet))
                 return None, comm, 0
-            self._transact(call, servo_id, register, action)
+            self._transact(send, servo_id, register, action)
             return
 
         def call():
