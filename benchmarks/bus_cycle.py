@@ -14,8 +14,8 @@ import sys
 import time
 
 from meiosis_lab.hardware import Bus, EmulatedBus
-from meiosis_lab.hardware.control_table import ControlTable as CT
-from meiosis_lab.hardware.protocol import wire_bytes
+from meiosis_lab.hardware.driver.control_table import ControlTable as CT
+from meiosis_lab.hardware.driver.protocol import wire_bytes
 
 BAUD = 1_000_000  # [bit/s]
 BITS_PER_BYTE = 10  # start + 8 data + stop

@@ -3,7 +3,7 @@
 Run: ``.venv/bin/python benchmarks/dynamics.py``. Prints each figure beside its goal; every
 reference is measured here, in the same run: Pinocchio's ``crba`` / ``rnea`` on a model built
 from the same numbers (``meiosis_lab.dynamics.dynamic_numbers``), MuJoCo's ``mj_fullM`` and
-``qfrc_bias`` on the six-dof arm of ``meiosis_lab.simulate.locked_model``.
+``qfrc_bias`` on the six-dof arm of ``meiosis_lab.open_loop.locked_model``.
 """
 
 from __future__ import annotations
@@ -75,7 +75,7 @@ def main() -> None:
     import mujoco
     import pinocchio as pin
 
-    from meiosis_lab import simulate
+    from meiosis_lab import open_loop
     from meiosis_lab.dynamics import dynamics_for
 
     dyn = dynamics_for()
@@ -106,7 +106,7 @@ def main() -> None:
         M = pin.crba(pm, pd, qk)
         return np.triu(M) + np.triu(M, 1).T
 
-    mm = simulate.locked_model()
+    mm = open_loop.locked_model()
     md = mujoco.MjData(mm)
     M6 = np.zeros((6, 6))
 
@@ -161,15 +161,15 @@ def main() -> None:
     print()
     for integrator in ("semi_implicit", "rk4"):
         t0 = time.perf_counter()
-        simulate.run_derived(arm.home, np.zeros(6), duration=2.0, dt=0.002, integrator=integrator)
+        open_loop.run_derived(arm.home, np.zeros(6), duration=2.0, dt=0.002, integrator=integrator)
         speed = 2.0 / (time.perf_counter() - t0)
         report(f"derived simulator ({integrator}), 2 ms step", speed, "x real", ">= 30x",
                speed >= 30 if integrator == "semi_implicit" else None)
     t0 = time.perf_counter()
-    simulate.run_mujoco(arm.home, np.zeros(6), duration=2.0, dt=0.002)
+    open_loop.run_mujoco(arm.home, np.zeros(6), duration=2.0, dt=0.002)
     report("  MuJoCo mj_step loop from Python (implicitfast)", 2.0 / (time.perf_counter() - t0),
            "x real", "", None)
-    ours, theirs = simulate.side_by_side(arm.home, np.zeros(6), duration=2.0)
+    ours, theirs = open_loop.side_by_side(arm.home, np.zeros(6), duration=2.0)
     print(f"\nfalling from home for 2 s: derived vs mj_step max |dq| = "
           f"{np.abs(ours.q - theirs.q).max():.1e} rad (same implicitfast scheme, same numbers)")
 

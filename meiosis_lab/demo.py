@@ -34,8 +34,8 @@ def write_demo(text: str, height: float, out: pathlib.Path, html: bool = True):
 
     matplotlib.use("Agg")
     from .sim import SimArm
-    from .write_sim import plot_ink, simulate_writing
-    from .writing import plan_writing
+    from .marker.write_sim import plot_ink, simulate_writing
+    from .marker.writing import plan_writing
 
     out.mkdir(parents=True, exist_ok=True)
     plan = plan_writing(text, height=height, press=0.002)

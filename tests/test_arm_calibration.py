@@ -12,9 +12,9 @@ import pytest
 
 import meiosis_lab as ml
 from meiosis_lab import calibration as kc
-from meiosis_lab.hardware import Calibration as ServoCalibration, EmulatedBus, RealArm
+from meiosis_lab.hardware import ServoMounting as ServoCalibration, EmulatedBus, RealArm
 from meiosis_lab.hardware import save_calibration
-from meiosis_lab.hardware.calibration import SERVOS
+from meiosis_lab.hardware.driver.servo_mounting import SERVOS
 from meiosis_lab.model import default_model
 from meiosis_lab.sim import SimArm
 

@@ -38,13 +38,13 @@ def measure(truth, q, rng, rotations=False):
 def test_chain_and_its_jacobian(arm, rng):
     q = random_q(arm, rng, 20)
     L = np.array([arm.lengths[n] for n in LENGTHS])
-    p, R, J = cal.chain(q, L, arm.marker_tip[1])
+    p, R, J = cal.tip_chain(q, L, arm.marker_tip[1])
     pf, Rf = fk(q, tool="marker_tip")
     assert np.abs(p - pf).max() < 1e-12 and np.abs(R - Rf).max() < 1e-12
     h, x0 = 1e-7, np.zeros(13)
 
     def f(x):
-        return cal.chain(q[0] + x[:6], L + x[6:12], arm.marker_tip[1] + x[12])[0]
+        return cal.tip_chain(q[0] + x[:6], L + x[6:12], arm.marker_tip[1] + x[12])[0]
     fd = np.stack([(f(x0 + h * e) - f(x0 - h * e)) / (2 * h) for e in np.eye(13)], -1)
     assert np.abs(fd - J[0]).max() < 1e-8
 
@@ -128,8 +128,8 @@ def test_bad_arguments_name_what_is_wrong(tmp_path):
     good = cal.Calibration(np.zeros(6), {n: 0.1 for n in LENGTHS}, 0.05)
     q = np.zeros((1, 6))
     for call, message in [
-        (lambda: cal.chain(q, [0.1] * 5, 0.05), r"lengths must be link lengths .* \(6,\)"),
-        (lambda: cal.chain(q, [0.1] * 6, "0.05"), "tip must be the marker tip"),
+        (lambda: cal.tip_chain(q, [0.1] * 5, 0.05), r"lengths must be link lengths .* \(6,\)"),
+        (lambda: cal.tip_chain(q, [0.1] * 6, "0.05"), "tip must be the marker tip"),
         (lambda: cal.validate("cal", q, [[0.0, 0.3, 0.1]]), "calibration must be a Calibration"),
         (lambda: cal.validate(good, q, [[0.0, 0.3]]), r"points must be .* \(None, 3\)"),
         (lambda: cal.validate(good, q, np.zeros((2, 3))), "one measured point a configuration"),

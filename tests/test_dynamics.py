@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from meiosis_lab.dynamics import dynamics_for
-from meiosis_lab.simulate import locked_model
+from meiosis_lab.open_loop import locked_model
 from tests.conftest import random_q
 
 N = 1000

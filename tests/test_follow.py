@@ -10,15 +10,15 @@ import pytest
 
 import meiosis_lab as ml
 from meiosis_lab.arm import Arm, check_path, resample_path
-from meiosis_lab.hardware import Calibration, EmulatedBus, RealArm
-from meiosis_lab.hardware.control_table import ControlTable as CT
-from meiosis_lab.hardware.protocol import Instruction, sync_write_blocks
+from meiosis_lab.hardware import ServoMounting, EmulatedBus, RealArm
+from meiosis_lab.hardware.driver.control_table import ControlTable as CT
+from meiosis_lab.hardware.driver.protocol import Instruction, sync_write_blocks
 from meiosis_lab.model import default_model
 from meiosis_lab.sim import SimArm
-from meiosis_lab.writing import plan_writing
+from meiosis_lab.marker.writing import plan_writing
 
 MODEL = default_model()
-JOINTS = Calibration.default(MODEL).joints(MODEL)
+JOINTS = ServoMounting.default(MODEL).joints(MODEL)
 TICK = np.array([j.resolution / j.reduction for j in JOINTS[:6]])  # [rad] of a tick at the joint
 
 

@@ -1,6 +1,6 @@
 import pytest
 
-from meiosis_lab.grip import REQUIRED_MOMENT, grip_budget
+from meiosis_lab.marker.grip import REQUIRED_MOMENT, grip_budget
 
 
 def test_writing_moment_is_about_the_reports_and_the_grip_holds_it():

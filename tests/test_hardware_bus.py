@@ -10,11 +10,11 @@ import serial
 from meiosis_lab.errors import HardwareError, InputError
 from meiosis_lab.hardware import (AngleLimitError, Bus, CorruptReplyError, LatencyWarning,
                                   NoReplyError, OverloadError, PortError, ServoError)
-from meiosis_lab.hardware.control_table import ControlTable as CT, ErrorBit, Register
-from meiosis_lab.hardware.emulated_servo import EmulatedServo
-from meiosis_lab.hardware.latency import ftdi_latency_timer
-from meiosis_lab.hardware.loopback import LoopbackHandler
-from meiosis_lab.hardware.protocol import BROADCAST_ID, Instruction, checksum, parse_one
+from meiosis_lab.hardware.driver.control_table import ControlTable as CT, ErrorBit, Register
+from meiosis_lab.hardware.emulator.emulated_servo import EmulatedServo
+from meiosis_lab.hardware.driver.latency import ftdi_latency_timer
+from tests.loopback import LoopbackHandler
+from meiosis_lab.hardware.driver.protocol import BROADCAST_ID, Instruction, checksum, parse_one
 
 
 @pytest.fixture

@@ -9,7 +9,7 @@ import pytest
 
 from meiosis_lab.cli import main
 from meiosis_lab.hardware import Bus
-from meiosis_lab.hardware.control_table import ControlTable as CT
+from meiosis_lab.hardware.driver.control_table import ControlTable as CT
 
 
 @pytest.fixture(scope="module")

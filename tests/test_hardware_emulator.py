@@ -14,12 +14,12 @@ import numpy as np
 import pytest
 
 from meiosis_lab.hardware import Bus, EmulatedBus, NoReplyError, scan, set_id
-from meiosis_lab.hardware.bringup import scan_baudrates
-from meiosis_lab.hardware.calibration import Calibration
-from meiosis_lab.hardware.control_table import SPEED_UNIT_RPM, ControlTable as CT
-from meiosis_lab.hardware.protocol import Instruction
-from meiosis_lab.hardware.servo_map import model_numeric
-from meiosis_lab.hardware.units import rpm_to_rad_s
+from meiosis_lab.hardware.driver.bringup import scan_baudrates
+from meiosis_lab.hardware.driver.servo_mounting import ServoMounting
+from meiosis_lab.hardware.driver.control_table import SPEED_UNIT_RPM, ControlTable as CT
+from meiosis_lab.hardware.driver.protocol import Instruction
+from meiosis_lab.hardware.driver.servo_map import model_numeric
+from meiosis_lab.hardware.driver.units import rpm_to_rad_s
 from meiosis_lab.model import default_model
 
 
@@ -59,7 +59,7 @@ def test_scan_sweeps_the_baud_rates_the_sdk_accepts(emu, bus):
 
 def test_goals_arrive_and_read_backs_agree_with_the_emulator(emu, bus):
     model = default_model()
-    joints = Calibration.default(model).joints(model)
+    joints = ServoMounting.default(model).joints(model)
     hold = dict(zip(range(1, 8), bus.read_each(range(1, 8), CT.PRESENT_POSITION)))
     bus.sync_write(CT.GOAL_POSITION, hold)  # hold the pose the arm sagged to
     bus.sync_write(CT.TORQUE_ENABLE, {i: 1 for i in range(1, 8)})

@@ -8,8 +8,8 @@ import pytest
 from meiosis_lab.errors import HardwareError
 from meiosis_lab.hardware import (Bus, CorruptReplyError, EmulatedBus, NoReplyError,
                                   OverheatingError, OverloadError, RealArm, scan)
-from meiosis_lab.hardware.control_table import ControlTable as CT, ErrorBit
-from meiosis_lab.hardware.protocol import Instruction
+from meiosis_lab.hardware.driver.control_table import ControlTable as CT, ErrorBit
+from meiosis_lab.hardware.driver.protocol import Instruction
 
 
 @pytest.fixture(scope="module")

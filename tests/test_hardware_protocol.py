@@ -8,19 +8,20 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from meiosis_lab.errors import InputError
-from meiosis_lab.hardware.control_table import (REGISTERS, RESERVED, TABLE_SIZE,
-                                                ControlTable as CT, ErrorBit, baud_register_for,
-                                                baudrate_of, describe_errors, register_at)
-from meiosis_lab.hardware.emulated_servo import EmulatedServo
-from meiosis_lab.hardware.protocol import (BROADCAST_ID, Instruction, PacketReader, checksum,
-                                           instruction_packet, parse_one, status_packet,
-                                           sync_write_blocks)
+from meiosis_lab.hardware.driver.control_table import (REGISTERS, RESERVED, TABLE_SIZE,
+                                                       ControlTable as CT, ErrorBit,
+                                                       baud_register_for, baudrate_of,
+                                                       describe_errors, register_at)
+from meiosis_lab.hardware.emulator.emulated_servo import EmulatedServo
+from meiosis_lab.hardware.driver.protocol import (BROADCAST_ID, Instruction, PacketReader, checksum,
+                                                  instruction_packet, parse_one, status_packet,
+                                                  sync_write_blocks)
 
 
 def sdk_bytes(build):
     """The bytes dynamixel-sdk's Protocol1PacketHandler writes for ``build(handler, port)``."""
     from dynamixel_sdk import Protocol1PacketHandler
-    from meiosis_lab.hardware.loopback import LoopbackHandler
+    from tests.loopback import LoopbackHandler
 
     port = LoopbackHandler([])
     port.setupPort(1_000_000)
@@ -52,7 +53,7 @@ def test_our_packets_are_the_sdks(name, build, ours):
 
 def test_sync_write_packet_matches_the_sdk_and_splits_back():
     from dynamixel_sdk import GroupSyncWrite, Protocol1PacketHandler
-    from meiosis_lab.hardware.loopback import LoopbackHandler
+    from tests.loopback import LoopbackHandler
 
     port = LoopbackHandler([])
     port.setupPort(1_000_000)

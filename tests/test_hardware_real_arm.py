@@ -8,20 +8,20 @@ import numpy as np
 import pytest
 
 from meiosis_lab.errors import HardwareError, InputError, JointLimitError
-from meiosis_lab.hardware import (Calibration, EmulatedBus, RealArm, load_calibration,
+from meiosis_lab.hardware import (ServoMounting, EmulatedBus, RealArm, load_calibration,
                                   save_calibration)
-from meiosis_lab.hardware.bringup import Calibrator, guided_calibration
-from meiosis_lab.hardware.bus import Bus
-from meiosis_lab.hardware.calibration import SERVOS
-from meiosis_lab.hardware.control_table import ControlTable as CT
-from meiosis_lab.hardware.protocol import Instruction, sync_write_blocks
+from meiosis_lab.hardware.driver.bringup import Calibrator, guided_calibration
+from meiosis_lab.hardware.driver.bus import Bus
+from meiosis_lab.hardware.driver.servo_mounting import SERVOS
+from meiosis_lab.hardware.driver.control_table import ControlTable as CT
+from meiosis_lab.hardware.driver.protocol import Instruction, sync_write_blocks
 from meiosis_lab.kinematics import fk
 from meiosis_lab.model import default_model
 from meiosis_lab.pose import pose_to_vector
 from meiosis_lab.rotations import eigen_angle
 
 MODEL = default_model()
-JOINTS = Calibration.default(MODEL).joints(MODEL)
+JOINTS = ServoMounting.default(MODEL).joints(MODEL)
 TICK = [j.resolution / j.reduction for j in JOINTS]  # [rad] (gripper: m) of a tick
 
 
@@ -167,8 +167,8 @@ def test_leaving_a_with_block_by_exception_switches_torque_off(emu):
 
 
 def test_calibration_is_measured_and_then_loaded(tmp_path):
-    true = Calibration.default(MODEL).replace("joint4", direction=-1, offset=530.0) \
-        .replace("joint2", offset=Calibration.default(MODEL)["joint2"].offset + 25)
+    true = ServoMounting.default(MODEL).replace("joint4", direction=-1, offset=530.0) \
+        .replace("joint2", offset=ServoMounting.default(MODEL)["joint2"].offset + 25)
     truth_file = save_calibration(true, tmp_path / "truth.toml")
     with EmulatedBus(calibration=truth_file) as emu, Bus(emu.port) as bus:
         home = np.append(MODEL.home, 0.0)  # the jig: home pose, gripper closed

@@ -10,10 +10,10 @@ import pytest
 
 from meiosis_lab.errors import HardwareError
 from meiosis_lab.hardware import EmulatedBus, RealArm
-from meiosis_lab.hardware.bus import Bus
-from meiosis_lab.hardware.control_table import ControlTable as CT
-from meiosis_lab.hardware.real_arm import REST
-from meiosis_lab.writing import plan_writing
+from meiosis_lab.hardware.driver.bus import Bus
+from meiosis_lab.hardware.driver.control_table import ControlTable as CT
+from meiosis_lab.hardware.driver.real_arm import REST
+from meiosis_lab.marker.writing import plan_writing
 
 Q_A = np.radians([20, 70, -100, 10, -60, 15])
 

@@ -12,13 +12,13 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from meiosis_lab.errors import InputError, JointLimitError
-from meiosis_lab.hardware import Calibration, load_calibration, save_calibration
-from meiosis_lab.hardware.bringup import calibrate_direction, calibrate_offset
-from meiosis_lab.hardware.calibration import SERVOS
-from meiosis_lab.hardware.control_table import ControlTable as CT, SPEED_UNIT_RPM
-from meiosis_lab.hardware.servo_map import gripper_reduction, servo_spans
-from meiosis_lab.hardware.units import (ServoJoint, load_fraction, rpm_to_rad_s,
-                                        signed_from_register, speed_to_units, units_to_speed)
+from meiosis_lab.hardware import ServoMounting, load_calibration, save_calibration
+from meiosis_lab.hardware.driver.bringup import calibrate_direction, calibrate_offset
+from meiosis_lab.hardware.driver.servo_mounting import SERVOS
+from meiosis_lab.hardware.driver.control_table import ControlTable as CT, SPEED_UNIT_RPM
+from meiosis_lab.hardware.driver.servo_map import gripper_reduction, servo_spans
+from meiosis_lab.hardware.driver.units import (ServoJoint, load_fraction, rpm_to_rad_s,
+                                               signed_from_register, speed_to_units, units_to_speed)
 from meiosis_lab.model import default_model
 
 
@@ -29,7 +29,7 @@ def model():
 
 @pytest.fixture(scope="module")
 def joints(model):
-    return Calibration.default(model).joints(model)
+    return ServoMounting.default(model).joints(model)
 
 
 def test_spans_come_from_the_model(model):
@@ -103,7 +103,7 @@ def test_calibration_steps():
 
 
 def test_calibration_toml_round_trip(tmp_path, model):
-    cal = Calibration.default(model).replace("joint4", direction=-1, offset=530.25)
+    cal = ServoMounting.default(model).replace("joint4", direction=-1, offset=530.25)
     path = save_calibration(cal, tmp_path / "calibration.toml")
     assert load_calibration(path) == cal
     assert "joint4" in path.read_text() and path.read_text().startswith("#")
@@ -123,7 +123,7 @@ def test_bad_calibration_files_say_why(tmp_path, text, match):
 
 def test_repeated_ids_are_refused(model):
     with pytest.raises(InputError, match="repeat"):
-        Calibration.default(model, ids=(1, 2, 3, 4, 5, 6, 6))
+        ServoMounting.default(model, ids=(1, 2, 3, 4, 5, 6, 6))
 
 
 _WRITER = textwrap.dedent("""
@@ -142,7 +142,7 @@ _WRITER = textwrap.dedent("""
 
 def test_a_writer_killed_mid_save_leaves_the_old_file_whole(tmp_path, model):
     path = tmp_path / "calibration.toml"
-    old = Calibration.default(model).replace("joint2", offset=400.5)
+    old = ServoMounting.default(model).replace("joint2", offset=400.5)
     save_calibration(old, path)
     before = path.read_bytes()
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}

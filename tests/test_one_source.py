@@ -68,13 +68,13 @@ def edited(tmp_path_factory):
 
 def test_an_edited_model_flows_into_everything_that_reads_the_chain(edited, rng):
     from meiosis_lab import calibration, trajectory
-    from meiosis_lab.hardware.servo_map import servo_spans
+    from meiosis_lab.hardware.driver.servo_map import servo_spans
 
     assert edited.lengths["l2"] == pytest.approx(0.2731)  # link3 sits at the end of l2
     q = rng.uniform(edited.limits[:, 0], edited.limits[:, 1], size=(50, 6))
     p, R = ml.fk(q, model=edited)
     lengths = [edited.lengths[n] for n in edited.chain.lengths]
-    tip, R_cal, _ = calibration.chain(q, lengths, 0.0)
+    tip, R_cal, _ = calibration.tip_chain(q, lengths, 0.0)
     assert np.abs(tip - p).max() < 1e-12 and np.abs(R_cal - R).max() < 1e-12
     speed = edited.ax12a["no_load_speed"] / edited.reductions
     assert np.allclose(edited.joint_speed_limit, speed)

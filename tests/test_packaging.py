@@ -103,11 +103,11 @@ def test_termios_is_imported_nowhere_at_module_level_but_in_the_pty_emulator():
         for line in path.read_text().splitlines():
             if re.match(r"(import|from) (termios|tty|fcntl|pty)\b", line):  # column 0: module level
                 offenders.append(path.relative_to(ROOT).as_posix())
-    assert set(offenders) <= {"meiosis_lab/hardware/emulator.py"}, offenders
+    assert set(offenders) <= {"meiosis_lab/hardware/emulator/pty_server.py"}, offenders
 
 
 def test_port_messages_name_the_windows_and_macos_ports():
-    from meiosis_lab.hardware.port import open_hint
+    from meiosis_lab.hardware.driver.port import open_hint
 
     text = open_hint("COM7", OSError("could not open port COM7: FileNotFoundError"))
     assert "COM3" in text and "/dev/tty.usbserial-" in text and "/dev/ttyUSB0" in text

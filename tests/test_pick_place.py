@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import meiosis_lab as ml
-from meiosis_lab.pick_place import plan_pick_place, run_plan, scene_places
+from meiosis_lab.marker.pick_place import plan_pick_place, run_plan, scene_places
 from meiosis_lab.sim import SimArm
 
 

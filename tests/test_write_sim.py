@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from meiosis_lab.ink import distance_to_strokes
+from meiosis_lab.marker.ink import distance_to_strokes
 from meiosis_lab.sim import SimArm
-from meiosis_lab.write_sim import simulate_writing
-from meiosis_lab.writing import plan_writing
+from meiosis_lab.marker.write_sim import simulate_writing
+from meiosis_lab.marker.writing import plan_writing
 
 
 @pytest.fixture(scope="module")
@@ -35,7 +35,7 @@ def test_distance_to_strokes_is_exact_on_a_square():
 def test_bad_input_is_named_before_any_simulation():
     """``simulate_writing`` is not fuzzed (a call simulates for seconds): its bad input here."""
     from meiosis_lab.errors import InputError
-    from meiosis_lab.write_sim import plot_ink
+    from meiosis_lab.marker.write_sim import plot_ink
 
     with pytest.raises(InputError, match="plan must be a WritingPlan"):
         simulate_writing("ME")

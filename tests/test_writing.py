@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import meiosis_lab as ml
-from meiosis_lab.writing import Sheet, marker_orientation, plan_writing, text_strokes
+from meiosis_lab.marker.writing import Sheet, marker_orientation, plan_writing, text_strokes
 
 
 @pytest.fixture(scope="module")
@@ -75,13 +75,13 @@ def test_pressing_ramps_in_with_the_pen_descent():
 
 
 def test_plan_drawing_follows_a_polyline_and_refuses_bad_lines():
-    from meiosis_lab.writing import Sheet, plan_drawing
+    from meiosis_lab.marker.writing import Sheet, plan_drawing
 
     sheet = Sheet.from_model()
     square = sheet.centre[:2] + np.array([[-1, -1], [1, -1], [1, 1], [-1, 1], [-1, -1]]) * 0.02
     plan = plan_drawing([square])
     assert np.allclose(plan.tip[plan.pen_down][:, 2], sheet.centre[2])
-    from meiosis_lab.ink import distance_to_strokes
+    from meiosis_lab.marker.ink import distance_to_strokes
 
     assert distance_to_strokes(plan.tip[plan.pen_down], [square]).max() < 1e-9
     p, R = ml.fk(plan.q[plan.pen_down], tool="marker_tip")

@@ -14,7 +14,7 @@ SETUP = """
     import meiosis_lab as ml
     from meiosis_lab import write_sim
 
-    pp = ml.pick_place
+    pp = ml.marker.pick_place
     # under test (CI, or nbval, which runs inside pytest) the long runs are shortened
     QUICK = bool(os.environ.get("CI") or os.environ.get("PYTEST_CURRENT_TEST"))
 
@@ -144,7 +144,7 @@ LAB = [
         100 and 250 mm; halve the gap between a radius that works and one that does not.
         """),
     section("core", "3. Challenge 2: write your initials", """
-        `ml.writing.plan_writing` turns text into pen strokes on the sheet and joint angles that
+        `ml.marker.writing.plan_writing` turns text into pen strokes on the sheet and joint angles that
         follow them (lab 11); `write_sim.simulate_writing` writes them in MuJoCo with the marker in
         the gripper and records the ink. **Predict:** will the ink be within 1 mm of the letters on
         average?
@@ -154,7 +154,7 @@ LAB = [
         INITIALS, height = "AB", 0.03
 
         text = INITIALS[:1] if QUICK else INITIALS     # under test: the first letter only
-        plan = ml.writing.plan_writing(text, height=height, press=0.002)
+        plan = ml.marker.writing.plan_writing(text, height=height, press=0.002)
         result = write_sim.simulate_writing(plan, ml.SimArm(compensation="feedforward", settle=0.2))
         ax = write_sim.plot_ink(result)
         ax.figure.set_size_inches(8, 3.5)
@@ -274,7 +274,7 @@ KEY.answer("13a.3", """
     corner is a larger part of every stroke.
     """, """
     def write(initials, height):
-        plan = ml.writing.plan_writing(initials, height=height, press=0.002)
+        plan = ml.marker.writing.plan_writing(initials, height=height, press=0.002)
         result = write_sim.simulate_writing(plan, ml.SimArm(compensation="feedforward", settle=0.2))
         return result.ink_error.mean(), np.mean(result.missed < 2.0)
 

@@ -73,7 +73,7 @@ SETUP_WRITE = """import numpy as np
 
 import meiosis_lab as ml
 from meiosis_lab import grading
-from meiosis_lab.writing import Sheet, text_strokes
+from meiosis_lab.marker.writing import Sheet, text_strokes
 
 np.set_printoptions(precision=4, suppress=True)
 model = ml.load_model()

@@ -65,7 +65,7 @@ import numpy as np
 import meiosis_lab as ml
 from meiosis_lab import grading
 from meiosis_lab import write_sim
-from meiosis_lab.writing import Sheet
+from meiosis_lab.marker.writing import Sheet
 
 np.set_printoptions(precision=4, suppress=True)
 sheet = Sheet.from_model()       # the paper: sheet.centre (3,) and sheet.size (2,) [m]

@@ -34,7 +34,7 @@ LIFT = 0.01      # [m] the pen's height between strokes (plan_drawing's default 
 
 @functools.lru_cache(maxsize=1)
 def _sheet():
-    from ..writing import Sheet
+    from ..marker.writing import Sheet
 
     return Sheet.from_model()
 
@@ -53,8 +53,8 @@ def circle_reference(centre, radius, n: int = 73) -> np.ndarray:
 
 @functools.lru_cache(maxsize=8)
 def _ink_cached(key: bytes, n: int):
-    from ..write_sim import simulate_writing
-    from ..writing import plan_drawing
+    from ..marker.write_sim import simulate_writing
+    from ..marker.writing import plan_drawing
 
     line = np.frombuffer(key).reshape(n, 2)
     return simulate_writing(plan_drawing([line], press=PRESS, q_start=_above(line[0])))
@@ -65,7 +65,7 @@ def _above(xy):
     pen comes down first), nearest home: the drawing starts there, not with the walk from home."""
     from ..kinematics import ik_nearest
     from ..model import default_model
-    from ..writing import marker_orientation
+    from ..marker.writing import marker_orientation
 
     model = default_model()
     tip = np.array([xy[0], xy[1], _sheet().centre[2] + LIFT])
@@ -127,7 +127,7 @@ def _judge_shape(name, where, output, target, size, measure_size, what_size, hin
 
 
 def _ink_to(ink, target) -> np.ndarray:
-    from ..ink import distance_to_strokes
+    from ..marker.ink import distance_to_strokes
 
     return distance_to_strokes(ink, [target]) * 1e3
 

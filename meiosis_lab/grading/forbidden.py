@@ -42,7 +42,7 @@ FORBIDDEN: dict[str, tuple[str, ...]] = {
         "meiosis_lab.servo.identify.identify", "meiosis_lab.servo.fit.fit_step",
         "meiosis_lab.grading.servo_id.natural_frequency_reference"),
     "writing": (
-        "meiosis_lab.writing.marker_orientation", "meiosis_lab.writing.plan_writing",
+        "meiosis_lab.marker.writing.marker_orientation", "meiosis_lab.marker.writing.plan_writing",
         "meiosis_lab.grading.writing.place_reference"),
     "two_link_fk": (
         f"{_KIN}.fk", f"{_KIN}.fk_frames", f"{_KIN}.Kinematics.fk", f"{_KIN}.Kinematics.frames",
@@ -53,7 +53,7 @@ FORBIDDEN: dict[str, tuple[str, ...]] = {
         "meiosis_lab.grading.two_link.hand_reference", "meiosis_lab.grading.two_link.wrist_reference"),
     "pose_vectors": (
         "meiosis_lab.pose.pose_to_vector", "meiosis_lab.pose.vector_to_pose",
-        "meiosis_lab.orientation.pointing", "meiosis_lab.writing.marker_orientation"),
+        "meiosis_lab.orientation.pointing", "meiosis_lab.marker.writing.marker_orientation"),
     "draw_a_shape": (
         "meiosis_lab.grading.drawing.square_reference", "meiosis_lab.grading.drawing.circle_reference"),
 }

@@ -15,7 +15,7 @@ import numpy as np
 from .. import kinematics, pose as reference
 from ..model import default_model
 from ..rotations import eigen_angle, rpy_to_matrix
-from ..writing import marker_orientation
+from ..marker.writing import marker_orientation
 from .core import Check, Failure, Partial, as_array, fmt, register
 
 __all__ = ["check_split_pose", "check_pose_down_at", "check_pose_of"]

@@ -1,7 +1,7 @@
 """Checks of the writing assignment (lab 11, report 4.3.8): ``place_on_sheet``, ``azimuth``,
 ``marker_orientation``, ``tool_point``, ``stroke_time``.
 
-The references are the kit's ``meiosis_lab.writing``: letters from ``text_strokes`` placed as
+The references are the kit's ``meiosis_lab.marker.writing``: letters from ``text_strokes`` placed as
 ``plan_writing`` places them, ``marker_orientation`` (marker down, turned with the azimuth) and the
 tool point ``p = tip - R @ marker_tip`` that ``plan_writing`` hands to IK. Lengths are metres in
 the functions and millimetres in the verdicts.
@@ -13,7 +13,7 @@ import functools
 
 import numpy as np
 
-from .. import writing as reference
+from ..marker import writing as reference
 from ..model import default_model
 from .core import Check, Failure, as_array, fmt, register
 from .rotations import judge_rotation

@@ -44,7 +44,7 @@ def run(args) -> int:
 
 
 def _scan(args) -> int:
-    from .bringup import scan
+    from .driver.bringup import scan
 
     def progress(p):
         if p.id == 253 or p.done == p.total:
@@ -61,8 +61,8 @@ def _scan(args) -> int:
 
 
 def _set_id(args) -> int:
-    from .bringup import set_id
-    from .bus import Bus
+    from .driver.bringup import set_id
+    from .driver.bus import Bus
 
     with Bus(args.port, args.baudrate) as bus:
         set_id(bus, args.old, args.new)
@@ -72,9 +72,9 @@ def _set_id(args) -> int:
 
 def _calibrate(args) -> int:
     from ..model import default_model
-    from .bringup import Calibrator, guided_calibration
-    from .bus import Bus
-    from .calibration import SERVOS
+    from .driver.bringup import Calibrator, guided_calibration
+    from .driver.bus import Bus
+    from .driver.servo_mounting import SERVOS
 
     def ask(name, step, message):
         input(f"{message} [Enter] ")
@@ -91,7 +91,7 @@ def _calibrate(args) -> int:
 
 
 def _emulate(args) -> int:
-    from .emulated_bus import emulate
+    from .emulator.emulated_bus import emulate
 
     config = {"faults": json.loads(args.faults)}
     for key in ("calibration", "log"):

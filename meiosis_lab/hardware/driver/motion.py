@@ -18,8 +18,8 @@ import dataclasses
 import math
 import time
 
-from ..arm import MIN_READINGS, STILL_WINDOW
-from ..errors import SpeedLimitError
+from ...arm import MIN_READINGS, STILL_WINDOW
+from ...errors import SpeedLimitError
 from .units import speed_to_units
 
 __all__ = ["MovePlan", "plan_move", "quintic", "PEAK", "Sample", "still", "wait_until_still"]

@@ -21,8 +21,8 @@ import subprocess
 import sys
 import tempfile
 
-from ..errors import HardwareError
-from .protocol import Packet, parse_one
+from ...errors import HardwareError
+from ..driver.protocol import Packet, parse_one
 
 __all__ = ["EmulatedBus", "emulate"]
 
@@ -142,6 +142,6 @@ def emulate(config: dict | None = None) -> int:
     This is what ``meiosis-lab hw emulate`` runs. Args: ``config``, the emulator's config
     (see ``meiosis_lab.hardware.emulator``).
     """
-    from .emulator import main
+    from .pty_server import main
 
     return main(["--config", json.dumps(config or {})])

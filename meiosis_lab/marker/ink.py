@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .rotations import rotation_cs
+from ..rotations import rotation_cs
 
 __all__ = ["hold_marker", "InkRecorder"]
 

@@ -27,10 +27,10 @@ import termios
 import time
 import tty
 
-from .control_table import ControlTable as CT, baudrate_of
+from ..driver.control_table import ControlTable as CT, baudrate_of
 from .emulated_servo import EmulatedServo
 from .faults import Faults
-from .protocol import BROADCAST_ID, Instruction, PacketReader, sync_write_blocks
+from ..driver.protocol import BROADCAST_ID, Instruction, PacketReader, sync_write_blocks
 
 __all__ = ["Emulator", "main"]
 
@@ -46,14 +46,14 @@ class Emulator:
     """Seven emulated AX-12A on a pseudo-terminal, their motion simulated by MuJoCo."""
 
     def __init__(self, config: dict) -> None:
-        from ..model import load_model
+        from ...model import load_model
         from .arm_physics import ArmPhysics
-        from .calibration import Calibration, load_calibration
+        from ..driver.servo_mounting import ServoMounting, load_calibration
 
         model = load_model(config.get("model"))
         ids = config.get("ids", [1, 2, 3, 4, 5, 6, 7])
         cal = config.get("calibration")
-        calibration = load_calibration(cal) if cal else Calibration.default(model, ids)
+        calibration = load_calibration(cal) if cal else ServoMounting.default(model, ids)
         self.servos = [EmulatedServo(i) for i in ids]
         self.slots = list(ids)  # each servo by the ID it started with
         self.physics = ArmPhysics(model, calibration.joints(model),
@@ -182,7 +182,7 @@ class Emulator:
         ``cool`` (+ ``id``); ``place`` (+ ``q``: seven coordinates [rad, rad.., m], ``hold``);
         ``release``; ``stop``.
         """
-        from .control_table import ErrorBit
+        from ..driver.control_table import ErrorBit
 
         kind = cmd["cmd"]
         index = {slot: k for k, slot in enumerate(self.slots)}

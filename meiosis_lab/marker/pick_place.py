@@ -12,11 +12,11 @@ import dataclasses
 
 import numpy as np
 
-from .arm import Arm
-from .checks import as_array, as_instance
-from .errors import InputError, MeiosisError
-from .kinematics import check_q, fk, ik_nearest
-from .model import ArmModel, load_model, model_path
+from ..arm import Arm
+from ..checks import as_array, as_instance
+from ..errors import InputError, MeiosisError
+from ..kinematics import check_q, fk, ik_nearest
+from ..model import ArmModel, load_model, model_path
 from .writing import marker_orientation
 
 __all__ = ["Step", "plan_pick_place", "run_plan", "scene_places"]

@@ -15,10 +15,10 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Callable, Iterable
 
-from ..errors import HardwareError, InputError
+from ...errors import HardwareError, InputError
 from .bus import Bus
 from .bus_errors import NoReplyError
-from .calibration import SERVOS, Calibration, save_calibration
+from .servo_mounting import SERVOS, ServoMounting, save_calibration
 from .control_table import ControlTable as CT, baud_register_for
 from .servo_map import servo_spans
 
@@ -173,9 +173,9 @@ class Calibrator:
         calibration: where to start (IDs included); default ``Calibration.default(model)``.
     """
 
-    def __init__(self, bus: Bus, model, calibration: Calibration | None = None) -> None:
+    def __init__(self, bus: Bus, model, calibration: ServoMounting | None = None) -> None:
         self.bus, self.model = bus, model
-        self.calibration = calibration or Calibration.default(model)
+        self.calibration = calibration or ServoMounting.default(model)
         self.spans = dict(zip(SERVOS, servo_spans(model)))
 
     def begin(self) -> None:
@@ -209,7 +209,7 @@ class Calibrator:
 
 
 def guided_calibration(calibrator: Calibrator, ask: Callable[[str, str, str], None],
-                       names: Iterable[str] = SERVOS) -> Calibration:
+                       names: Iterable[str] = SERVOS) -> ServoMounting:
     """Walk through both steps for each servo, as ``meiosis-lab hw calibrate`` does.
 
     Args:

@@ -43,12 +43,12 @@ import time
 
 import numpy as np
 
-from ..arm import (JOINT_NAMES, Arm, MoveRecord, arrival_error, check_holdable, check_path,
-                   resample_path, tracking_of)
-from ..errors import ArrivalError, HardwareError, InputError, JointLimitError, MeiosisError
+from ...arm import (JOINT_NAMES, Arm, MoveRecord, arrival_error, check_holdable, check_path,
+                    resample_path, tracking_of)
+from ...errors import ArrivalError, HardwareError, InputError, JointLimitError, MeiosisError
 from .bus import Bus
 from .bus_errors import CorruptReplyError, NoReplyError, ServoError
-from .calibration import SERVOS, Calibration, load_calibration
+from .servo_mounting import SERVOS, ServoMounting, load_calibration
 from .control_table import LOAD_UNIT, MODEL_NUMBER_AX12A, ControlTable as CT
 from .motion import Sample, plan_move, quintic, wait_until_still
 from .protocol import BROADCAST_ID
@@ -96,8 +96,8 @@ class RealArm(Arm):
                  configure: bool = True, return_delay: float = 0.0, corrections: int = 6,
                  timeout: float = 3.0, payload: float = 0.0, kinematic_calibration=None,
                  **bus_options) -> None:
-        from ..calibration import for_arm
-        from ..model import default_model
+        from ...calibration import for_arm
+        from ...model import default_model
 
         speed_limit = speed if speed_limit is None else speed_limit
         if not 0 < speed_limit <= 1:
@@ -105,8 +105,8 @@ class RealArm(Arm):
                              f"speed in (0, 1].")
         self.model = model if model is not None else default_model()
         if calibration is None:
-            calibration = Calibration.default(self.model)
-        elif not isinstance(calibration, Calibration):
+            calibration = ServoMounting.default(self.model)
+        elif not isinstance(calibration, ServoMounting):
             calibration = load_calibration(calibration)
         self.calibration = calibration
         self.kinematic_calibration, offsets, self.kinematic_model = for_arm(
@@ -176,8 +176,8 @@ class RealArm(Arm):
         """Move the tool to the pose vector ``[x, y, z] mm, [roll, pitch, yaw] deg`` (report
         4.4.2.a) through the IK solution nearest the last commanded ``goal`` (the ``Arm``
         contract; the measured ``q`` before the first move)."""
-        from ..kinematics import ik_nearest
-        from ..pose import vector_to_pose
+        from ...kinematics import ik_nearest
+        from ...pose import vector_to_pose
 
         p, R = vector_to_pose(pose_vector)
         seed = self.q if self.goal is None else self.goal

@@ -21,9 +21,9 @@ Behaviour, after the ROBOTIS e-manual:
 
 from __future__ import annotations
 
-from .control_table import (REGISTERS, RESERVED, TABLE_SIZE, ControlTable as CT, ErrorBit,
-                            Memory, Register)
-from .protocol import BROADCAST_ID, Instruction, Packet, status_packet
+from ..driver.control_table import (REGISTERS, RESERVED, TABLE_SIZE, ControlTable as CT, ErrorBit,
+                                    Memory, Register)
+from ..driver.protocol import BROADCAST_ID, Instruction, Packet, status_packet
 
 __all__ = ["EmulatedServo"]
 

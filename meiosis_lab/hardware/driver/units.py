@@ -19,7 +19,7 @@ import math
 
 import numpy as np
 
-from ..errors import InputError, JointLimitError
+from ...errors import InputError, JointLimitError
 from .control_table import DIRECTION_BIT, LOAD_UNIT, SPEED_UNIT_RPM, ControlTable
 
 __all__ = ["ServoJoint", "rpm_to_rad_s", "rad_s_to_rpm", "speed_to_units", "units_to_speed",

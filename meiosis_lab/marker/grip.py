@@ -19,8 +19,8 @@ import functools
 
 import numpy as np
 
-from .checks import as_instance, as_number
-from .model import ArmModel, default_model
+from ..checks import as_instance, as_number
+from ..model import ArmModel, default_model
 
 __all__ = ["GripBudget", "grip_budget", "REQUIRED_MOMENT"]
 
@@ -89,7 +89,7 @@ def _pad_geom(mj):
 
 @functools.lru_cache(maxsize=1)
 def _marker_mass():
-    from .model import load_model, model_path
+    from ..model import load_model, model_path
 
     scene = load_model(model_path("scene.xml")).mj_model
     return float(scene.body_subtreemass[scene.body("marker").id])

@@ -6,7 +6,7 @@ from the error byte of a status packet, the most urgent condition first.
 
 from __future__ import annotations
 
-from ..errors import HardwareError
+from ...errors import HardwareError
 from .control_table import ControlTable, ErrorBit, Register, describe_errors
 
 __all__ = [

@@ -16,8 +16,8 @@ import pathlib
 
 import tomli_w
 
-from ..atomic import write_atomic
-from ..errors import InputError
+from ...atomic import write_atomic
+from ...errors import InputError
 from .control_table import ControlTable
 from .units import ServoJoint
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from meiosis_lab import simulate as S
+from meiosis_lab import open_loop as S
 from meiosis_lab.dynamics import dynamics_for
 from meiosis_lab.errors import InputError
 

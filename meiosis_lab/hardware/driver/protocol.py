@@ -11,7 +11,7 @@ from __future__ import annotations
 import dataclasses
 import enum
 
-from ..errors import InputError
+from ...errors import InputError
 
 __all__ = [
     "Instruction", "BROADCAST_ID", "HEADER", "checksum", "instruction_packet", "status_packet",

@@ -15,7 +15,7 @@ from __future__ import annotations
 import dataclasses
 import enum
 
-from ..errors import InputError
+from ...errors import InputError
 
 __all__ = [
     "Access", "Memory", "Register", "ControlTable", "REGISTERS", "TABLE_SIZE", "RESERVED",

@@ -14,12 +14,12 @@ import dataclasses
 
 import numpy as np
 
-from .arm import check_path
-from .checks import as_array, as_instance, as_number, as_text
-from .errors import InputError, JointLimitError, MeiosisError, UnreachableError
-from .kinematics import check_q, ik_nearest, kinematics_for
-from .model import ArmModel, load_model, model_path
-from .rotations import rotx, rotz
+from ..arm import check_path
+from ..checks import as_array, as_instance, as_number, as_text
+from ..errors import InputError, JointLimitError, MeiosisError, UnreachableError
+from ..kinematics import check_q, ik_nearest, kinematics_for
+from ..model import ArmModel, load_model, model_path
+from ..rotations import rotx, rotz
 
 __all__ = ["Sheet", "Stroke", "WritingPlan", "text_strokes", "plan_writing", "plan_drawing", "marker_orientation"]
 

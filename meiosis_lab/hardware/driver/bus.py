@@ -23,7 +23,7 @@ except ImportError:  # pragma: no cover - Windows
 import threading
 from collections.abc import Mapping, Sequence
 
-from ..errors import InputError
+from ...errors import InputError
 from .bus_errors import CorruptReplyError, NoReplyError, PortError, ServoError
 from .control_table import ControlTable, ErrorBit, Register
 from .latency import SYSFS_USB_SERIAL, sdk_latency_for, set_sdk_latency

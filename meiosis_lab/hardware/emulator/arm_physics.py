@@ -19,9 +19,10 @@ import math
 
 import numpy as np
 
-from .control_table import DIRECTION_BIT, LOAD_UNIT, SPEED_UNIT_RPM, ControlTable as CT, ErrorBit
-from .servo_map import model_numeric
-from .units import rad_s_to_rpm, units_to_speed
+from ..driver.control_table import (DIRECTION_BIT, LOAD_UNIT, SPEED_UNIT_RPM, ControlTable as CT,
+                                    ErrorBit)
+from ..driver.servo_map import model_numeric
+from ..driver.units import rad_s_to_rpm, units_to_speed
 
 __all__ = ["ArmPhysics", "COOLING_TIME"]
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 import dataclasses
 import random
 
-from ..errors import InputError
+from ...errors import InputError
 
 __all__ = ["Faults"]
 

@@ -13,11 +13,11 @@ import dataclasses
 
 import numpy as np
 
-from .checks import as_instance
+from ..checks import as_instance
 from .ink import InkRecorder, distance_to_strokes, hold_marker
 from .pick_place import HOLD_WIDTH
-from .sim import SimArm
-from .trajectory import Trajectory
+from ..sim import SimArm
+from ..trajectory import Trajectory
 from .writing import WritingPlan
 
 __all__ = ["WritingResult", "simulate_writing", "plot_ink"]

@@ -1,0 +1,1 @@
+"""meiosis_lab.hardware.driver."""
