@@ -11,6 +11,8 @@ capability to the public API is one line here.
 
 import importlib
 
+from . import deprecated
+
 __version__ = "0.1.0"
 
 # name -> (module, attribute); attribute None: the name is the module (a subpackage a lab uses).
@@ -55,28 +57,31 @@ API = {
     "ArrivalError": (".errors", "ArrivalError"),
     "SpeedLimitError": (".errors", "SpeedLimitError"),
     "TorqueLimitError": (".errors", "TorqueLimitError"),
+    "MeiosisDeprecationWarning": (".errors", "MeiosisDeprecationWarning"),
     # subpackages and modules the labs use
     "accuracy": (".accuracy", None),
     "calibration": (".calibration", None),
     "dynamics": (".dynamics", None),
     "grading": (".grading", None),
-    "grip": (".grip", None),
-    "hardware": (".hardware", None),
-    "pick_place": (".pick_place", None),
+    "hardware": (".hardware", None),  # driver/ and emulator/
+    "marker": (".marker", None),  # writing, write_sim, ink, grip, pick_place
+    "open_loop": (".open_loop", None),
     "servo": (".servo", None),
-    "simulate": (".simulate", None),
     "symbolic": (".symbolic", None),
     "trajectory": (".trajectory", None),
     "viz": (".viz", None),
     "workspace": (".workspace", None),
-    "write_sim": (".write_sim", None),
-    "writing": (".writing", None),
 }
 
 __all__ = sorted(API)
 
 
+deprecated.install()  # the old module paths of deprecated.MODULES: aliases that warn
+
+
 def __getattr__(name):
+    if name not in API and f"{__name__}.{name}" in deprecated.MODULES:
+        return deprecated.old_attribute(__name__, name)  # a moved module: warns, names the new path
     if name not in API:
         raise AttributeError(f"module 'meiosis_lab' has no attribute {name!r}; the public names "
                              f"are in meiosis_lab.API")

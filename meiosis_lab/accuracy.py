@@ -31,7 +31,7 @@ from .kinematics import check_q, fk, ik_batch, jacobian, kinematics_for
 from .rotations import eigen_angle
 
 __all__ = ["JOINT_ERROR_BUDGET", "REPEATABILITY_POSITION", "REPEATABILITY_ORIENTATION",
-           "ToolError", "linear_error", "covariance", "monte_carlo", "error_map",
+           "ToolErrorEstimate", "linear_error", "covariance", "monte_carlo", "error_map",
            "required_reductions", "joint_resolution", "meets_repeatability"]
 
 # Requirements of the report (not numbers of the arm, which live in the model):
@@ -43,7 +43,7 @@ _CORNERS = np.array(list(itertools.product((-1.0, 1.0), repeat=6)))       # (64,
 
 
 @dataclasses.dataclass(frozen=True)
-class ToolError:
+class ToolErrorEstimate:
     """Tool error for a joint error box.
 
     Attributes:
@@ -69,7 +69,7 @@ def _budget(delta):
     return delta
 
 
-def linear_error(q, delta=None, model=None) -> ToolError:
+def linear_error(q, delta=None, model=None) -> ToolErrorEstimate:
     """Worst case of ``|J_v e|`` and ``|J_w e|`` over ``|e_i| <= delta_i`` (64 box corners).
 
     Args:
@@ -81,7 +81,8 @@ def linear_error(q, delta=None, model=None) -> ToolError:
     e = _CORNERS * delta                                           # (64, 6)
     dv = np.einsum("...ij,kj->...ki", J[..., :3, :], e)           # (..., 64, 3)
     dw = np.einsum("...ij,kj->...ki", J[..., 3:, :], e)
-    return ToolError(np.linalg.norm(dv, axis=-1).max(-1), np.linalg.norm(dw, axis=-1).max(-1))
+    return ToolErrorEstimate(np.linalg.norm(dv, axis=-1).max(-1),
+                             np.linalg.norm(dw, axis=-1).max(-1))
 
 
 def covariance(q, delta=None, model=None):
@@ -99,7 +100,7 @@ def monte_carlo(q, delta=None, n: int = 2000, seed: int = 0, model=None, tool=No
 
     Returns:
         dict with ``position`` (n,) [m] and ``orientation`` (n,) [rad] errors, their ``max``
-        and ``rms`` as ``ToolError``s, and ``linear`` (the corner bound, for comparison).
+        and ``rms`` as ``ToolErrorEstimate``s, and ``linear`` (the corner bound, for comparison).
     """
     delta = _budget(delta)
     q = check_q(q, angles=False)
@@ -116,12 +117,12 @@ def monte_carlo(q, delta=None, n: int = 2000, seed: int = 0, model=None, tool=No
     p, R = fk(q + e, tool, model)
     dp, da = np.linalg.norm(p - p0, axis=-1), eigen_angle(R0, R)
     return {"position": dp, "orientation": da,
-            "max": ToolError(dp.max(), da.max()),
-            "rms": ToolError(np.sqrt(np.mean(dp**2)), np.sqrt(np.mean(da**2))),
+            "max": ToolErrorEstimate(dp.max(), da.max()),
+            "rms": ToolErrorEstimate(np.sqrt(np.mean(dp**2)), np.sqrt(np.mean(da**2))),
             "linear": linear_error(q, delta, model)}
 
 
-def error_map(section, delta=None, n_orientations: int = 32, model=None) -> ToolError:
+def error_map(section, delta=None, n_orientations: int = 32, model=None) -> ToolErrorEstimate:
     """Worst-case tool error over each point of a workspace cross-section (nz, nr).
 
     At each reachable grid point of ``section`` (a ``workspace.CrossSection``) the IK branches
@@ -149,7 +150,7 @@ def error_map(section, delta=None, n_orientations: int = 32, model=None) -> Tool
         np.maximum.at(pos, sel, err.position)
         np.maximum.at(ang, sel, err.orientation)
     pos[~np.isfinite(pos)], ang[~np.isfinite(ang)] = np.nan, np.nan
-    return ToolError(pos, ang)
+    return ToolErrorEstimate(pos, ang)
 
 
 def joint_resolution(model=None) -> np.ndarray:
@@ -172,12 +173,19 @@ def required_reductions(delta=None, ticks: float = 1.0, model=None) -> np.ndarra
     return ticks * kinematics_for(model).model.ax12a["resolution"] / delta
 
 
-def meets_repeatability(error: ToolError) -> bool:
+def meets_repeatability(error: ToolErrorEstimate) -> bool:
     """True when every finite position error is <= 1.5 mm and every eigen angle <= 4° (4.3.4)."""
-    if not isinstance(error, ToolError):
-        raise InputError(f"meets_repeatability takes a ToolError (from linear_error, "
+    if not isinstance(error, ToolErrorEstimate):
+        raise InputError(f"meets_repeatability takes a ToolErrorEstimate (from linear_error, "
                          f"monte_carlo or error_map), got {type(error).__name__}.")
     pos = np.asarray(error.position, dtype=float)
     ang = np.asarray(error.orientation, dtype=float)
     return bool(np.nanmax(pos) <= REPEATABILITY_POSITION[1] and
                 np.nanmax(ang) <= REPEATABILITY_ORIENTATION)
+
+
+def __getattr__(name: str):
+    # ToolError, ToolErrorEstimate's name before the relayout (it is a result, not an exception)
+    from meiosis_lab.deprecated import old_attribute  # absolute: importlib may alias this module
+
+    return old_attribute(__name__, name)

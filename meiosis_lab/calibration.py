@@ -37,7 +37,7 @@ from .kinematics import check_q, kinematics_for
 from .model import LENGTHS, load_model
 from .rotations import axis_angle, check_rotation, rotx, roty, rotz
 
-__all__ = ["PARAMETERS", "ARM", "Calibration", "chain", "calibrate", "validate",
+__all__ = ["PARAMETERS", "ARM", "Calibration", "tip_chain", "calibrate", "validate",
            "apply_calibration", "save", "load", "for_arm"]
 
 PARAMETERS = tuple(f"dq{i}" for i in range(1, 7)) + tuple(f"d{n}" for n in LENGTHS) + \
@@ -52,7 +52,7 @@ def _nominal(model):
     return np.array([arm.lengths[n] for n in LENGTHS]), float(arm.marker_tip[1])
 
 
-def chain(q, lengths, tip):
+def tip_chain(q, lengths, tip):
     """Marker tip (..., 3) [m], rotation (..., 3, 3) and parameter Jacobian (..., 3, 13) of
     the chain ``T1 = Rz(q1) ... T6 = T5 Ry(q6)`` with ``lengths`` (6,) [m] and a tip ``tip`` [m]
     along the tool's y axis, at true angles ``q`` (..., 6) [rad]."""
@@ -107,7 +107,8 @@ class Calibration:
 
     def tool(self, q):
         """Calibrated marker tip (..., 3) [m] and rotation at reported angles ``q`` [rad]."""
-        point, R, _ = chain(check_q(q) + self.offsets, [self.lengths[n] for n in LENGTHS], self.tip)
+        point, R, _ = tip_chain(check_q(q) + self.offsets, [self.lengths[n] for n in LENGTHS],
+                                self.tip)
         Rz = rotz(self.base_yaw)
         return point @ Rz.T, Rz @ R
 
@@ -164,7 +165,7 @@ def calibrate(q, points, rotations=None, model=None, params=ARM, sigma_p: float 
                          f"measure at least {int(np.ceil(len(idx) / 3))} points.")
     (lengths0, tip0), x = _nominal(model), np.zeros(len(PARAMETERS))
     for _ in range(iterations):
-        point, R, J13 = chain(q + x[:6], lengths0 + x[6:12], tip0 + x[12])
+        point, R, J13 = tip_chain(q + x[:6], lengths0 + x[6:12], tip0 + x[12])
         Rz = rotz(x[13])
         point, R, J13 = point @ Rz.T, Rz @ R, Rz @ J13
         J = np.concatenate([J13, np.cross([0.0, 0.0, 1.0], point)[..., None]], axis=-1)
@@ -371,3 +372,10 @@ def for_arm(calibration, model=None):
         raise InputError(f"the calibration's offsets must be six finite angles [rad], got "
                          f"{offsets!r}.")
     return calibration, offsets.copy(), apply_calibration(calibration, model)
+
+
+def __getattr__(name: str):
+    # chain, tip_chain's name before the relayout (it collided with symbolic.chain)
+    from meiosis_lab.deprecated import old_attribute  # absolute: importlib may alias this module
+
+    return old_attribute(__name__, name)

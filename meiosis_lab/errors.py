@@ -17,6 +17,7 @@ __all__ = [
     "ArrivalError",
     "TorqueLimitError",
     "SpeedLimitError",
+    "MeiosisDeprecationWarning",
 ]
 
 
@@ -70,3 +71,7 @@ class TorqueLimitError(JointLimitError):
 class SpeedLimitError(JointLimitError, InputError):
     """A duration too short, or a path too fast, for the servos' speed limit; refused before
     anything moves."""
+
+
+class MeiosisDeprecationWarning(DeprecationWarning):
+    """An old import path or name, kept one release as an alias: the message names the new one."""

@@ -32,11 +32,11 @@ from .errors import InputError
 from .kinematics import check_q
 from .model import ArmModel, default_model
 
-__all__ = ["Trajectory", "run_derived", "run_mujoco", "side_by_side", "locked_model"]
+__all__ = ["StateHistory", "run_derived", "run_mujoco", "side_by_side", "locked_model"]
 
 
 @dataclasses.dataclass
-class Trajectory:
+class StateHistory:
     """States of a simulation: t (n+1,) [s], q (n+1, 6) [rad], qd (n+1, 6) [rad/s]."""
 
     t: np.ndarray
@@ -68,7 +68,7 @@ def _steps(duration: float, dt: float) -> int:
 
 def run_derived(q0, qd0, torque=None, duration: float = 2.0, dt: float = 0.002,
             integrator: str = "semi_implicit", damping: bool = True, coulomb: bool = True,
-            model: ArmModel | None = None, fingers=None) -> Trajectory:
+            model: ArmModel | None = None, fingers=None) -> StateHistory:
     """Integrate eq. 1 (report 5.5) with a fixed step.
 
     Args:
@@ -125,7 +125,7 @@ def run_derived(q0, qd0, torque=None, duration: float = 2.0, dt: float = 0.002,
             QD.append(qd)
     else:
         raise InputError(f"integrator must be 'semi_implicit' or 'rk4', got {integrator!r}.")
-    return Trajectory(np.arange(n + 1) * dt, np.array(Q), np.array(QD))
+    return StateHistory(np.arange(n + 1) * dt, np.array(Q), np.array(QD))
 
 
 def locked_model(model: ArmModel | None = None, fingers=None):
@@ -150,7 +150,7 @@ def locked_model(model: ArmModel | None = None, fingers=None):
 
 def run_mujoco(q0, qd0, torque=None, duration: float = 2.0, dt: float = 0.002,
            integrator: str = "implicitfast", damping: bool = True, coulomb: bool = False,
-           model: ArmModel | None = None, fingers=None) -> Trajectory:
+           model: ArmModel | None = None, fingers=None) -> StateHistory:
     """``mj_step`` on ``locked_model`` with contacts and limits off; arguments as ``run_derived``.
 
     ``integrator`` is MuJoCo's: ``"implicitfast"``, ``"euler"`` or ``"rk4"``. ``coulomb``
@@ -178,7 +178,7 @@ def run_mujoco(q0, qd0, torque=None, duration: float = 2.0, dt: float = 0.002,
         mj.mj_step(m, d)
         Q.append(d.qpos.copy())
         QD.append(d.qvel.copy())
-    return Trajectory(np.arange(n + 1) * dt, np.array(Q), np.array(QD))
+    return StateHistory(np.arange(n + 1) * dt, np.array(Q), np.array(QD))
 
 
 def side_by_side(q0, qd0, torque=None, duration: float = 2.0, dt: float = 0.002,
@@ -190,7 +190,7 @@ def side_by_side(q0, qd0, torque=None, duration: float = 2.0, dt: float = 0.002,
     (``semi_implicit`` -> ``implicitfast``, ``rk4`` -> ``RK4``).
 
     Returns:
-        (derived Trajectory, MuJoCo Trajectory).
+        (derived StateHistory, MuJoCo StateHistory).
     """
     mj_integrator = {"semi_implicit": "implicitfast", "rk4": "rk4"}.get(integrator)
     if mj_integrator is None:
@@ -198,3 +198,10 @@ def side_by_side(q0, qd0, torque=None, duration: float = 2.0, dt: float = 0.002,
     common: dict = dict(duration=duration, dt=dt, damping=damping, model=model)
     return (run_derived(q0, qd0, torque, integrator=integrator, coulomb=False, **common),
             run_mujoco(q0, qd0, torque, integrator=mj_integrator, coulomb=False, **common))
+
+
+def __getattr__(name: str):
+    # Trajectory, StateHistory's name before the relayout (it collided with trajectory.Trajectory)
+    from meiosis_lab.deprecated import old_attribute  # absolute: importlib may alias this module
+
+    return old_attribute(__name__, name)

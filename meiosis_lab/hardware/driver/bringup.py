@@ -170,7 +170,7 @@ class Calibrator:
     Args:
         bus: an open ``Bus``.
         model: the ``ArmModel``.
-        calibration: where to start (IDs included); default ``Calibration.default(model)``.
+        calibration: where to start (IDs included); default ``ServoMounting.default(model)``.
     """
 
     def __init__(self, bus: Bus, model, calibration: ServoMounting | None = None) -> None:

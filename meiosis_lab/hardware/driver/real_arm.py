@@ -75,7 +75,7 @@ class RealArm(Arm):
         port: serial device (``/dev/ttyUSB0`` on Linux, ``COM3`` on Windows,
                 ``/dev/tty.usbserial-*`` on macOS) or an emulated bus's ``/dev/pts/N``.
         baudrate: bus speed [bit/s].
-        calibration: a ``Calibration``, a TOML path, or None for ``Calibration.default``.
+        calibration: a ``ServoMounting``, a TOML path, or None for ``ServoMounting.default``.
         model: an ``ArmModel`` (default: the kit's model).
         speed: fraction (0, 1] of the AX-12A's no-load speed a servo may use (``SimArm``'s
             ``speed``; ``speed_limit`` is the same, its older name).

@@ -1,10 +1,12 @@
-"""Calibration: each servo's ID, zero offset [ticks] and direction, kept in a TOML file.
+"""How the servos are mounted: each servo's ID, zero offset [ticks] and direction, kept in a TOML
+file (the servo calibration ``meiosis-lab hw calibrate`` measures; the kinematic calibration of the
+arm's lengths and joint offsets is ``meiosis_lab.calibration``).
 
 The file is written atomically (a temporary file in the same folder, flushed and fsync'ed, then
 ``os.replace``d over the old one, and the folder fsync'ed), so a crash or a power cut in the
 middle of saving leaves either the old file or the new one, whole.
 
-``Calibration.default(model)`` is what an arm assembled by the build guide has: every servo
+``ServoMounting.default(model)`` is what an arm assembled by the build guide has: every servo
 turning with its joint (direction +1) and the middle of each joint's range at the servo's centre
 tick, so every joint's range fits the servo's 0..1023 ticks.
 """
@@ -26,7 +28,7 @@ try:
 except ModuleNotFoundError:  # Python 3.10
     import tomli as tomllib  # type: ignore[no-redef]
 
-__all__ = ["ServoCalibration", "Calibration", "save_calibration", "load_calibration",
+__all__ = ["ServoCalibration", "ServoMounting", "save_calibration", "load_calibration",
            "SERVOS", "CENTRE_TICK"]
 
 SERVOS = ("joint1", "joint2", "joint3", "joint4", "joint5", "joint6", "gripper")
@@ -49,8 +51,8 @@ class ServoCalibration:
 
 
 @dataclasses.dataclass(frozen=True)
-class Calibration:
-    """The calibration of the seven servos, by name (``SERVOS``)."""
+class ServoMounting:
+    """How the seven servos are mounted, by name (``SERVOS``): their calibration."""
 
     servos: dict
 
@@ -71,14 +73,14 @@ class Calibration:
         """Bus IDs in ``SERVOS`` order."""
         return tuple(self.servos[n].id for n in SERVOS)
 
-    def replace(self, name: str, **changes) -> "Calibration":
+    def replace(self, name: str, **changes) -> "ServoMounting":
         """A copy with one servo's fields changed."""
         servos = dict(self.servos)
         servos[name] = dataclasses.replace(servos[name], **changes)
-        return Calibration(servos)
+        return ServoMounting(servos)
 
     @staticmethod
-    def default(model, ids=(1, 2, 3, 4, 5, 6, 7)) -> "Calibration":
+    def default(model, ids=(1, 2, 3, 4, 5, 6, 7)) -> "ServoMounting":
         """Direction +1 and each range's middle at the centre tick; IDs 1..7 by default."""
         from .servo_map import servo_spans
 
@@ -87,7 +89,7 @@ class Calibration:
                 SERVOS, ids, servo_spans(model)):
             offset = CENTRE_TICK - reduction * (lower + upper) / 2 / resolution
             servos[name] = ServoCalibration(servo_id, round(offset, 3), 1)
-        return Calibration(servos)
+        return ServoMounting(servos)
 
     def joints(self, model) -> tuple[ServoJoint, ...]:
         """The seven ``ServoJoint`` conversions (six joints [rad], gripper finger [m])."""
@@ -104,7 +106,7 @@ class Calibration:
                 "meiosis_lab.hardware.\n" + tomli_w.dumps({**head, **body}))
 
     @staticmethod
-    def from_toml(text: str, source: str = "<string>") -> "Calibration":
+    def from_toml(text: str, source: str = "<string>") -> "ServoMounting":
         try:
             data = tomllib.loads(text)
         except tomllib.TOMLDecodeError as exc:
@@ -119,21 +121,27 @@ class Calibration:
         except (KeyError, TypeError, ValueError) as exc:
             raise InputError(f"{source}: every one of {SERVOS} needs id, offset and direction "
                              f"({exc!r}).") from exc
-        return Calibration(servos)
+        return ServoMounting(servos)
 
 
-def save_calibration(calibration: Calibration, path) -> pathlib.Path:
+def save_calibration(calibration: ServoMounting, path) -> pathlib.Path:
     """Write ``calibration`` to ``path`` atomically; returns the path."""
     path = pathlib.Path(path)
     return write_atomic(path, calibration.to_toml())
 
 
-def load_calibration(path) -> Calibration:
+def load_calibration(path) -> ServoMounting:
     """Read a calibration file written by ``save_calibration``.
 
     Raises:
         InputError: the file is missing fields or is not a calibration.
     """
     path = pathlib.Path(path)
-    return Calibration.from_toml(path.read_text(), str(path))
+    return ServoMounting.from_toml(path.read_text(), str(path))
 
+
+def __getattr__(name: str):
+    # Calibration, this class's name before the relayout
+    from meiosis_lab.deprecated import old_attribute  # absolute: importlib may alias this module
+
+    return old_attribute(__name__, name)

@@ -8,7 +8,7 @@ servos whose baud-rate register differs ignore it, as on a real bus.
 
 Config (JSON object, every key optional): ``model`` (MJCF path), ``ids`` (the seven IDs,
 joint1..joint6 then gripper; default 1..7), ``calibration`` (TOML path: how the emulated
-servos are mounted; default ``Calibration.default``), ``faults`` (``Faults`` fields),
+servos are mounted; default ``ServoMounting.default``), ``faults`` (``Faults`` fields),
 ``overload`` / ``overheat`` (IDs that start in that alarm), ``overload_after`` [s], ``log``
 (file that gets one JSON line per instruction packet received: ``{"t": s, "raw": hex,
 "ok": checksum ok}``), ``control`` (read JSON commands on stdin, answer on stdout; see

@@ -1,0 +1,91 @@
+"""Old import paths and names (before the relayout of issue 11), kept for one release as aliases.
+relayout: keep (this table names the old paths on purpose)
+
+``MODULES`` maps each old dotted module path to its new one, ``NAMES`` each renamed name to its
+new name. ``install()``, run by ``import meiosis_lab``, puts a finder on ``sys.meta_path`` that
+serves an old module path as the new module itself (``import meiosis_lab.hardware.bus`` gives
+``meiosis_lab.hardware.driver.bus``); a package or module with moved or renamed names forwards
+them from its ``__getattr__`` through ``old_attribute``. Each alias warns once with a
+``MeiosisDeprecationWarning`` that names the new path.
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.abc
+import importlib.util
+import sys
+import warnings
+
+from .errors import MeiosisDeprecationWarning
+
+__all__ = ["MODULES", "NAMES", "install", "old_attribute", "warn_moved"]
+
+_H, _D, _E, _M = ("meiosis_lab.hardware", "meiosis_lab.hardware.driver",
+                  "meiosis_lab.hardware.emulator", "meiosis_lab.marker")
+MODULES = {
+    **{f"{_H}.{n}": f"{_D}.{n}" for n in ("port", "protocol", "bus", "bus_errors", "control_table",
+                                           "units", "status", "servo_map", "motion", "real_arm",
+                                           "bringup", "latency")},
+    f"{_H}.calibration": f"{_D}.servo_mounting",
+    # meiosis_lab.hardware.emulator, the module, is now the package: its names are forwarded
+    # by the package's __getattr__ from pty_server.
+    **{f"{_H}.{n}": f"{_E}.{n}" for n in ("emulated_bus", "emulated_servo", "arm_physics", "faults")},
+    f"{_H}.loopback": "tests.loopback",  # a test double: reachable from a checkout only
+    "meiosis_lab.simulate": "meiosis_lab.open_loop",
+    **{f"meiosis_lab.{n}": f"{_M}.{n}" for n in ("writing", "write_sim", "ink", "grip", "pick_place")},
+}
+# (module, old name) -> new name, in that module.
+NAMES = {
+    (f"{_D}.servo_mounting", "Calibration"): "ServoMounting",
+    (_H, "Calibration"): "ServoMounting",
+    ("meiosis_lab.open_loop", "Trajectory"): "StateHistory",
+    ("meiosis_lab.calibration", "chain"): "tip_chain",
+    ("meiosis_lab.accuracy", "ToolError"): "ToolErrorEstimate",
+}
+
+
+def _warn(old: str, new: str) -> None:
+    warnings.warn(f"{old} is deprecated: use {new} (the old name goes in the next release)",
+                  MeiosisDeprecationWarning, stacklevel=4)
+
+
+class _OldPaths(importlib.abc.MetaPathFinder, importlib.abc.Loader):
+    """Finds an old module path and loads it as the new module (the same object)."""
+
+    def find_spec(self, fullname, path=None, target=None):
+        if fullname not in MODULES:
+            return None
+        return importlib.util.spec_from_loader(fullname, self)
+
+    def create_module(self, spec):
+        _warn(spec.name, MODULES[spec.name])
+        module = importlib.import_module(MODULES[spec.name])
+        spec.loader_state = module.__spec__  # importlib sets the alias's spec on it: put it back
+        return module
+
+    def exec_module(self, module) -> None:
+        module.__spec__ = module.__spec__.loader_state
+
+
+def install() -> None:
+    """Serve the old module paths (once per interpreter)."""
+    if not any(isinstance(finder, _OldPaths) for finder in sys.meta_path):
+        sys.meta_path.append(_OldPaths())
+
+
+def warn_moved(old: str, new: str) -> None:
+    """Warn that ``old`` (a dotted name) is now ``new``."""
+    _warn(old, new)
+
+
+def old_attribute(module: str, name: str):
+    """What a module's ``__getattr__`` returns for a name it no longer has: a moved submodule or
+    a renamed name, with a warning; otherwise ``AttributeError``."""
+    if f"{module}.{name}" in MODULES:
+        return importlib.import_module(f"{module}.{name}")  # the finder warns
+    if (module, name) in NAMES:
+        new = NAMES[(module, name)]
+        _warn(f"{module}.{name}", f"{module}.{new}")
+        return getattr(sys.modules[module], new)
+    raise AttributeError(f"module {module!r} has no attribute {name!r}")
