@@ -17,9 +17,12 @@ import importlib.util
 import sys
 import warnings
 
-from .errors import MeiosisDeprecationWarning
+import numpy as np
 
-__all__ = ["MODULES", "NAMES", "install", "old_attribute", "warn_moved"]
+from .errors import InputError, MeiosisDeprecationWarning
+
+__all__ = ["MODULES", "NAMES", "install", "old_attribute", "renamed_attribute", "warn_moved",
+           "warn_outside", "metres_from_mm"]
 
 _H, _D, _E, _M = ("meiosis_lab.hardware", "meiosis_lab.hardware.driver",
                   "meiosis_lab.hardware.emulator", "meiosis_lab.marker")
@@ -45,9 +48,9 @@ NAMES = {
 }
 
 
-def _warn(old: str, new: str) -> None:
+def _warn(old: str, new: str, stacklevel: int = 4) -> None:
     warnings.warn(f"{old} is deprecated: use {new} (the old name goes in the next release)",
-                  MeiosisDeprecationWarning, stacklevel=4)
+                  MeiosisDeprecationWarning, stacklevel=stacklevel)
 
 
 class _OldPaths(importlib.abc.MetaPathFinder, importlib.abc.Loader):
@@ -89,3 +92,35 @@ def old_attribute(module: str, name: str):
         _warn(f"{module}.{name}", f"{module}.{new}")
         return getattr(sys.modules[module], new)
     raise AttributeError(f"module {module!r} has no attribute {name!r}")
+
+
+def warn_outside(old: str, new: str, depth: int = 2) -> None:
+    """Warn that ``old`` is now ``new`` if the code ``depth`` frames up (1: the caller of the
+    function calling this) is outside the package; the kit's own modules are moved with it."""
+    if not sys._getframe(depth + 1).f_globals.get("__name__", "").startswith("meiosis_lab."):
+        _warn(old, new, stacklevel=depth + 3)
+
+
+def renamed_attribute(old: str, new: str, owner: str) -> property:
+    """A read-only property ``old`` that returns the attribute ``new``: code outside the package
+    gets a warning naming ``owner.new``; the kit's own modules read it silently."""
+
+    def get(self):
+        warn_outside(f"{owner}.{old}", f"{owner}.{new}", depth=1)
+        return getattr(self, new)
+
+    return property(get, doc=f"The old name of ``{new}`` (deprecated).")
+
+
+def metres_from_mm(metres, mm, spelling: str):
+    """A length [m] from ``mm`` [mm], the unit people see (``Arm.grip``), or from the old
+    spelling ``metres`` [m], which warns outside the kit. ``spelling``: ``"Viewer.set_q(width"``
+    names the old argument; the new one is the same with ``_mm``."""
+    old, new = f"{spelling}=... [m])", f"{spelling}_mm=... [mm])"
+    if mm is None:
+        if metres is not None:
+            warn_outside(old, new, depth=2)
+        return metres
+    if metres is not None:
+        raise InputError(f"give {new} or the old {old}, not both.")
+    return np.asarray(mm, dtype=float) * 1e-3

@@ -58,6 +58,7 @@ import numpy as np
 from .arm import (CORRECT_TICKS, STILL_SPEED, STILL_WINDOW, Arm, MoveRecord, Tracking,
                   arrival_error, check_holdable, check_path, holding_torque, resample_path,
                   tracking_of)
+from .deprecated import renamed_attribute
 from .errors import InputError, JointLimitError, MeiosisWarning, SpeedLimitError
 from .kinematics import check_joint_limits, check_q, ik_nearest
 from .model import JOINTS, default_model, load_model, model_path
@@ -115,6 +116,10 @@ class SimArm(Arm):
             angle minus its error (a horn mounted a spline off); None: none.
     """
 
+    # ``mj_model``: the compiled ``mujoco.MjModel`` it steps; ``arm_model``: the ``ArmModel``.
+    arm_model = property(lambda self: self.arm, doc="The ``ArmModel`` simulated.")
+    model = renamed_attribute("model", "mj_model", "SimArm")
+
     def __init__(self, scene: bool = True, realtime: bool = False, speed: float = 0.5,
                  settle: float = 0.3, record: bool = True, compensation: str | None = "offset",
                  model=None, kinematic_calibration=None, zero_errors=None, *,
@@ -129,7 +134,7 @@ class SimArm(Arm):
         self._mujoco = mujoco
         self.arm = model or load_model(model_path("scene.xml") if scene else None)
         self._set_calibration(kinematic_calibration, zero_errors)
-        self.model = self.arm.mj_model
+        self.mj_model = self.arm.mj_model
         self.data = mujoco.MjData(self.model)
         mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key("home").id)
         mujoco.mj_forward(self.model, self.data)

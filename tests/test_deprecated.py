@@ -178,3 +178,30 @@ def test_the_collector_sees_old_paths_and_names():
              "from meiosis_lab.hardware.emulator import EmulatedBus\n"
              "# see meiosis_lab/hardware/emulator/pty_server.py\n")
     assert old_uses(ROOT / "meiosis_lab" / "x.py", fresh) == []
+
+
+# -- attributes that say which model they hold, and the viewer's width in mm ----------------------
+def test_simarm_says_mj_model_and_arm_model_and_its_old_model_warns():
+    with ml.SimArm(scene=False) as arm:
+        assert type(arm.mj_model).__name__ == "MjModel" and arm.arm_model is arm.arm
+        with pytest.warns(ml.MeiosisDeprecationWarning, match=r"SimArm\.model .* SimArm\.mj_model"):
+            old = arm.model
+        assert old is arm.mj_model
+
+
+def test_realarm_says_arm_model_and_its_old_model_warns():
+    arm = ml.RealArm.__new__(ml.RealArm)  # no bus: only the attribute is under test
+    arm.arm_model = ml.load_model()
+    with pytest.warns(ml.MeiosisDeprecationWarning, match=r"RealArm\.model .* RealArm\.arm_model"):
+        assert arm.model is arm.arm_model
+
+
+def test_a_width_in_mm_is_metres_inside_and_the_old_metres_warn():
+    from meiosis_lab.deprecated import metres_from_mm
+
+    assert metres_from_mm(None, 32.5, "Viewer.set_q(width") == pytest.approx(0.0325)
+    assert metres_from_mm(None, None, "Viewer.set_q(width") is None
+    with pytest.warns(ml.MeiosisDeprecationWarning, match=r"width_mm=\.\.\. \[mm\]"):
+        assert metres_from_mm(0.02, None, "Viewer.set_q(width") == 0.02
+    with pytest.raises(ml.InputError, match="not both"):
+        metres_from_mm(0.02, 20.0, "Viewer.set_q(width")

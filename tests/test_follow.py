@@ -114,7 +114,7 @@ def test_the_default_follow_moves_sample_to_sample_on_any_arm(plan):
 def test_a_writing_plan_runs_on_simarm(plan):
     sim = SimArm(scene=False, compensation="offset", settle=0.3)
     tracking = sim.follow(plan.t, plan.q)
-    dt = sim.model.opt.timestep
+    dt = sim.mj_model.opt.timestep
     times, expected = resample_path(plan.t, plan.q, dt)
     assert len(tracking.t) == len(times) - 1 + round(sim.settle / dt)
     np.testing.assert_allclose(tracking.q_desired[:len(times) - 1], expected[1:], atol=1e-12)

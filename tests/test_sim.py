@@ -37,7 +37,7 @@ def test_move_to_pose_vector_and_grip(sim):
     p, R = ml.fk(sim.q)
     assert np.linalg.norm(p - [0, 0.3, 0.1]) < 0.04  # without gravity compensation it sags
     sim.grip(40)
-    finger = sim.data.qpos[sim.model.joint("finger_left").qposadr[0]]
+    finger = sim.data.qpos[sim.mj_model.joint("finger_left").qposadr[0]]
     assert sim.arm.finger_to_width(finger) == pytest.approx(0.040, abs=1e-3)
 
 
@@ -141,7 +141,7 @@ def test_track_refuses_a_plan_outside_the_limits_or_too_fast_and_moves_nothing()
     from types import SimpleNamespace
 
     arm = SimArm(scene=False, record=True)
-    t = np.arange(50) * arm.model.opt.timestep
+    t = np.arange(50) * arm.mj_model.opt.timestep
     fast = np.repeat(arm.arm.home[None], 50, axis=0)
     fast[25:, 0] += 0.1  # 0.1 rad in one 2 ms step: 50 rad/s
     with pytest.raises(ml.JointLimitError, match=r"joint 1 would turn at 50.000 rad/s between t = 0.048 and 0.050 s"):

@@ -188,5 +188,5 @@ def test_teach_streams_to_a_simulated_arm_and_shows_where_it_is(viewer):
     panel.streamer.wait(10)
     panel.close()  # the worker stops: the view keeps the last pose it drew
     np.testing.assert_allclose(viewer.q, sim.q, atol=np.radians(0.1))  # measured, not commanded
-    finger = sim.data.qpos[sim.model.joint("finger_left").qposadr[0]]
+    finger = sim.data.qpos[sim.mj_model.joint("finger_left").qposadr[0]]
     assert sim.arm.finger_to_width(finger) * 1e3 == pytest.approx(30.0, abs=1.0)

@@ -119,14 +119,26 @@ def test_bad_input_names_the_value(viewer):
     with pytest.raises(ValueError, match="joint3"):
         viewer.set_q(np.zeros(6))  # q3 = 0 is outside -150.6 ... -19.3 deg
     with pytest.raises(ValueError, match="gripper width"):
-        viewer.set_q(viewer.model.home, 1.0)
+        viewer.set_q(viewer.model.home, width_mm=1000.0)
     with pytest.raises(ValueError, match=r"\(n, 3\)"):
         viewer.ink([1, 2, 3])
 
 
+def test_the_width_is_millimetres_as_the_arm_takes_it_and_metres_warn(viewer):
+    home, (lo, hi) = viewer.model.home, viewer.model.gripper_width_range
+    viewer.set_q(home, width_mm=hi * 1e3)
+    assert viewer.width == pytest.approx(hi)  # [m]
+    with pytest.warns(ml.MeiosisDeprecationWarning, match=r"Viewer.set_q\(width_mm=\.\.\. \[mm\]\)"):
+        viewer.set_q(home, lo)  # the old spelling, metres
+    assert viewer.width == pytest.approx(lo)
+    with pytest.raises(ValueError, match="not both"):
+        viewer.set_q(home, lo, width_mm=lo * 1e3)
+
+
 def test_fingers_follow_the_width(viewer):
-    narrow = viewer.body_transforms(viewer.model.home, viewer.model.gripper_width_range[0])
-    wide = viewer.body_transforms(viewer.model.home, viewer.model.gripper_width_range[1])
+    lo, hi = np.asarray(viewer.model.gripper_width_range) * 1e3  # [mm]
+    narrow = viewer.body_transforms(viewer.model.home, width_mm=lo)
+    wide = viewer.body_transforms(viewer.model.home, width_mm=hi)
     def gap(T):
         left, right = T["meiosis/bodies/finger_left"], T["meiosis/bodies/finger_right"]
         return np.linalg.norm(left[:3, 3] - right[:3, 3])

@@ -62,13 +62,13 @@ def simulate_writing(plan, sim: SimArm | None = None) -> WritingResult:
     sim = as_instance("sim", sim, SimArm, "a SimArm on the scene, or None",
                       allow_none=True) or SimArm(compensation="offset", settle=0.2)
     sim.move_joints(plan.q[0])
-    hold_marker(sim.model, sim.data, sim.arm)
-    sim.data.ctrl[sim.model.actuator("gripper").id] = sim.arm.width_to_finger(HOLD_WIDTH * 1e-3)
-    recorder = InkRecorder(sim.model)
+    hold_marker(sim.mj_model, sim.data, sim.arm)
+    sim.data.ctrl[sim.mj_model.actuator("gripper").id] = sim.arm.width_to_finger(HOLD_WIDTH * 1e-3)
+    recorder = InkRecorder(sim.mj_model)
     sim.observers.append(recorder.sample)
     start = len(sim.record.time) if sim.record is not None else 0
     try:
-        sim.track(_resampled(plan, sim.model.opt.timestep), settle=0.2, lead_in=0.5)
+        sim.track(_resampled(plan, sim.mj_model.opt.timestep), settle=0.2, lead_in=0.5)
     finally:
         sim.observers.remove(recorder.sample)
     ink = recorder.ink()

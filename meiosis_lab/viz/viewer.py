@@ -16,6 +16,7 @@ import pathlib
 
 import numpy as np
 
+from ..deprecated import metres_from_mm
 from ..errors import InputError, JointLimitError
 from ..kinematics import check_q, fk
 from ..model import JOINTS, default_model
@@ -115,11 +116,13 @@ class Viewer:
         if 0 not in self._shapes:  # no floor or table in the model: draw a floor grid
             self._node("floor").set_object(floor_grid())
 
-    def body_transforms(self, q, width=None) -> dict:
+    def body_transforms(self, q, width=None, *, width_mm=None) -> dict:
         """World transforms (4x4) of the moving bodies at ``q`` [rad] (6,) and finger gap
-        ``width`` [m] (None: unchanged), from MuJoCo's kinematics: ``{meshcat path: T}``."""
+        ``width_mm`` [mm] (None: unchanged), from MuJoCo's kinematics: ``{meshcat path: T}``.
+        (``width`` [m] is the old spelling.)"""
         import mujoco
 
+        width = metres_from_mm(width, width_mm, "Viewer.body_transforms(width")
         q = self._check(q)
         mj, data = self.model.mj_model, self._data
         data.qpos[self.model.qpos_ids] = q
@@ -134,8 +137,10 @@ class Viewer:
             out[self._paths[b]] = T
         return out
 
-    def set_q(self, q, width=None) -> None:
-        """Pose the arm: joint angles ``q`` [rad] (6,), finger gap ``width`` [m] (None: keep)."""
+    def set_q(self, q, width=None, *, width_mm=None) -> None:
+        """Pose the arm: joint angles ``q`` [rad] (6,), finger gap ``width_mm`` [mm], as
+        ``Arm.grip`` takes it (None: keep). (``width`` [m] is the old spelling.)"""
+        width = metres_from_mm(width, width_mm, "Viewer.set_q(width")
         for path, T in self.body_transforms(q, width).items():
             self._node(path).set_transform(T)
         self._node(TOOL_FRAME).set_transform(tool_transform(*fk(q, model=self.model)))
@@ -283,13 +288,14 @@ class Viewer:
 
     # -- animation and export ---------------------------------------------------------------
     def animate(self, q, times=None, widths=None, fps: float = 30.0, repetitions: int = 1,
-                play: bool = True):
+                play: bool = True, *, widths_mm=None):
         """Play a recorded trajectory in the browser with meshcat's animation API.
 
         Args:
             q: joint angles [rad], shape (n, 6).
             times: sample times [s], shape (n,), increasing (default ``k / fps``).
-            widths: finger gaps [m], shape (n,) (default: the present width).
+            widths_mm: finger gaps [mm], shape (n,) (default: the present width); ``widths``
+                [m] is the old spelling.
             fps: the animation's frame rate [1/s]; samples land on the nearest frame.
             repetitions: how many times it plays.
 
@@ -304,6 +310,7 @@ class Viewer:
         times = np.arange(len(q)) / fps if times is None else np.asarray(times, dtype=float)
         if times.shape != (len(q),) or np.any(np.diff(times) <= 0):
             raise InputError(f"times must be increasing with shape ({len(q)},) in seconds.")
+        widths = metres_from_mm(widths, widths_mm, "Viewer.animate(widths")
         widths = np.full(len(q), self.width) if widths is None else np.asarray(widths, float)
         anim = Animation(default_framerate=fps)
         for t, qk, wk in zip(times, q, widths):

@@ -45,6 +45,7 @@ import numpy as np
 
 from ...arm import (JOINT_NAMES, Arm, MoveRecord, arrival_error, check_holdable, check_path,
                     resample_path, tracking_of)
+from ...deprecated import renamed_attribute
 from ...errors import ArrivalError, HardwareError, InputError, JointLimitError, MeiosisError
 from .bus import Bus
 from .bus_errors import CorruptReplyError, NoReplyError, ServoError
@@ -91,6 +92,9 @@ class RealArm(Arm):
             a second program opening the port gets a clear error).
     """
 
+    # ``arm_model``: the ``ArmModel`` it drives (``SimArm`` has the same, and its ``mj_model``).
+    model = renamed_attribute("model", "arm_model", "RealArm")
+
     def __init__(self, port: str, baudrate: int = 1_000_000, calibration=None, *, model=None,
                  speed: float = 0.5, speed_limit: float | None = None, torque: bool = True,
                  configure: bool = True, return_delay: float = 0.0, corrections: int = 6,
@@ -103,7 +107,7 @@ class RealArm(Arm):
         if not 0 < speed_limit <= 1:
             raise InputError(f"speed_limit = {speed_limit!r}; it is a fraction of the no-load "
                              f"speed in (0, 1].")
-        self.model = model if model is not None else default_model()
+        self.arm_model = model if model is not None else default_model()
         if calibration is None:
             calibration = ServoMounting.default(self.model)
         elif not isinstance(calibration, ServoMounting):
