@@ -115,9 +115,7 @@ class SimArm(Arm):
         zero_errors: the simulated servos' zero errors [rad] (6,): each reports its joint's
             angle minus its error (a horn mounted a spline off); None: none.
     """
-
-    # ``mj_model``: the compiled ``mujoco.MjModel`` it steps; ``arm_model``: the ``ArmModel``.
-    arm_model = property(lambda self: self.arm, doc="The ``ArmModel`` simulated.")
+    arm_model = property(lambda self: self.arm, doc="The ``ArmModel``; ``mj_model``: its MjModel.")
     model = renamed_attribute("model", "mj_model", "SimArm")
 
     def __init__(self, scene: bool = True, realtime: bool = False, speed: float = 0.5,

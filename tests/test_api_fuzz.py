@@ -56,7 +56,7 @@ def _targets() -> dict:
         if attribute is not None and inspect.isfunction(value):
             found[name] = value
     for module in WALKED_MODULES:
-        mod = getattr(ml, module)
+        mod = getattr(ml.marker if module in ml.marker.__all__ else ml, module)  # marker/: writing, ...
         for name in mod.__all__:
             value = getattr(mod, name)
             if inspect.isfunction(value):

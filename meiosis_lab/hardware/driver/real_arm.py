@@ -91,9 +91,7 @@ class RealArm(Arm):
         **bus_options: passed to ``Bus`` (``retries``, ``latency_ms``; ``exclusive`` is True:
             a second program opening the port gets a clear error).
     """
-
-    # ``arm_model``: the ``ArmModel`` it drives (``SimArm`` has the same, and its ``mj_model``).
-    model = renamed_attribute("model", "arm_model", "RealArm")
+    model = renamed_attribute("model", "arm_model", "RealArm")  # arm_model: the ArmModel it drives
 
     def __init__(self, port: str, baudrate: int = 1_000_000, calibration=None, *, model=None,
                  speed: float = 0.5, speed_limit: float | None = None, torque: bool = True,
