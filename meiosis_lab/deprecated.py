@@ -12,12 +12,9 @@ them from its ``__getattr__`` through ``old_attribute``. Each alias warns once w
 from __future__ import annotations
 
 import importlib
-import importlib.abc
-import importlib.util
+import importlib.machinery
 import sys
 import warnings
-
-import numpy as np
 
 from .errors import InputError, MeiosisDeprecationWarning
 
@@ -53,13 +50,14 @@ def _warn(old: str, new: str, stacklevel: int = 4) -> None:
                   MeiosisDeprecationWarning, stacklevel=stacklevel)
 
 
-class _OldPaths(importlib.abc.MetaPathFinder, importlib.abc.Loader):
-    """Finds an old module path and loads it as the new module (the same object)."""
+class _OldPaths:
+    """A meta path finder and loader (importlib's protocol; its ABCs are slow to import): finds an
+    old module path and loads it as the new module (the same object)."""
 
     def find_spec(self, fullname, path=None, target=None):
         if fullname not in MODULES:
             return None
-        return importlib.util.spec_from_loader(fullname, self)
+        return importlib.machinery.ModuleSpec(fullname, self)
 
     def create_module(self, spec):
         _warn(spec.name, MODULES[spec.name])
@@ -123,4 +121,6 @@ def metres_from_mm(metres, mm, spelling: str):
         return metres
     if metres is not None:
         raise InputError(f"give {new} or the old {old}, not both.")
+    import numpy as np  # here: ``import meiosis_lab`` (which imports this module) stays light
+
     return np.asarray(mm, dtype=float) * 1e-3
