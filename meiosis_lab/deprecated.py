@@ -30,10 +30,12 @@ MODULES = {
     f"{_H}.calibration": f"{_D}.servo_mounting",
     # meiosis_lab.hardware.emulator, the module, is now the package: its names are forwarded
     # by the package's __getattr__ from pty_server.
-    **{f"{_H}.{n}": f"{_E}.{n}" for n in ("emulated_bus", "emulated_servo", "arm_physics", "faults")},
+    **{f"{_H}.{n}": f"{_E}.{n}"
+       for n in ("emulated_bus", "emulated_servo", "arm_physics", "faults")},
     f"{_H}.loopback": "tests.loopback",  # a test double: reachable from a checkout only
     "meiosis_lab.simulate": "meiosis_lab.open_loop",
-    **{f"meiosis_lab.{n}": f"{_M}.{n}" for n in ("writing", "write_sim", "ink", "grip", "pick_place")},
+    **{f"meiosis_lab.{n}": f"{_M}.{n}"
+       for n in ("writing", "write_sim", "ink", "grip", "pick_place")},
 }
 # (module, old name) -> new name, in that module.
 NAMES = {

@@ -56,7 +56,7 @@ def _targets() -> dict:
         if attribute is not None and inspect.isfunction(value):
             found[name] = value
     for module in WALKED_MODULES:
-        mod = getattr(ml.marker if module in ml.marker.__all__ else ml, module)  # marker/: writing, ...
+        mod = getattr(ml.marker if module in ml.marker.__all__ else ml, module)  # writing: marker/
         for name in mod.__all__:
             value = getattr(mod, name)
             if inspect.isfunction(value):

@@ -12,7 +12,7 @@ import pytest
 
 import meiosis_lab as ml
 from meiosis_lab import calibration as kc
-from meiosis_lab.hardware import ServoMounting as ServoCalibration, EmulatedBus, RealArm
+from meiosis_lab.hardware import EmulatedBus, RealArm, ServoMounting
 from meiosis_lab.hardware import save_calibration
 from meiosis_lab.hardware.driver.servo_mounting import SERVOS
 from meiosis_lab.model import default_model
@@ -118,7 +118,7 @@ OFFSETS = np.radians([2.0, -1.5, 1.0, -2.0, 1.5, 2.5])  # [rad] several ticks at
 def misreporting_bus(tmp_path_factory):
     """Servos mounted so that with the default servo calibration each reads its joint's angle
     minus ``OFFSETS``: ticks at angle 0 moved by ``-direction * reduction * dq / resolution``."""
-    default = ServoCalibration.default(MODEL)
+    default = ServoMounting.default(MODEL)
     mounted = default
     for joint, name, dq in zip(default.joints(MODEL), SERVOS, OFFSETS):
         mounted = mounted.replace(name, offset=round(
@@ -130,7 +130,7 @@ def misreporting_bus(tmp_path_factory):
 
 def test_realarm_applies_the_offsets_at_its_boundary(misreporting_bus):
     emu = misreporting_bus
-    tick = np.array([j.resolution / j.reduction for j in ServoCalibration.default(MODEL).joints(
+    tick = np.array([j.resolution / j.reduction for j in ServoMounting.default(MODEL).joints(
         MODEL)[:6]])
     cal = kc.Calibration(OFFSETS, {**MODEL.lengths, "l2": MODEL.lengths["l2"] + 0.006}, TIP)
     with RealArm(emu.port) as plain:

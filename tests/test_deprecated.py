@@ -101,7 +101,8 @@ _OLD_NAMES = {f"{m}.{n}" for m, n in NAMES} | {f"{old}.{n}" for (m, n) in NAMES
                                                for old, new in MODULES.items() if new == m}
 _DOTTED = re.compile(r"\b(?:meiosis_lab|ml)((?:\.[A-Za-z_]\w*)+)")
 _FILES = re.compile(r"(?<![\w/])(?:meiosis_lab/)?(hardware/(?:%s)|(?:%s))\.py\b" % (
-    "|".join(["emulator"] + [o.split(".")[-1] for o in MODULES if o.startswith("meiosis_lab.hardware.")]),
+    "|".join(["emulator"] + [o.split(".")[-1] for o in MODULES
+                             if o.startswith("meiosis_lab.hardware.")]),
     "|".join(o.split(".")[-1] for o in MODULES if o.count(".") == 1)))
 
 
@@ -109,7 +110,8 @@ def _old(dotted: str) -> bool:
     """``dotted`` (a module, or a name in one) names an old path or an old name."""
     parts = dotted.split(".")
     prefixes = {".".join(parts[:k]) for k in range(2, len(parts) + 1)}
-    if "meiosis_lab.hardware.emulator" in prefixes and len(parts) > 3 and parts[3] in ("main", "Emulator"):
+    if "meiosis_lab.hardware.emulator" in prefixes and len(parts) > 3 and \
+            parts[3] in ("main", "Emulator"):  # the pty server's names, once at this path
         return True
     return bool(prefixes & (set(MODULES) | _OLD_NAMES))
 
