@@ -15,10 +15,10 @@ import time
 
 import mujoco
 
-from meiosis_lab.hardware.arm_physics import ArmPhysics
-from meiosis_lab.hardware.calibration import Calibration
-from meiosis_lab.hardware.control_table import ControlTable as CT
-from meiosis_lab.hardware.emulated_servo import EmulatedServo
+from meiosis_lab.hardware.emulator.arm_physics import ArmPhysics
+from meiosis_lab.hardware.driver.servo_mounting import ServoMounting
+from meiosis_lab.hardware.driver.control_table import ControlTable as CT
+from meiosis_lab.hardware.emulator.emulated_servo import EmulatedServo
 from meiosis_lab.model import default_model
 
 
@@ -35,7 +35,7 @@ def best_of(call, steps: int, repeats: int = 5) -> float:
 
 def main(steps: int = 2000) -> int:
     model = default_model()
-    physics = ArmPhysics(model, Calibration.default(model, list(range(1, 8))).joints(model))
+    physics = ArmPhysics(model, ServoMounting.default(model, list(range(1, 8))).joints(model))
     servos = [EmulatedServo(i) for i in range(1, 8)]
     physics.publish(servos)
     for servo in servos:

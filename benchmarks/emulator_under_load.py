@@ -22,8 +22,8 @@ import time
 import numpy as np
 
 from meiosis_lab.hardware import Bus, EmulatedBus
-from meiosis_lab.hardware.bus_errors import CorruptReplyError, NoReplyError
-from meiosis_lab.hardware.control_table import ControlTable as CT
+from meiosis_lab.hardware.driver.bus_errors import CorruptReplyError, NoReplyError
+from meiosis_lab.hardware.driver.control_table import ControlTable as CT
 
 BURN = "while True: pass"
 

@@ -57,6 +57,7 @@ from .arm import (STILL_SPEED, Arm, Tracking,
                   check_holdable, check_path, check_seconds, resample_path, tracking_of)
 from .checks import as_array, as_flag, as_instance, as_integer, as_number
 from .errors import InputError, JointLimitError, MeiosisWarning
+from .deprecated import renamed_attribute
 from .kinematics import check_joint_limits, check_q, ik_nearest
 from .model import JOINTS, load_model, model_path
 from .motion_profile import check_duration, quintic, shortest_duration
@@ -113,6 +114,8 @@ class SimArm(SimArrival, SimCompensation, Arm):
         zero_errors: the simulated servos' zero errors [rad] (6,): each reports its joint's
             angle minus its error (a horn mounted a spline off); None: none.
     """
+    arm_model = property(lambda self: self.arm, doc="The ``ArmModel``; ``mj_model``: its MjModel.")
+    model = renamed_attribute("model", "mj_model", "SimArm")
 
     def __init__(self, scene: bool = True, realtime: bool = False, speed: float = 0.5,
                  settle: float = 0.3, record: bool = True, compensation: str | None = "offset",
@@ -134,7 +137,7 @@ class SimArm(SimArrival, SimCompensation, Arm):
         self._mujoco = mujoco
         self.arm = model or load_model(model_path("scene.xml") if scene else None)
         self._set_calibration(kinematic_calibration, zero_errors)
-        self.model = self.arm.mj_model
+        self.mj_model = self.arm.mj_model
         self.data = mujoco.MjData(self.model)
         mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key("home").id)
         mujoco.mj_forward(self.model, self.data)

@@ -69,7 +69,7 @@ def _targets() -> dict:
         if attribute is not None and inspect.isfunction(value):
             found[name] = value
     for module in WALKED_MODULES:
-        mod = importlib.import_module(f"meiosis_lab.{module}")
+        mod = getattr(ml.marker if module in ml.marker.__all__ else ml, module)  # writing: marker/
         for name in mod.__all__:
             value = getattr(mod, name)
             if inspect.isfunction(value):

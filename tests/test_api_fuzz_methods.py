@@ -93,10 +93,10 @@ def virtual_time():
 def instant_servos():
     """Seven emulated AX-12As at the home pose whose present position becomes the goal at once,
     behind a ``LoopbackHandler`` that counts its packets against ``PACKET_BUDGET``."""
-    from meiosis_lab.hardware import Calibration
-    from meiosis_lab.hardware.control_table import ControlTable as CT
-    from meiosis_lab.hardware.emulated_servo import EmulatedServo
-    from meiosis_lab.hardware.loopback import LoopbackHandler
+    from meiosis_lab.hardware import ServoMounting
+    from meiosis_lab.hardware.driver.control_table import ControlTable as CT
+    from meiosis_lab.hardware.emulator.emulated_servo import EmulatedServo
+    from tests.loopback import LoopbackHandler
 
     class Instant(LoopbackHandler):
         budget = None  # packets left in this call, or None
@@ -112,7 +112,7 @@ def instant_servos():
             return written
 
     model = ml.load_model()
-    joints = Calibration.default(model).joints(model)
+    joints = ServoMounting.default(model).joints(model)
     servos = []
     for k, joint in enumerate(joints):
         servo = EmulatedServo(k + 1)
@@ -128,7 +128,7 @@ def instances(tmp_path_factory):
     """``{class name: instance}``, made once, closed at the end; the work folder is a fresh
     temporary one (``export_html``, ``save`` and friends write where they are told)."""
     from meiosis_lab.hardware import Calibrator
-    from meiosis_lab.hardware.bus import Bus
+    from meiosis_lab.hardware.driver.bus import Bus
     from meiosis_lab.viz import Teach, Viewer, Waypoints
 
     folder = tmp_path_factory.mktemp("fuzz-methods")

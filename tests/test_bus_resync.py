@@ -5,9 +5,9 @@ aborting. Against the emulated bus, whose registers are read back through its co
 import pytest
 
 from meiosis_lab.hardware import Bus, EmulatedBus, NoReplyError, scan
-from meiosis_lab.hardware import bus as bus_module
-from meiosis_lab.hardware.bringup import CORRUPT_ID, DUPLICATE_ID
-from meiosis_lab.hardware.control_table import ControlTable as CT
+from meiosis_lab.hardware.driver import bus as bus_module
+from meiosis_lab.hardware.driver.bringup import CORRUPT_ID, DUPLICATE_ID
+from meiosis_lab.hardware.driver.control_table import ControlTable as CT
 
 LATE = 0.12  # [s] a stalled reply: past the timeout of several attempts (about 20 ms each)
 

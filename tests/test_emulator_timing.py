@@ -11,8 +11,8 @@ import pytest
 
 from meiosis_lab.errors import HardwareError
 from meiosis_lab.hardware import Bus, EmulatedBus
-from meiosis_lab.hardware.control_table import ControlTable as CT
-from meiosis_lab.hardware.emu_priority import NICE, POLICIES, RealtimeGuard, raise_priority
+from meiosis_lab.hardware.driver.control_table import ControlTable as CT
+from meiosis_lab.hardware.emulator.emu_priority import NICE, POLICIES, RealtimeGuard, raise_priority
 
 linux = pytest.mark.skipif(not hasattr(os, "sched_getscheduler"), reason="Linux scheduler calls")
 
@@ -85,7 +85,7 @@ def test_the_adapter_latency_holds_every_reply(latency):
 
 
 def test_a_latency_out_of_range_is_refused():
-    from meiosis_lab.hardware.emulator import Emulator
+    from meiosis_lab.hardware.emulator.pty_server import Emulator
 
     with pytest.raises(ValueError, match="adapter_latency = 2.0 s; it is 0..1 s"):
         Emulator({"adapter_latency": 2.0})

@@ -10,15 +10,15 @@ import pytest
 
 import meiosis_lab as ml
 from meiosis_lab.arm import Arm, check_path, resample_path
-from meiosis_lab.hardware import Calibration, EmulatedBus, RealArm
-from meiosis_lab.hardware.control_table import ControlTable as CT
-from meiosis_lab.hardware.protocol import Instruction, sync_write_blocks
+from meiosis_lab.hardware import ServoMounting, EmulatedBus, RealArm
+from meiosis_lab.hardware.driver.control_table import ControlTable as CT
+from meiosis_lab.hardware.driver.protocol import Instruction, sync_write_blocks
 from meiosis_lab.model import default_model
 from meiosis_lab.sim import SimArm
-from meiosis_lab.writing import plan_writing
+from meiosis_lab.marker.writing import plan_writing
 
 MODEL = default_model()
-JOINTS = Calibration.default(MODEL).joints(MODEL)
+JOINTS = ServoMounting.default(MODEL).joints(MODEL)
 TICK = np.array([j.resolution / j.reduction for j in JOINTS[:6]])  # [rad] of a tick at the joint
 
 
@@ -114,7 +114,7 @@ def test_the_default_follow_moves_sample_to_sample_on_any_arm(plan):
 def test_a_writing_plan_runs_on_simarm(plan):
     sim = SimArm(scene=False, compensation="offset", settle=0.3)
     tracking = sim.follow(plan.t, plan.q)
-    dt = sim.model.opt.timestep
+    dt = sim.mj_model.opt.timestep
     times, expected = resample_path(plan.t, plan.q, dt)
     assert len(tracking.t) == len(times) - 1 + round(sim.settle / dt)
     np.testing.assert_allclose(tracking.q_desired[:len(times) - 1], expected[1:], atol=1e-12)

@@ -9,15 +9,16 @@ the alarm registers, the status return level) and MuJoCo's gravity torque.
 import numpy as np
 import pytest
 
-from meiosis_lab.hardware.arm_physics import ArmPhysics
-from meiosis_lab.hardware.calibration import Calibration
-from meiosis_lab.hardware.control_table import LOAD_UNIT, ControlTable as CT, ErrorBit
-from meiosis_lab.hardware.emu_drive import (DriveRegisters, braking_friction, drive_torque,
-                                            representative_slope)
-from meiosis_lab.hardware.emulated_servo import EmulatedServo
-from meiosis_lab.hardware.faults import collide
-from meiosis_lab.hardware.protocol import Instruction, instruction_packet, parse_one, status_packet
-from meiosis_lab.hardware.servo_map import model_numeric
+from meiosis_lab.hardware.emulator.arm_physics import ArmPhysics
+from meiosis_lab.hardware.driver.servo_mounting import ServoMounting
+from meiosis_lab.hardware.driver.control_table import LOAD_UNIT, ControlTable as CT, ErrorBit
+from meiosis_lab.hardware.emulator.emu_drive import (DriveRegisters, braking_friction, drive_torque,
+                                                     representative_slope)
+from meiosis_lab.hardware.emulator.emulated_servo import EmulatedServo
+from meiosis_lab.hardware.emulator.faults import collide
+from meiosis_lab.hardware.driver.protocol import (Instruction, instruction_packet, parse_one,
+                                                  status_packet)
+from meiosis_lab.hardware.driver.servo_map import model_numeric
 from meiosis_lab.model import default_model
 
 BASE, SHOULDER = 0, 1  # servo indices: joint1 turns about the vertical, joint2 lifts the arm
@@ -39,7 +40,7 @@ class Rig:
 
     def __init__(self):
         self.model = default_model()
-        joints = Calibration.default(self.model, list(range(1, 8))).joints(self.model)
+        joints = ServoMounting.default(self.model, list(range(1, 8))).joints(self.model)
         self.physics = ArmPhysics(self.model, joints, overload_after=None)
         self.servos = [EmulatedServo(i) for i in range(1, 8)]
         self.physics.publish(self.servos)

@@ -8,9 +8,9 @@ import pytest
 from meiosis_lab.errors import HardwareError
 from meiosis_lab.hardware import (Bus, CorruptReplyError, EmulatedBus, NoReplyError,
                                   OverheatingError, OverloadError, RealArm, scan)
-from meiosis_lab.hardware.control_table import ControlTable as CT, ErrorBit
-from meiosis_lab.hardware.protocol import Instruction
-from meiosis_lab.hardware.resync import MARKER_ADDRESS, MARKER_LENGTH
+from meiosis_lab.hardware.driver.control_table import ControlTable as CT, ErrorBit
+from meiosis_lab.hardware.driver.protocol import Instruction
+from meiosis_lab.hardware.driver.resync import MARKER_ADDRESS, MARKER_LENGTH
 
 
 @pytest.fixture(scope="module")

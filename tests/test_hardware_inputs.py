@@ -11,13 +11,13 @@ import pytest
 
 import meiosis_lab as ml
 from meiosis_lab.errors import InputError
-from meiosis_lab.hardware import (Calibration, Calibrator, calibrate_direction, calibrate_offset,
+from meiosis_lab.hardware import (ServoMounting, Calibrator, calibrate_direction, calibrate_offset,
                                   describe_errors, guided_calibration, load_calibration,
                                   save_calibration, scan, set_id)
-from meiosis_lab.hardware import bringup
-from meiosis_lab.hardware.bus import Bus
-from meiosis_lab.hardware.emulated_servo import EmulatedServo
-from meiosis_lab.hardware.loopback import LoopbackHandler
+from meiosis_lab.hardware.driver import bringup
+from meiosis_lab.hardware.driver.bus import Bus
+from meiosis_lab.hardware.emulator.emulated_servo import EmulatedServo
+from tests.loopback import LoopbackHandler
 
 BAD_IDS = [-1, 254, 3.5, "3", None, True, float("nan"), [1, 2], 1e300]
 
@@ -112,7 +112,7 @@ def test_describe_errors_takes_a_byte(bits):
 
 def test_guided_calibration_refuses_bad_input_before_anything_is_sent(bus, handler):
     model = ml.load_model()
-    calibrator = Calibrator(bus, model, Calibration.default(model, ids=(1, 2, 3, 4, 5, 6, 7)))
+    calibrator = Calibrator(bus, model, ServoMounting.default(model, ids=(1, 2, 3, 4, 5, 6, 7)))
     for kwargs, named in ((dict(ask="yes"), "ask"), (dict(names=["joint7"]), "names[0]"),
                           (dict(names="joint1"), "names"), (dict(calibrator=bus), "calibrator")):
         args = {"calibrator": calibrator, "ask": lambda *a: None, **kwargs}
@@ -134,11 +134,11 @@ def test_calibration_files_that_cannot_be_read_or_written(tmp_path):
         with pytest.raises(InputError, match=r"^path must be the path of a file"):
             load_calibration(path)
     with pytest.raises(InputError, match=r"cannot write the calibration"):
-        save_calibration(Calibration.default(model), tmp_path / "no" / "such" / "folder.toml")
+        save_calibration(ServoMounting.default(model), tmp_path / "no" / "such" / "folder.toml")
     with pytest.raises(InputError, match=r"^calibration must be a Calibration"):
         save_calibration({"joint1": 1}, tmp_path / "c.toml")
-    written = save_calibration(Calibration.default(model), tmp_path / "c.toml")
-    assert load_calibration(written) == Calibration.default(model)
+    written = save_calibration(ServoMounting.default(model), tmp_path / "c.toml")
+    assert load_calibration(written) == ServoMounting.default(model)
 
 
 def test_emulate_takes_a_config_dict():

@@ -68,13 +68,13 @@ def edited(tmp_path_factory):
 
 def test_an_edited_model_flows_into_everything_that_reads_the_chain(edited, rng):
     from meiosis_lab import calibration, trajectory
-    from meiosis_lab.hardware.servo_map import servo_spans
+    from meiosis_lab.hardware.driver.servo_map import servo_spans
 
     assert edited.lengths["l2"] == pytest.approx(0.2731)  # link3 sits at the end of l2
     q = rng.uniform(edited.limits[:, 0], edited.limits[:, 1], size=(50, 6))
     p, R = ml.fk(q, model=edited)
     lengths = [edited.lengths[n] for n in edited.chain.lengths]
-    tip, R_cal, _ = calibration.chain(q, lengths, 0.0)
+    tip, R_cal, _ = calibration.tip_chain(q, lengths, 0.0)
     assert np.abs(tip - p).max() < 1e-12 and np.abs(R_cal - R).max() < 1e-12
     speed = edited.ax12a["no_load_speed"] / edited.reductions
     assert np.allclose(edited.joint_speed_limit, speed)
@@ -146,7 +146,7 @@ _ONE_MESSAGE = (r"joint ?\d: -?\d+\.\d\d deg( at t = \d+\.\d{3} s)? is outside i
 def test_every_limit_refusal_speaks_the_one_message(arm):
     from meiosis_lab import trajectory
     from meiosis_lab.arm import check_path
-    from meiosis_lab.hardware.calibration import Calibration
+    from meiosis_lab.hardware.driver.servo_mounting import ServoMounting
 
     bad = arm.home.copy()
     bad[2] = 0.0  # joint 3's range is all negative
@@ -155,7 +155,7 @@ def test_every_limit_refusal_speaks_the_one_message(arm):
         "a batch": lambda: ml.check_joint_limits(np.stack([arm.home, bad])),
         "check_path": lambda: check_path([0.0, 1.0], [arm.home, bad], arm.limits, 10.0),
         "joint_trajectory": lambda: trajectory.joint_trajectory(arm.home, bad, model=arm),
-        "a servo goal": lambda: Calibration.default(arm).joints(arm)[2].check(0.0),
+        "a servo goal": lambda: ServoMounting.default(arm).joints(arm)[2].check(0.0),
     }
     for name, refuse in refusals.items():
         with pytest.raises(ml.JointLimitError) as info:

@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .checks import as_array, as_instance, as_items, as_number, as_text
-from .errors import InputError
-from .rotations import rotation_cs
+from ..checks import as_array, as_instance, as_items, as_number, as_text
+from ..errors import InputError
+from ..rotations import rotation_cs
 
 __all__ = ["hold_marker", "marker_in_tool", "InkRecorder", "distance_to_strokes"]
 
@@ -52,7 +52,7 @@ def hold_marker(model, data, arm, width: float = 0.018) -> None:
     """
     import mujoco
 
-    from .model import ArmModel
+    from ..model import ArmModel
 
     _mujoco_pair(model, data)
     as_instance("arm", arm, ArmModel, "the ArmModel of the simulation (SimArm().arm)")

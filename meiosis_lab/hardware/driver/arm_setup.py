@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import dataclasses
 
-from ..errors import HardwareError
+from ...errors import HardwareError
 from .bus_errors import CorruptReplyError, NoReplyError, ServoError
 from .control_table import MODEL_NUMBER_AX12A, ControlTable as CT
 

@@ -17,8 +17,8 @@ from __future__ import annotations
 import dataclasses
 import time
 
-from ..arm import MIN_READINGS, STILL_WINDOW
-from ..motion_profile import PEAK, check_duration, quintic, shortest_duration
+from ...arm import MIN_READINGS, STILL_WINDOW
+from ...motion_profile import PEAK, check_duration, quintic, shortest_duration
 from .control_table import ControlTable as CT
 from .units import signed_from_register, speed_to_units
 

@@ -15,7 +15,7 @@ from __future__ import annotations
 import dataclasses
 import enum
 
-from ..errors import InputError
+from ...errors import InputError
 
 __all__ = [
     "Access", "Memory", "Register", "ControlTable", "REGISTERS", "TABLE_SIZE", "RESERVED",
@@ -187,7 +187,7 @@ def describe_errors(bits: int) -> str:
     Raises:
         InputError: ``bits`` is not a byte, 0..255.
     """
-    from ..checks import as_integer
+    from ...checks import as_integer
 
     bits = as_integer("bits", bits, "a status packet's error byte", 0, 0xFF)
     words = [_WORDS[b] for b in ErrorBit if bits & b]

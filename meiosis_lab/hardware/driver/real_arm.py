@@ -41,18 +41,18 @@ import time
 
 import numpy as np
 
-from ..arm import (Arm, check_holdable, check_path,
-                   check_seconds, resample_path, tracking_of)
-from ..checks import as_flag, as_instance, as_integer, as_number
-from ..errors import ArrivalError, HardwareError, InputError, JointLimitError, MeiosisError
+from ...arm import Arm, check_holdable, check_path, check_seconds, resample_path, tracking_of
+from ...checks import as_flag, as_instance, as_integer, as_number
+from ...errors import ArrivalError, HardwareError, InputError, JointLimitError, MeiosisError
 from .arm_setup import check_models, configure as configure_servos, named, with_zero_offsets
 from .arrival import judge_arrival
 from .bus import Bus
-from .calibration import SERVOS, Calibration, load_calibration
+from .servo_mounting import SERVOS, ServoMounting, load_calibration
 from .control_table import ControlTable as CT
 from .motion import Sample, plan_move, read_motion, shortest_duration, wait_until_still
 from .sag import sag_aims
 from .streaming import STREAM_PERIOD, quintic_rows, send_timed
+from ...deprecated import renamed_attribute
 from .protocol import BROADCAST_ID
 from .status import ServoStatus, read_status
 from .units import speed_to_units
@@ -75,7 +75,7 @@ class RealArm(Arm):
         port: serial device (``/dev/ttyUSB0`` on Linux, ``COM3`` on Windows,
                 ``/dev/tty.usbserial-*`` on macOS) or an emulated bus's ``/dev/pts/N``.
         baudrate: bus speed [bit/s].
-        calibration: a ``Calibration``, a TOML path, or None for ``Calibration.default``.
+        calibration: a ``ServoMounting``, a TOML path, or None for ``ServoMounting.default``.
         model: an ``ArmModel`` (default: the kit's model).
         speed: fraction (0, 1] of the AX-12A's no-load speed a servo may use (``SimArm``'s
             ``speed``; ``speed_limit`` is the same, its older name).
@@ -90,14 +90,15 @@ class RealArm(Arm):
         **bus_options: passed to ``Bus`` (``retries``, ``latency_ms``; ``exclusive`` is True:
             a second program opening the port gets a clear error).
     """
+    model = renamed_attribute("model", "arm_model", "RealArm")  # arm_model: the ArmModel it drives
 
     def __init__(self, port: str, baudrate: int = 1_000_000, calibration=None, *, model=None,
                  speed: float = 0.5, speed_limit: float | None = None, torque: bool = True,
                  configure: bool = True, return_delay: float = 0.0, corrections: int = 6,
                  timeout: float = 3.0, payload: float = 0.0, kinematic_calibration=None,
                  **bus_options) -> None:
-        from ..calibration import for_arm
-        from ..model import ArmModel, default_model
+        from ...calibration import for_arm
+        from ...model import ArmModel, default_model
         from .bringup import _baudrate, _port_name
 
         port, baudrate = _port_name(port), _baudrate("baudrate", baudrate)
@@ -111,10 +112,10 @@ class RealArm(Arm):
         timeout = check_seconds("timeout", timeout)
         payload = as_number("payload", payload, "a held mass [kg]", 0.0, 100.0)
         as_instance("model", model, ArmModel, "an ArmModel (ml.load_model(...)), or None", True)
-        self.model = model if model is not None else default_model()
+        self.arm_model = model if model is not None else default_model()
         if calibration is None:
-            calibration = Calibration.default(self.model)
-        elif not isinstance(calibration, Calibration):
+            calibration = ServoMounting.default(self.model)
+        elif not isinstance(calibration, ServoMounting):
             calibration = load_calibration(calibration)
         self.calibration = calibration
         self.kinematic_calibration, offsets, self.kinematic_model = for_arm(
@@ -169,7 +170,7 @@ class RealArm(Arm):
             InputError: wrong shape or NaN.
             ArrivalError: a joint ended more than ``ARRIVAL_TICKS`` from its goal.
         """
-        from ..kinematics import check_q
+        from ...kinematics import check_q
 
         duration = check_seconds("duration", duration, allow_none=True)
         wait = as_flag("wait", wait)
@@ -189,8 +190,8 @@ class RealArm(Arm):
         """Move the tool to the pose vector ``[x, y, z] mm, [roll, pitch, yaw] deg`` (report
         4.4.2.a) through the IK solution nearest the last commanded ``goal`` (the ``Arm``
         contract; the measured ``q`` before the first move)."""
-        from ..kinematics import ik_nearest
-        from ..pose import vector_to_pose
+        from ...kinematics import ik_nearest
+        from ...pose import vector_to_pose
 
         duration = check_seconds("duration", duration, allow_none=True)
         wait = as_flag("wait", wait)
@@ -373,7 +374,7 @@ class RealArm(Arm):
     def park(self, q=None) -> None:
         """Move slowly (a quarter of ``speed``) to the rest pose ``q`` [rad] (default
         ``REST``) so that torque can go off safely."""
-        from ..kinematics import check_q
+        from ...kinematics import check_q
 
         q = REST if q is None else check_q(q)
         if q.shape != (6,):

@@ -14,11 +14,11 @@ import itertools
 
 import numpy as np
 
-from .checks import as_instance
+from ..checks import as_instance
 from .ink import InkRecorder, distance_to_strokes, hold_marker
 from .pick_place import HOLD_WIDTH
-from .sim import SimArm
-from .trajectory import Trajectory
+from ..sim import SimArm
+from ..trajectory import Trajectory
 from .writing import WritingPlan
 
 __all__ = ["WritingResult", "simulate_writing", "plot_ink"]
@@ -63,13 +63,13 @@ def simulate_writing(plan, sim: SimArm | None = None) -> WritingResult:
     sim = as_instance("sim", sim, SimArm, "a SimArm on the scene, or None",
                       allow_none=True) or SimArm(compensation="offset", settle=0.2)
     sim.move_joints(plan.q[0])
-    hold_marker(sim.model, sim.data, sim.arm)
-    sim.data.ctrl[sim.model.actuator("gripper").id] = sim.arm.width_to_finger(HOLD_WIDTH * 1e-3)
-    recorder = InkRecorder(sim.model)
+    hold_marker(sim.mj_model, sim.data, sim.arm)
+    sim.data.ctrl[sim.mj_model.actuator("gripper").id] = sim.arm.width_to_finger(HOLD_WIDTH * 1e-3)
+    recorder = InkRecorder(sim.mj_model)
     sim.observers.append(recorder.sample)
     start = len(sim.record.time) if sim.record is not None else 0
     try:
-        sim.track(_resampled(plan, sim.model.opt.timestep), settle=0.2, lead_in=0.5)
+        sim.track(_resampled(plan, sim.mj_model.opt.timestep), settle=0.2, lead_in=0.5)
     finally:
         sim.observers.remove(recorder.sample)
     ink = recorder.ink()

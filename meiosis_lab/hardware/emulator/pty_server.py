@@ -8,7 +8,7 @@ servos whose baud-rate register differs ignore it, as on a real bus.
 
 Config (JSON object, every key optional): ``model`` (MJCF path), ``ids`` (the seven IDs,
 joint1..joint6 then gripper; default 1..7), ``calibration`` (TOML path: how the emulated
-servos are mounted; default ``Calibration.default``), ``faults`` (``Faults`` fields),
+servos are mounted; default ``ServoMounting.default``), ``faults`` (``Faults`` fields),
 ``overload`` / ``overheat`` (IDs that start in that alarm), ``overload_after`` [s], ``log``
 (file that gets one JSON line per instruction packet received: ``{"t": s, "raw": hex,
 "ok": checksum ok}``), ``control`` (read JSON commands on stdin, answer on stdout; see
@@ -29,12 +29,12 @@ import termios
 import time
 import tty
 
-from .control_table import ControlTable as CT, baudrate_of
+from ..driver.control_table import ControlTable as CT, baudrate_of
 from .emu_eeprom import load_eeproms, save_eeproms
 from .emu_priority import RealtimeGuard, raise_priority
 from .emulated_servo import EmulatedServo
 from .faults import Faults, collide
-from .protocol import BROADCAST_ID, Instruction, PacketReader, sync_write_blocks
+from ..driver.protocol import BROADCAST_ID, Instruction, PacketReader, sync_write_blocks
 
 __all__ = ["Emulator", "main"]
 
@@ -49,9 +49,9 @@ class Emulator:
     """Seven emulated AX-12A on a pseudo-terminal, their motion simulated by MuJoCo."""
 
     def __init__(self, config: dict) -> None:
-        from ..model import load_model
+        from ...model import load_model
         from .arm_physics import ArmPhysics
-        from .calibration import Calibration, load_calibration
+        from ..driver.servo_mounting import ServoMounting, load_calibration
 
         self.adapter_latency = float(config.get("adapter_latency", 0.0))  # [s]
         if not 0.0 <= self.adapter_latency <= 1.0:
@@ -60,7 +60,7 @@ class Emulator:
         model = load_model(config.get("model"))
         ids = config.get("ids", [1, 2, 3, 4, 5, 6, 7])
         cal = config.get("calibration")
-        calibration = load_calibration(cal) if cal else Calibration.default(model, ids)
+        calibration = load_calibration(cal) if cal else ServoMounting.default(model, ids)
         self.servos = [EmulatedServo(i) for i in ids]
         self.slots = list(ids)  # each servo by the ID it started with
         self.eeprom = config.get("eeprom")
@@ -228,7 +228,7 @@ class Emulator:
         ``cool`` (+ ``id``); ``place`` (+ ``q``: seven coordinates [rad, rad.., m], ``hold``);
         ``release``; ``supply`` (+ ``volts``: the supply voltage [V]); ``stop``.
         """
-        from .control_table import ErrorBit
+        from ..driver.control_table import ErrorBit
 
         kind = cmd["cmd"]
         index = {slot: k for k, slot in enumerate(self.slots)}

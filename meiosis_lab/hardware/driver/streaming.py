@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 import time
 
-from ..errors import HardwareError
+from ...errors import HardwareError
 from .control_table import ControlTable as CT
 from .motion import quintic
 

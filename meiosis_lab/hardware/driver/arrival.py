@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..arm import MoveRecord, arrival_error
+from ...arm import MoveRecord, arrival_error
 from .control_table import LOAD_UNIT
 
 __all__ = ["judge_arrival", "SATURATED_LOAD"]

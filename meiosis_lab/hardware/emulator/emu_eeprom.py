@@ -13,8 +13,8 @@ from __future__ import annotations
 import json
 import pathlib
 
-from ..atomic import write_atomic
-from ..errors import InputError
+from ...atomic import write_atomic
+from ...errors import InputError
 
 __all__ = ["load_eeproms", "save_eeproms"]
 

@@ -21,8 +21,8 @@ import subprocess
 import sys
 import tempfile
 
-from ..errors import HardwareError
-from .protocol import Packet, parse_one
+from ...errors import HardwareError
+from ..driver.protocol import Packet, parse_one
 
 __all__ = ["EmulatedBus", "emulate"]
 
@@ -143,8 +143,8 @@ def emulate(config: dict | None = None) -> int:
     This is what ``meiosis-lab hw emulate`` runs. Args: ``config``, the emulator's config
     (see ``meiosis_lab.hardware.emulator``).
     """
-    from ..checks import as_instance
-    from .emulator import main
+    from ...checks import as_instance
+    from .pty_server import main
 
     as_instance("config", config, dict, "a dict of emulator settings (see "
                 "meiosis_lab.hardware.emulator), or None", allow_none=True)

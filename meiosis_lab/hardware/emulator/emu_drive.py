@@ -29,8 +29,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..servo.compliance import compliance_ramp
-from .control_table import DIRECTION_BIT, ControlTable as CT
+from ...servo.compliance import compliance_ramp
+from ..driver.control_table import DIRECTION_BIT, ControlTable as CT
 
 __all__ = ["DriveRegisters", "representative_slope", "drive_torque", "braking_friction",
            "is_wheel_mode"]

@@ -17,7 +17,7 @@ from __future__ import annotations
 import dataclasses
 import random
 
-from ..errors import InputError
+from ...errors import InputError
 
 __all__ = ["Faults", "collide"]
 
@@ -104,7 +104,7 @@ def collide(replies: list[bytes]) -> bytes:
     senders; no two servos' clocks agree, so each later sender is one bit behind the one before.
     The result never passes the checksum (its last byte is flipped if it would).
     """
-    from .protocol import parse_one
+    from ..driver.protocol import parse_one
 
     size = max(len(r) for r in replies)
     line = int.from_bytes(replies[0].ljust(size, b"\xff"), "big")

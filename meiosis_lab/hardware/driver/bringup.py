@@ -16,11 +16,11 @@ import dataclasses
 import math
 from collections.abc import Callable, Iterable
 
-from ..checks import as_callable, as_choice, as_instance, as_integer, as_items, as_number, as_text
-from ..errors import HardwareError, InputError
+from ...checks import as_callable, as_choice, as_instance, as_integer, as_items, as_number, as_text
+from ...errors import HardwareError, InputError
 from .bus import Bus
 from .bus_errors import CorruptReplyError, NoReplyError
-from .calibration import SERVOS, Calibration, save_calibration
+from .servo_mounting import SERVOS, ServoMounting, save_calibration
 from .control_table import ControlTable as CT, baud_register_for
 from .servo_map import servo_spans
 
@@ -246,14 +246,14 @@ class Calibrator:
     Args:
         bus: an open ``Bus``.
         model: the ``ArmModel``.
-        calibration: where to start (IDs included); default ``Calibration.default(model)``.
+        calibration: where to start (IDs included); default ``ServoMounting.default(model)``.
     """
 
-    def __init__(self, bus: Bus, model, calibration: Calibration | None = None) -> None:
+    def __init__(self, bus: Bus, model, calibration: ServoMounting | None = None) -> None:
         as_instance("bus", bus, Bus, "an open Bus (meiosis_lab.hardware.Bus)")
-        as_instance("calibration", calibration, Calibration, "a Calibration, or None", True)
+        as_instance("calibration", calibration, ServoMounting, "a Calibration, or None", True)
         self.bus, self.model = bus, model
-        self.calibration = calibration or Calibration.default(model)
+        self.calibration = calibration or ServoMounting.default(model)
         self.spans = dict(zip(SERVOS, servo_spans(model)))
 
     def begin(self) -> None:
@@ -290,7 +290,7 @@ class Calibrator:
 
 
 def guided_calibration(calibrator: Calibrator, ask: Callable[[str, str, str], None],
-                       names: Iterable[str] = SERVOS) -> Calibration:
+                       names: Iterable[str] = SERVOS) -> ServoMounting:
     """Walk through both steps for each servo, as ``meiosis-lab hw calibrate`` does.
 
     Args:

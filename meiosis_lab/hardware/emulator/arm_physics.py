@@ -24,10 +24,11 @@ import math
 
 import numpy as np
 
-from .control_table import DIRECTION_BIT, LOAD_UNIT, SPEED_UNIT_RPM, ControlTable as CT, ErrorBit
+from ..driver.control_table import (DIRECTION_BIT, LOAD_UNIT, SPEED_UNIT_RPM, ControlTable as CT,
+                                    ErrorBit)
 from .emu_drive import DriveRegisters, braking_friction, drive_torque
-from .servo_map import model_numeric
-from .units import rad_s_to_rpm, rpm_to_rad_s, units_to_speed
+from ..driver.servo_map import model_numeric
+from ..driver.units import rad_s_to_rpm, rpm_to_rad_s, units_to_speed
 
 __all__ = ["ArmPhysics", "COOLING_TIME"]
 
