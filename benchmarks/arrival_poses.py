@@ -21,11 +21,11 @@ import time
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
-import mujoco  # noqa: E402
-import numpy as np  # noqa: E402
+import mujoco
+import numpy as np
 
-import meiosis_lab as ml  # noqa: E402
-from meiosis_lab.accuracy import joint_resolution, linear_error  # noqa: E402
+import meiosis_lab as ml
+from meiosis_lab.accuracy import joint_resolution, linear_error
 
 
 def poses(n: int, seed: int):
@@ -41,9 +41,10 @@ def poses(n: int, seed: int):
         p, R = ml.fk(q)
         data.qpos[model.qpos_ids] = q
         mujoco.mj_forward(model.mj_model, data)
-        touching = any(model.mj_model.geom_bodyid[c.geom1] in arm
-                       or model.mj_model.geom_bodyid[c.geom2] in arm
-                       for c in data.contact[:data.ncon])
+        touching = any(
+            model.mj_model.geom_bodyid[c.geom1] in arm or model.mj_model.geom_bodyid[c.geom2] in arm
+            for c in data.contact[: data.ncon]
+        )
         if p[2] >= 0.05 and not touching:
             out.append((q, ml.pose_to_vector(p, R)))
     return out
@@ -63,12 +64,12 @@ class Landing:
     before anything moved), "missed" (``ArrivalError``) or "unplanned" (another refusal)."""
 
     outcome: str
-    mm: float = math.nan        # tool-point error [mm]
-    deg: float = math.nan       # tool orientation error [deg]
-    allowed_mm: float = 1.0     # the bound [mm]
-    allowed_deg: float = 1.0    # the bound [deg]
-    reason: str = ""            # the refusal's or the miss's message
-    moved: float = 0.0          # [rad] how far the joints moved during a refusal
+    mm: float = math.nan  # tool-point error [mm]
+    deg: float = math.nan  # tool orientation error [deg]
+    allowed_mm: float = 1.0  # the bound [mm]
+    allowed_deg: float = 1.0  # the bound [deg]
+    reason: str = ""  # the refusal's or the miss's message
+    moved: float = 0.0  # [rad] how far the joints moved during a refusal
 
     @property
     def within(self) -> bool:
@@ -103,8 +104,9 @@ def land(arm, target, emu=None, tick=None) -> Landing:
     if emu is None:
         return Landing("landed", mm, deg)
     budget = linear_error(arm.goal, joint_resolution() if tick is None else tick)
-    return Landing("landed", mm, deg, 1e3 * budget.position + 0.5,
-                   max(1.0, float(np.degrees(budget.orientation))))
+    return Landing(
+        "landed", mm, deg, 1e3 * budget.position + 0.5, max(1.0, float(np.degrees(budget.orientation)))
+    )
 
 
 def run(kind: str, n: int, seed: int) -> int:
@@ -119,8 +121,10 @@ def run(kind: str, n: int, seed: int) -> int:
             result = land(arm, target, emu, tick)
             results.append(result)
             if not result.within or result.outcome != "landed":
-                print(f"pose {k}: {result.outcome}, {result.mm:.3f} mm, {result.deg:.3f} deg: "
-                      f"{result.reason[:160]}")
+                print(
+                    f"pose {k}: {result.outcome}, {result.mm:.3f} mm, {result.deg:.3f} deg: "
+                    f"{result.reason[:160]}"
+                )
             if emu is not None and "OverloadError" in result.reason:  # a servo shut down: restart it
                 arm.restore_torque()
                 arm.torque_on()
@@ -129,20 +133,25 @@ def run(kind: str, n: int, seed: int) -> int:
         if emu is not None:
             emu.stop()
     landed = [r for r in results if r.outcome == "landed"]
-    counts = {o: sum(r.outcome == o for r in results) for o in ("landed", "refused", "missed",
-                                                              "unplanned")}
+    counts = {o: sum(r.outcome == o for r in results) for o in ("landed", "refused", "missed", "unplanned")}
     over = sum(not r.within for r in results)
     e = np.array([(r.mm, r.deg, r.allowed_mm) for r in landed]).reshape(-1, 3)
     line = ", ".join(f"{v} {k}" for k, v in counts.items())
-    print(f"{kind}: {line} ({counts['refused']} refused before moving, with the torque reason); "
-          f"{over} outside the bound; {time.monotonic() - began:.0f} s")
+    print(
+        f"{kind}: {line} ({counts['refused']} refused before moving, with the torque reason); "
+        f"{over} outside the bound; {time.monotonic() - began:.0f} s"
+    )
     if len(e):
-        print(f"error max {e[:, 0].max():.3f} mm, median {np.median(e[:, 0]):.3f} mm, max "
-              f"{e[:, 1].max():.3f} deg; bound median {np.median(e[:, 2]):.2f} mm, max "
-              f"{e[:, 2].max():.2f} mm")
+        print(
+            f"error max {e[:, 0].max():.3f} mm, median {np.median(e[:, 0]):.3f} mm, max "
+            f"{e[:, 1].max():.3f} deg; bound median {np.median(e[:, 2]):.2f} mm, max "
+            f"{e[:, 2].max():.2f} mm"
+        )
     if emu is not None and len(e):
-        print(f"one tick's budget alone over 1 mm at {np.sum(e[:, 2] - 0.5 > 1.0)} of {len(e)} "
-              f"poses (largest {e[:, 2].max() - 0.5:.2f} mm)")
+        print(
+            f"one tick's budget alone over 1 mm at {np.sum(e[:, 2] - 0.5 > 1.0)} of {len(e)} "
+            f"poses (largest {e[:, 2].max() - 0.5:.2f} mm)"
+        )
     return 0 if over == 0 else 1
 
 

@@ -50,20 +50,26 @@ def main(seconds: float = 3.0) -> None:
     with EmulatedBus() as emu, Bus(emu.port, BAUD) as bus:
         hold = dict(zip(JOINTS, bus.read_each(JOINTS, CT.PRESENT_POSITION)))
         bus.sync_write(CT.GOAL_POSITION, hold)
-        bus.sync_write(CT.TORQUE_ENABLE, {i: 1 for i in JOINTS})
-        print(f"bus cycle = {len(JOINTS)} READs of present position + 1 SYNC_WRITE of "
-              f"{len(JOINTS)} goals = {cycle_bytes()} bytes at {BAUD / 1e6:g} Mbps")
+        bus.sync_write(CT.TORQUE_ENABLE, dict.fromkeys(JOINTS, 1))
+        print(
+            f"bus cycle = {len(JOINTS)} READs of present position + 1 SYNC_WRITE of "
+            f"{len(JOINTS)} goals = {cycle_bytes()} bytes at {BAUD / 1e6:g} Mbps"
+        )
         print(f"{'return delay':>18} | {'measured (emulated bus)':>24} | {'wire ceiling':>22} | ratio")
         for label, units in delays.items():
             for i in JOINTS:
                 bus.write(i, CT.RETURN_DELAY_TIME, units)
             delay = units * 2e-6  # [s], 2 us a unit
             hz, top = measure(bus, seconds), ceiling_hz(delay)
-            print(f"{label:>18} | {hz:9.0f} Hz ({1e3 / hz:5.2f} ms) | {top:7.0f} Hz "
-                  f"({1e3 / top:5.2f} ms) | {hz / top:5.2f}")
-        bus.sync_write(CT.TORQUE_ENABLE, {i: 0 for i in JOINTS})
-    print("The emulator answers through a pseudo-terminal with no wire time; on a real bus add "
-          "the USB adapter's latency (about 1 ms a transaction with latency_timer = 1).")
+            print(
+                f"{label:>18} | {hz:9.0f} Hz ({1e3 / hz:5.2f} ms) | {top:7.0f} Hz "
+                f"({1e3 / top:5.2f} ms) | {hz / top:5.2f}"
+            )
+        bus.sync_write(CT.TORQUE_ENABLE, dict.fromkeys(JOINTS, 0))
+    print(
+        "The emulator answers through a pseudo-terminal with no wire time; on a real bus add "
+        "the USB adapter's latency (about 1 ms a transaction with latency_timer = 1)."
+    )
 
 
 if __name__ == "__main__":

@@ -90,7 +90,9 @@ def run_lab(stem: str, folder: pathlib.Path) -> dict:
     """Run one lab in a fresh kernel; its memory and CPU."""
     path = folder / f"{stem}.ipynb"
     nb = nbformat.read(path, as_version=4)
-    client = NotebookClient(nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(folder)}})
+    client = NotebookClient(
+        nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(folder)}}
+    )
     with client.setup_kernel(env={**os.environ, "MUJOCO_GL": "egl"}, cwd=str(folder)):
         pid = client.km.provisioner.process.pid
         sampler = Sampler(pid)
@@ -104,8 +106,14 @@ def run_lab(stem: str, folder: pathlib.Path) -> dict:
         before_idle = cpu_s(tree(pid), {})
         time.sleep(10)
         idle = (cpu_s(tree(pid), {}) - before_idle) / 10
-    return {"lab": stem, "wall_s": round(wall, 1), "cpu_s": round(used, 1), "peak_mb": round(sampler.peak),
-            "final_mb": round(final), "idle_cpu_share": round(idle, 3)}
+    return {
+        "lab": stem,
+        "wall_s": round(wall, 1),
+        "cpu_s": round(used, 1),
+        "peak_mb": round(sampler.peak),
+        "final_mb": round(final),
+        "idle_cpu_share": round(idle, 3),
+    }
 
 
 def server_mb(folder: pathlib.Path) -> float:
@@ -113,8 +121,17 @@ def server_mb(folder: pathlib.Path) -> float:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
-    args = [sys.executable, "-m", "jupyter", "lab", "--no-browser", "--ServerApp.ip=127.0.0.1",
-            f"--ServerApp.port={port}", "--IdentityProvider.token=", f"--ServerApp.root_dir={folder}"]
+    args = [
+        sys.executable,
+        "-m",
+        "jupyter",
+        "lab",
+        "--no-browser",
+        "--ServerApp.ip=127.0.0.1",
+        f"--ServerApp.port={port}",
+        "--IdentityProvider.token=",
+        f"--ServerApp.root_dir={folder}",
+    ]
     if hasattr(os, "geteuid") and os.geteuid() == 0:
         args.append("--allow-root")
     proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -139,10 +156,12 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as tmp:
         copy_course(tmp)
         notebooks = pathlib.Path(tmp) / "notebooks"
-        result = {"machine": f"{platform.machine()}, {psutil.cpu_count()} cores, "
-                             f"{psutil.virtual_memory().total / 2**30:.0f} GiB, Python {platform.python_version()}",
-                  "server_mb": round(server_mb(pathlib.Path(tmp))),
-                  "labs": [run_lab(stem, notebooks) for stem in LABS]}
+        result = {
+            "machine": f"{platform.machine()}, {psutil.cpu_count()} cores, "
+            f"{psutil.virtual_memory().total / 2**30:.0f} GiB, Python {platform.python_version()}",
+            "server_mb": round(server_mb(pathlib.Path(tmp))),
+            "labs": [run_lab(stem, notebooks) for stem in LABS],
+        }
     OUT.parent.mkdir(parents=True, exist_ok=True)
     OUT.write_text(json.dumps(result, indent=1))
     print(f"machine: {result['machine']}")
@@ -150,8 +169,10 @@ def main() -> int:
     print("| lab | run [s] | CPU [s] | peak memory [MiB] | after the run [MiB] | idle CPU [cores] |")
     print("| --- | --- | --- | --- | --- | --- |")
     for lab in result["labs"]:
-        print(f"| {lab['lab']} | {lab['wall_s']} | {lab['cpu_s']} | {lab['peak_mb']} | {lab['final_mb']} "
-              f"| {lab['idle_cpu_share']} |")
+        print(
+            f"| {lab['lab']} | {lab['wall_s']} | {lab['cpu_s']} | {lab['peak_mb']} | {lab['final_mb']} "
+            f"| {lab['idle_cpu_share']} |"
+        )
     return 0
 
 

@@ -33,8 +33,7 @@ print(time.perf_counter() - t0)
 
 def run(code: str, cache: str) -> float:
     env = dict(os.environ, MEIOSIS_CACHE_DIR=cache)
-    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
-                         check=True)
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
     return float(out.stdout.strip().splitlines()[-1])
 
 
@@ -53,17 +52,25 @@ def pinocchio_model(numbers):
     import pinocchio as pin
 
     n = numbers
-    joints = (pin.JointModelRZ, pin.JointModelRX, pin.JointModelRX, pin.JointModelRY,
-              pin.JointModelRX, pin.JointModelRY)
-    origins = ([0, 0, n["lb"]], [0, 0, n["l1"]], [0, n["l2"], 0], [0, n["l3"], 0],
-               [0, n["l4"], 0], [0, 0, 0])
+    joints = (
+        pin.JointModelRZ,
+        pin.JointModelRX,
+        pin.JointModelRX,
+        pin.JointModelRY,
+        pin.JointModelRX,
+        pin.JointModelRY,
+    )
+    origins = ([0, 0, n["lb"]], [0, 0, n["l1"]], [0, n["l2"], 0], [0, n["l3"], 0], [0, n["l4"], 0], [0, 0, 0])
     model, parent = pin.Model(), 0
     for i, (joint, origin) in enumerate(zip(joints, origins), start=1):
-        parent = model.addJoint(parent, joint(), pin.SE3(np.eye(3), np.array(origin, float)),
-                                f"joint{i}")
-        I = np.array([[n[f"Ixx{i}"], n[f"Ixy{i}"], n[f"Ixz{i}"]],
-                      [n[f"Ixy{i}"], n[f"Iyy{i}"], n[f"Iyz{i}"]],
-                      [n[f"Ixz{i}"], n[f"Iyz{i}"], n[f"Izz{i}"]]])
+        parent = model.addJoint(parent, joint(), pin.SE3(np.eye(3), np.array(origin, float)), f"joint{i}")
+        I = np.array(
+            [
+                [n[f"Ixx{i}"], n[f"Ixy{i}"], n[f"Ixz{i}"]],
+                [n[f"Ixy{i}"], n[f"Iyy{i}"], n[f"Iyz{i}"]],
+                [n[f"Ixz{i}"], n[f"Iyz{i}"], n[f"Izz{i}"]],
+            ]
+        )
         c = np.array([n[f"cx{i}"], n[f"cy{i}"], n[f"cz{i}"]])
         model.appendBodyToJoint(parent, pin.Inertia(n[f"m{i}"], c, I), pin.SE3.Identity())
     model.armature = np.array([n[f"a{i}"] for i in range(1, 7)])
@@ -85,8 +92,10 @@ def main() -> None:
     Q = rng.uniform(arm.limits[:, 0], arm.limits[:, 1], size=(N, 6))
     QD = rng.normal(size=(N, 6))
     q, qd = Q[0], QD[0]
-    print(f"MEIOSIS Lab dynamics benchmark (mujoco {mujoco.__version__}, pinocchio "
-          f"{pin.__version__}, batch of {N})\n")
+    print(
+        f"MEIOSIS Lab dynamics benchmark (mujoco {mujoco.__version__}, pinocchio "
+        f"{pin.__version__}, batch of {N})\n"
+    )
 
     cold, warm = [], []
     for _ in range(2):  # best of fresh caches (the two cores are shared)
@@ -131,8 +140,10 @@ def main() -> None:
     err_pin_b = max(np.abs(bias[k] - pin.rnea(pm, pd, Q[k], QD[k], zero)).max() for k in range(200))
     err_mj = max(np.abs(H[k] - mj_H(Q[k])).max() for k in range(200))
     err_mj_b = max(np.abs(bias[k] - mj_bias(Q[k], QD[k])).max() for k in range(200))
-    print(f"\nagreement over 200 states: H vs Pinocchio {err_pin:.1e}, vs MuJoCo {err_mj:.1e} "
-          f"[kg m2]; d+G vs Pinocchio {err_pin_b:.1e}, vs MuJoCo {err_mj_b:.1e} [N m]\n")
+    print(
+        f"\nagreement over 200 states: H vs Pinocchio {err_pin:.1e}, vs MuJoCo {err_mj:.1e} "
+        f"[kg m2]; d+G vs Pinocchio {err_pin_b:.1e}, vs MuJoCo {err_mj_b:.1e} [N m]\n"
+    )
 
     # -- per configuration in a batch --------------------------------------------------------
     t_H = best(lambda: dyn.H(Q), 3) / N * 1e6
@@ -163,15 +174,27 @@ def main() -> None:
         t0 = time.perf_counter()
         open_loop.run_derived(arm.home, np.zeros(6), duration=2.0, dt=0.002, integrator=integrator)
         speed = 2.0 / (time.perf_counter() - t0)
-        report(f"derived simulator ({integrator}), 2 ms step", speed, "x real", ">= 30x",
-               speed >= 30 if integrator == "semi_implicit" else None)
+        report(
+            f"derived simulator ({integrator}), 2 ms step",
+            speed,
+            "x real",
+            ">= 30x",
+            speed >= 30 if integrator == "semi_implicit" else None,
+        )
     t0 = time.perf_counter()
     open_loop.run_mujoco(arm.home, np.zeros(6), duration=2.0, dt=0.002)
-    report("  MuJoCo mj_step loop from Python (implicitfast)", 2.0 / (time.perf_counter() - t0),
-           "x real", "", None)
+    report(
+        "  MuJoCo mj_step loop from Python (implicitfast)",
+        2.0 / (time.perf_counter() - t0),
+        "x real",
+        "",
+        None,
+    )
     ours, theirs = open_loop.side_by_side(arm.home, np.zeros(6), duration=2.0)
-    print(f"\nfalling from home for 2 s: derived vs mj_step max |dq| = "
-          f"{np.abs(ours.q - theirs.q).max():.1e} rad (same implicitfast scheme, same numbers)")
+    print(
+        f"\nfalling from home for 2 s: derived vs mj_step max |dq| = "
+        f"{np.abs(ours.q - theirs.q).max():.1e} rad (same implicitfast scheme, same numbers)"
+    )
 
 
 if __name__ == "__main__":

@@ -15,9 +15,9 @@ import time
 
 import mujoco
 
-from meiosis_lab.hardware.emulator.arm_physics import ArmPhysics
-from meiosis_lab.hardware.driver.servo_mounting import ServoMounting
 from meiosis_lab.hardware.driver.control_table import ControlTable as CT
+from meiosis_lab.hardware.driver.servo_mounting import ServoMounting
+from meiosis_lab.hardware.emulator.arm_physics import ArmPhysics
 from meiosis_lab.hardware.emulator.emulated_servo import EmulatedServo
 from meiosis_lab.model import default_model
 
@@ -45,8 +45,10 @@ def main(steps: int = 2000) -> int:
     dt = physics.mj.opt.timestep
     bare = best_of(lambda: mujoco.mj_step(physics.mj, physics.data), steps)
     ours = best_of(lambda: physics._step(dt), steps)
-    print(f"emulator step / mj_step = {ours / bare:.2f}; real-time factor {dt / ours:.1f} "
-          f"(timestep {dt * 1e3:g} ms, step {ours * 1e6:.0f} us)")
+    print(
+        f"emulator step / mj_step = {ours / bare:.2f}; real-time factor {dt / ours:.1f} "
+        f"(timestep {dt * 1e3:g} ms, step {ours * 1e6:.0f} us)"
+    )
     return 0
 
 

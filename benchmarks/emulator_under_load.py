@@ -56,9 +56,15 @@ def measure(policy: str, reads: int, n_burners: int, pin: bool) -> dict:
                 hog.kill()
                 hog.wait()
     ms = 1e3 * np.array(times)
-    return {"policy": policy, "granted": granted, "reads": reads, "missed": missed,
-            "median": float(np.median(ms)), "p99": float(np.percentile(ms, 99)),
-            "max": float(ms.max())}
+    return {
+        "policy": policy,
+        "granted": granted,
+        "reads": reads,
+        "missed": missed,
+        "median": float(np.median(ms)),
+        "p99": float(np.percentile(ms, 99)),
+        "max": float(ms.max()),
+    }
 
 
 def main(argv=None) -> int:
@@ -68,13 +74,18 @@ def main(argv=None) -> int:
     parser.add_argument("--pin", action="store_true", help="everything on core 0")
     parser.add_argument("--policies", default="none,nice,realtime")
     args = parser.parse_args(argv)
-    print(f"{args.reads} reads, {args.burners} burners{', pinned to core 0' if args.pin else ''}, "
-          f"load average {os.getloadavg()[0]:.1f}")
+    print(
+        f"{args.reads} reads, {args.burners} burners{', pinned to core 0' if args.pin else ''}, "
+        f"load average {os.getloadavg()[0]:.1f}"
+    )
     for policy in args.policies.split(","):
         r = measure(policy, args.reads, args.burners, args.pin)
-        print(f"  {r['policy']:>8} (granted: {r['granted']}): {r['missed']} of {r['reads']} "
-              f"unanswered; read median {r['median']:.2f} ms, p99 {r['p99']:.2f} ms, max "
-              f"{r['max']:.1f} ms", flush=True)
+        print(
+            f"  {r['policy']:>8} (granted: {r['granted']}): {r['missed']} of {r['reads']} "
+            f"unanswered; read median {r['median']:.2f} ms, p99 {r['p99']:.2f} ms, max "
+            f"{r['max']:.1f} ms",
+            flush=True,
+        )
     return 0
 
 

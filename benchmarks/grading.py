@@ -22,9 +22,9 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 os.environ.setdefault("MUJOCO_GL", "egl")
 
+from instructor.solutions import pristine, submission  # noqa: E402
 from meiosis_lab.grading.grader import Limits, grade_folder  # noqa: E402
 from meiosis_lab.grading.report import totals  # noqa: E402
-from instructor.solutions import pristine, submission  # noqa: E402
 
 GOAL = 120.0  # [s] thirty submissions on 2 cores
 
@@ -53,17 +53,27 @@ def main(argv=None) -> int:
         folder = pathlib.Path(folder)
         make_class(folder, args.assignment, args.n)
         start = time.monotonic()
-        rows, _ = grade_folder(folder, ROOT / "assignments" / f"{args.assignment}.ipynb", secret=2026,
-                               workers=args.workers, limits=Limits(), backend=args.backend)
+        rows, _ = grade_folder(
+            folder,
+            ROOT / "assignments" / f"{args.assignment}.ipynb",
+            secret=2026,
+            workers=args.workers,
+            limits=Limits(),
+            backend=args.backend,
+        )
         seconds = time.monotonic() - start
     scores = sorted(got for got, _ in totals(rows).values())
     goal = GOAL * args.n / 30
-    print(f"grading {args.n} submissions of {args.assignment} on {args.workers} workers: {seconds:.1f} s "
-          f"({seconds / args.n:.2f} s per submission; goal < {goal:.0f} s: "
-          f"{'met' if seconds < goal else 'MISSED'})")
+    print(
+        f"grading {args.n} submissions of {args.assignment} on {args.workers} workers: {seconds:.1f} s "
+        f"({seconds / args.n:.2f} s per submission; goal < {goal:.0f} s: "
+        f"{'met' if seconds < goal else 'MISSED'})"
+    )
     print(f"scores: lowest {scores[0]}, highest {scores[-1]}, {len(rows)} rows")
-    print(f"load average (1 min) before {load_before[0]:.1f}, after {os.getloadavg()[0]:.1f}, on "
-          f"{os.cpu_count()} cores")
+    print(
+        f"load average (1 min) before {load_before[0]:.1f}, after {os.getloadavg()[0]:.1f}, on "
+        f"{os.cpu_count()} cores"
+    )
     return 0 if seconds < goal else 1
 
 

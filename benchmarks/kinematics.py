@@ -64,8 +64,15 @@ def ikpy_chain(arm):
     axes = [(0, 0, 1), (1, 0, 0), (1, 0, 0), (0, 1, 0), (1, 0, 0), (0, 1, 0)]
     links = [OriginLink()]
     for k, (offset, axis) in enumerate(zip(offsets, axes)):
-        links.append(URDFLink(f"joint{k + 1}", np.array(offset, float), np.zeros(3), rotation=np.array(axis, float),
-                              bounds=tuple(arm.limits[k])))
+        links.append(
+            URDFLink(
+                f"joint{k + 1}",
+                np.array(offset, float),
+                np.zeros(3),
+                rotation=np.array(axis, float),
+                bounds=tuple(arm.limits[k]),
+            )
+        )
     links.append(URDFLink("tool", np.array([0, L["l5"], 0]), np.zeros(3), joint_type="fixed"))
     return Chain(links, active_links_mask=[False] + [True] * 6 + [False])
 
@@ -79,12 +86,16 @@ def main() -> None:
     arm = ml.load_model()
     kin = kinematics_for()
     rng = np.random.default_rng(0)
-    print(f"MEIOSIS Lab kinematics benchmark, {os.cpu_count()} cores, numpy {np.__version__}, "
-          f"mujoco {mujoco.__version__}")
+    print(
+        f"MEIOSIS Lab kinematics benchmark, {os.cpu_count()} cores, numpy {np.__version__}, "
+        f"mujoco {mujoco.__version__}"
+    )
 
     with tempfile.TemporaryDirectory() as empty:
         cold = min(run(COLD.format(lengths=arm.lengths), empty) for _ in range(3))
-    report("cold symbolic FK + Jacobian (import sympy, derive, print, exec)", cold, "s", "<= 0.5 s", cold <= 0.5)
+    report(
+        "cold symbolic FK + Jacobian (import sympy, derive, print, exec)", cold, "s", "<= 0.5 s", cold <= 0.5
+    )
     with tempfile.TemporaryDirectory() as cache:
         first = run(FIRST_CALL, cache)
         warm = min(run(FIRST_CALL, cache) for _ in range(3))
@@ -119,10 +130,14 @@ def main() -> None:
     errors_ours = [np.linalg.norm(ml.fk(ml.ik_nearest(*ml.fk(qt), qt))[0] - ml.fk(qt)[0]) for qt in targets]
     ratio = t_ikpy / t_one
     report("ik speed-up over ikpy (same chain, same targets)", ratio, "x", ">= 500 x", ratio >= 500)
-    print(f"{'  ikpy: time per pose, median position error':<58} {t_ikpy * 1e3:>9.2f} ms, "
-          f"{np.median(errors_ikpy) * 1e3:.3g} mm (max {np.max(errors_ikpy) * 1e3:.3g} mm)")
-    print(f"{'  ours: median position error':<58} {np.median(errors_ours) * 1e3:>12.3g} mm "
-          f"(max {np.max(errors_ours) * 1e3:.3g} mm)")
+    print(
+        f"{'  ikpy: time per pose, median position error':<58} {t_ikpy * 1e3:>9.2f} ms, "
+        f"{np.median(errors_ikpy) * 1e3:.3g} mm (max {np.max(errors_ikpy) * 1e3:.3g} mm)"
+    )
+    print(
+        f"{'  ours: median position error':<58} {np.median(errors_ours) * 1e3:>12.3g} mm "
+        f"(max {np.max(errors_ours) * 1e3:.3g} mm)"
+    )
 
     t_fk = best(lambda: ml.fk(q), number=1, repeat=5) / n
     model, data = arm.mj_model, mujoco.MjData(arm.mj_model)
@@ -135,8 +150,10 @@ def main() -> None:
 
     t_mj = best(mujoco_loop, number=1, repeat=5) / len(qs)
     report("batch FK per configuration (us)", t_fk * 1e6, "us", "< mj_kinematics", t_fk < t_mj)
-    print(f"{'  MuJoCo mj_kinematics in a loop, per configuration':<58} {t_mj * 1e6:>12.3f} us "
-          f"(ratio {t_mj / t_fk:.1f}x)")
+    print(
+        f"{'  MuJoCo mj_kinematics in a loop, per configuration':<58} {t_mj * 1e6:>12.3f} us "
+        f"(ratio {t_mj / t_fk:.1f}x)"
+    )
     t_fkj = best(lambda: kin.fk_jac(q), number=1, repeat=3) / n
     print(f"{'  batch FK + Jacobian per configuration':<58} {t_fkj * 1e6:>12.3f} us")
 

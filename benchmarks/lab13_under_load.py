@@ -32,9 +32,14 @@ def run_lab(pin: bool) -> tuple[bool, float, str]:
     prefix = ["taskset", "-c", "0"] if pin else []
     env = dict(os.environ, MUJOCO_GL="egl")
     began = time.monotonic()
-    done = subprocess.run(prefix + [sys.executable, "-m", "pytest", "--nbval-lax", str(NOTEBOOK),
-                                    "-p", "no:cacheprovider", "-q"], cwd=ROOT, env=env,
-                          capture_output=True, text=True)
+    done = subprocess.run(
+        prefix
+        + [sys.executable, "-m", "pytest", "--nbval-lax", str(NOTEBOOK), "-p", "no:cacheprovider", "-q"],
+        cwd=ROOT,
+        env=env,
+        capture_output=True,
+        text=True,
+    )
     lines = [x for x in done.stdout.splitlines() if x.strip()]
     if done.returncode:  # what failed, for the log: the failing cells and their assertions
         why = [x for x in lines if x.startswith(("FAILED", "E ")) or "Error" in x][:12]

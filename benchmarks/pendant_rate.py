@@ -20,10 +20,10 @@ import time
 import numpy as np
 
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
-from viewer_rate import browser, websockets  # noqa: E402
+from viewer_rate import browser, websockets
 
-from meiosis_lab import hardware as hw  # noqa: E402
-from meiosis_lab.viz import Viewer, teach  # noqa: E402
+from meiosis_lab import hardware as hw
+from meiosis_lab.viz import Viewer, teach
 
 GOAL_MS = 50.0  # [ms] both goals
 CHANGES = 200
@@ -96,16 +96,20 @@ def main():
                 proc.wait(timeout=10)
                 shutil.rmtree(profile, ignore_errors=True)
     p50, p95 = np.percentile(times, [50, 95])
-    print(f"pendant_rate: slider change to view update {p50:.1f} ms median, {p95:.1f} ms p95 "
-          f"over {CHANGES} changes, browser {'connected' if connected else 'NOT connected'}; "
-          f"p95 / goal {GOAL_MS:.0f} ms = {p95 / GOAL_MS:.2f} "
-          f"({'met' if connected and p95 <= GOAL_MS else 'NOT met'})")
+    print(
+        f"pendant_rate: slider change to view update {p50:.1f} ms median, {p95:.1f} ms p95 "
+        f"over {CHANGES} changes, browser {'connected' if connected else 'NOT connected'}; "
+        f"p95 / goal {GOAL_MS:.0f} ms = {p95 / GOAL_MS:.2f} "
+        f"({'met' if connected and p95 <= GOAL_MS else 'NOT met'})"
+    )
     worst = max(worst_callback, worst_late)
-    print(f"pendant_rate: 20-sample drag on the emulated bus: longest callback {worst_callback:.1f} "
-          f"ms, kernel heartbeat at most {worst_late:.1f} ms late; worst / goal {GOAL_MS:.0f} ms "
-          f"= {worst / GOAL_MS:.2f} ({'met' if worst <= GOAL_MS else 'NOT met'}); the arm "
-          f"{'reached' if moved else 'did NOT reach'} the drag's end; the same heartbeat with no "
-          f"pendant at all: {baseline:.1f} ms late")
+    print(
+        f"pendant_rate: 20-sample drag on the emulated bus: longest callback {worst_callback:.1f} "
+        f"ms, kernel heartbeat at most {worst_late:.1f} ms late; worst / goal {GOAL_MS:.0f} ms "
+        f"= {worst / GOAL_MS:.2f} ({'met' if worst <= GOAL_MS else 'NOT met'}); the arm "
+        f"{'reached' if moved else 'did NOT reach'} the drag's end; the same heartbeat with no "
+        f"pendant at all: {baseline:.1f} ms late"
+    )
 
 
 if __name__ == "__main__":

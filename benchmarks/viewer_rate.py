@@ -26,17 +26,31 @@ def browser(url):
     if exe is None:
         return None, None
     profile = tempfile.mkdtemp(prefix="meiosis-bench-")
-    args = [exe, "--headless", "--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader",
-            "--disable-quic", "--no-first-run", "--disable-background-networking",
-            "--disable-component-update", "--disable-sync", f"--user-data-dir={profile}",
-            "--window-size=800,600", url]
+    args = [
+        exe,
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--enable-unsafe-swiftshader",
+        "--disable-quic",
+        "--no-first-run",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+        f"--user-data-dir={profile}",
+        "--window-size=800,600",
+        url,
+    ]
     return subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL), profile
 
 
 def websockets(server):
     """Established connections to the server's web port (the browser's page and socket)."""
-    return [c for c in psutil.Process(server.pid).net_connections(kind="inet")
-            if c.status == psutil.CONN_ESTABLISHED and c.laddr.port == server.port]
+    return [
+        c
+        for c in psutil.Process(server.pid).net_connections(kind="inet")
+        if c.status == psutil.CONN_ESTABLISHED and c.laddr.port == server.port
+    ]
 
 
 def rate(viewer, seconds=SECONDS):
@@ -71,9 +85,11 @@ def main():
             proc.wait(timeout=10)
             shutil.rmtree(profile, ignore_errors=True)
     bodies = len(viewer._moving)
-    print(f"viewer_rate: {watched:.0f} full-arm updates/s ({bodies} bodies each) with a headless "
-          f"browser {'connected' if connected else 'NOT connected'}, {alone:.0f}/s with none; "
-          f"goal >= {GOAL:.0f}/s: {'met' if connected and watched >= GOAL else 'NOT met'}")
+    print(
+        f"viewer_rate: {watched:.0f} full-arm updates/s ({bodies} bodies each) with a headless "
+        f"browser {'connected' if connected else 'NOT connected'}, {alone:.0f}/s with none; "
+        f"goal >= {GOAL:.0f}/s: {'met' if connected and watched >= GOAL else 'NOT met'}"
+    )
 
 
 if __name__ == "__main__":

@@ -83,8 +83,9 @@ def __getattr__(name):
     if name not in API and f"{__name__}.{name}" in deprecated.MODULES:
         return deprecated.old_attribute(__name__, name)  # a moved module: warns, names the new path
     if name not in API:
-        raise AttributeError(f"module 'meiosis_lab' has no attribute {name!r}; the public names "
-                             f"are in meiosis_lab.API")
+        raise AttributeError(
+            f"module 'meiosis_lab' has no attribute {name!r}; the public names are in meiosis_lab.API"
+        )
     module, attribute = API[name]
     value = importlib.import_module(module, __name__)
     if attribute is not None:

@@ -30,16 +30,26 @@ from .errors import InputError
 from .kinematics import check_q, fk, ik_batch, jacobian, kinematics_for
 from .rotations import eigen_angle
 
-__all__ = ["JOINT_ERROR_BUDGET", "REPEATABILITY_POSITION", "REPEATABILITY_ORIENTATION",
-           "ToolErrorEstimate", "linear_error", "covariance", "monte_carlo", "error_map",
-           "required_reductions", "joint_resolution", "meets_repeatability"]
+__all__ = [
+    "JOINT_ERROR_BUDGET",
+    "REPEATABILITY_POSITION",
+    "REPEATABILITY_ORIENTATION",
+    "ToolErrorEstimate",
+    "linear_error",
+    "covariance",
+    "monte_carlo",
+    "error_map",
+    "required_reductions",
+    "joint_resolution",
+    "meets_repeatability",
+]
 
 # Requirements of the report (not numbers of the arm, which live in the model):
 JOINT_ERROR_BUDGET = np.radians([0.025, 0.025, 0.03, 0.29, 0.29, 0.29])  # [rad] 4.3.4.a-c
-REPEATABILITY_POSITION = (0.1e-3, 1.5e-3)                                   # [m] 4.3.4
-REPEATABILITY_ORIENTATION = np.radians(4.0)                                 # [rad] 4.3.4
+REPEATABILITY_POSITION = (0.1e-3, 1.5e-3)  # [m] 4.3.4
+REPEATABILITY_ORIENTATION = np.radians(4.0)  # [rad] 4.3.4
 _MAX_SAMPLES = 10**6  # Monte Carlo samples at most: 10^6 take about a second
-_CORNERS = np.array(list(itertools.product((-1.0, 1.0), repeat=6)))       # (64, 6)
+_CORNERS = np.array(list(itertools.product((-1.0, 1.0), repeat=6)))  # (64, 6)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -64,8 +74,9 @@ def _budget(delta):
         return JOINT_ERROR_BUDGET
     delta = as_array("delta", delta, (6,), "the joint error budget [rad]")
     if (delta < 0).any():
-        raise InputError(f"the joint error budget delta must be 6 non-negative angles [rad], "
-                         f"got {delta.tolist()}.")
+        raise InputError(
+            f"the joint error budget delta must be 6 non-negative angles [rad], got {delta.tolist()}."
+        )
     return delta
 
 
@@ -78,11 +89,10 @@ def linear_error(q, delta=None, model=None) -> ToolErrorEstimate:
     """
     delta = _budget(delta)
     J = jacobian(check_q(q, angles=False), model)
-    e = _CORNERS * delta                                           # (64, 6)
-    dv = np.einsum("...ij,kj->...ki", J[..., :3, :], e)           # (..., 64, 3)
+    e = _CORNERS * delta  # (64, 6)
+    dv = np.einsum("...ij,kj->...ki", J[..., :3, :], e)  # (..., 64, 3)
     dw = np.einsum("...ij,kj->...ki", J[..., 3:, :], e)
-    return ToolErrorEstimate(np.linalg.norm(dv, axis=-1).max(-1),
-                             np.linalg.norm(dw, axis=-1).max(-1))
+    return ToolErrorEstimate(np.linalg.norm(dv, axis=-1).max(-1), np.linalg.norm(dw, axis=-1).max(-1))
 
 
 def covariance(q, delta=None, model=None):
@@ -107,19 +117,22 @@ def monte_carlo(q, delta=None, n: int = 2000, seed: int = 0, model=None, tool=No
     if q.shape != (6,):
         raise InputError(f"monte_carlo takes one configuration q of shape (6,), got {q.shape}.")
     if not isinstance(n, (int, np.integer)) or isinstance(n, bool) or not 1 <= n <= _MAX_SAMPLES:
-        raise InputError(f"n must be a whole number of samples from 1 to {_MAX_SAMPLES}, got "
-                         f"{n!r}.")
+        raise InputError(f"n must be a whole number of samples from 1 to {_MAX_SAMPLES}, got {n!r}.")
     if not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0:
-        raise InputError(f"seed must be a whole number >= 0 (the same seed gives the same "
-                         f"samples), got {seed!r}.")
+        raise InputError(
+            f"seed must be a whole number >= 0 (the same seed gives the same samples), got {seed!r}."
+        )
     e = np.random.default_rng(seed).uniform(-1.0, 1.0, (n, 6)) * delta
     p0, R0 = fk(q, tool, model)
     p, R = fk(q + e, tool, model)
     dp, da = np.linalg.norm(p - p0, axis=-1), eigen_angle(R0, R)
-    return {"position": dp, "orientation": da,
-            "max": ToolErrorEstimate(dp.max(), da.max()),
-            "rms": ToolErrorEstimate(np.sqrt(np.mean(dp**2)), np.sqrt(np.mean(da**2))),
-            "linear": linear_error(q, delta, model)}
+    return {
+        "position": dp,
+        "orientation": da,
+        "max": ToolErrorEstimate(dp.max(), da.max()),
+        "rms": ToolErrorEstimate(np.sqrt(np.mean(dp**2)), np.sqrt(np.mean(da**2))),
+        "linear": linear_error(q, delta, model),
+    }
 
 
 def error_map(section, delta=None, n_orientations: int = 32, model=None) -> ToolErrorEstimate:
@@ -132,8 +145,9 @@ def error_map(section, delta=None, n_orientations: int = 32, model=None) -> Tool
     from .workspace import CrossSection, orientations
 
     if not isinstance(section, CrossSection):
-        raise InputError(f"error_map takes a workspace.CrossSection (from cross_section), got "
-                         f"{type(section).__name__}.")
+        raise InputError(
+            f"error_map takes a workspace.CrossSection (from cross_section), got {type(section).__name__}."
+        )
     delta = _budget(delta)
     L = kinematics_for(model).lengths
     iz, ir = np.nonzero(section.reachable)
@@ -142,11 +156,11 @@ def error_map(section, delta=None, n_orientations: int = 32, model=None) -> Tool
     pos = np.full(section.reachable.shape, -np.inf)
     ang = np.full(section.reachable.shape, -np.inf)
     for b in range(0, len(pts), 512):
-        P = np.broadcast_to(pts[b:b + 512, None], (len(pts[b:b + 512]), len(Rs), 3))
+        P = np.broadcast_to(pts[b : b + 512, None], (len(pts[b : b + 512]), len(Rs), 3))
         q, ok = ik_batch(P, np.broadcast_to(Rs, P.shape[:2] + (3, 3)), model)
-        which, _, _ = np.nonzero(ok)                       # only the branches inside the limits
+        which, _, _ = np.nonzero(ok)  # only the branches inside the limits
         err = linear_error(q[ok], delta, model)
-        sel = (iz[b:b + 512][which], ir[b:b + 512][which])
+        sel = (iz[b : b + 512][which], ir[b : b + 512][which])
         np.maximum.at(pos, sel, err.position)
         np.maximum.at(ang, sel, err.orientation)
     pos[~np.isfinite(pos)], ang[~np.isfinite(ang)] = np.nan, np.nan
@@ -165,8 +179,10 @@ def required_reductions(delta=None, ticks: float = 1.0, model=None) -> np.ndarra
     budget's own convention: the wrist's 0.29° is one AX-12A tick at N = 1."""
     delta = _budget(delta)
     if (delta == 0).any():
-        raise InputError(f"every joint's error budget delta must be above 0 rad for a finite "
-                         f"reduction, got {delta.tolist()}.")
+        raise InputError(
+            f"every joint's error budget delta must be above 0 rad for a finite "
+            f"reduction, got {delta.tolist()}."
+        )
     ticks = as_number("ticks", ticks, "a number of servo ticks", 0.0, 1e6)
     if ticks == 0:
         raise InputError("ticks must be a positive number of servo ticks, got 0.")
@@ -176,12 +192,13 @@ def required_reductions(delta=None, ticks: float = 1.0, model=None) -> np.ndarra
 def meets_repeatability(error: ToolErrorEstimate) -> bool:
     """True when every finite position error is <= 1.5 mm and every eigen angle <= 4° (4.3.4)."""
     if not isinstance(error, ToolErrorEstimate):
-        raise InputError(f"meets_repeatability takes a ToolErrorEstimate (from linear_error, "
-                         f"monte_carlo or error_map), got {type(error).__name__}.")
+        raise InputError(
+            f"meets_repeatability takes a ToolErrorEstimate (from linear_error, "
+            f"monte_carlo or error_map), got {type(error).__name__}."
+        )
     pos = np.asarray(error.position, dtype=float)
     ang = np.asarray(error.orientation, dtype=float)
-    return bool(np.nanmax(pos) <= REPEATABILITY_POSITION[1] and
-                np.nanmax(ang) <= REPEATABILITY_ORIENTATION)
+    return bool(np.nanmax(pos) <= REPEATABILITY_POSITION[1] and np.nanmax(ang) <= REPEATABILITY_ORIENTATION)
 
 
 def __getattr__(name: str):

@@ -52,10 +52,27 @@ from .errors import ArrivalError, InputError, SpeedLimitError, TorqueLimitError
 from .joint_limits import check_within
 from .motion_profile import PEAK
 
-__all__ = ["Arm", "check_path", "resample_path", "Tracking", "MoveRecord", "holding_torque",
-           "available_torque", "check_holdable", "arrival_error", "ARRIVAL_TICKS",
-           "CORRECT_TICKS", "HOLD_FRACTION", "JOINT_NAMES", "STILL_SPEED", "STILL_WINDOW",
-           "MIN_READINGS", "tracking_of", "check_seconds", "LONGEST"]
+__all__ = [
+    "Arm",
+    "check_path",
+    "resample_path",
+    "Tracking",
+    "MoveRecord",
+    "holding_torque",
+    "available_torque",
+    "check_holdable",
+    "arrival_error",
+    "ARRIVAL_TICKS",
+    "CORRECT_TICKS",
+    "HOLD_FRACTION",
+    "JOINT_NAMES",
+    "STILL_SPEED",
+    "STILL_WINDOW",
+    "MIN_READINGS",
+    "tracking_of",
+    "check_seconds",
+    "LONGEST",
+]
 
 JOINT_NAMES = ("joint1", "joint2", "joint3", "joint4", "joint5", "joint6")
 ARRIVAL_TICKS = 2.0  # [servo ticks] a joint farther than this from its goal at rest has missed
@@ -99,8 +116,10 @@ class Tracking:
 
     max_mm = property(lambda self: float(self.position_error.max()), doc="Largest error [mm].")
     max_deg = property(lambda self: float(self.angle_error.max()), doc="Largest error [deg].")
-    rms_mm = property(lambda self: float(np.sqrt(np.mean(self.position_error**2))),
-                      doc="Root-mean-square tool-point error [mm].")
+    rms_mm = property(
+        lambda self: float(np.sqrt(np.mean(self.position_error**2))),
+        doc="Root-mean-square tool-point error [mm].",
+    )
 
     def meets(self, mm: float = 1.0, deg: float = 5.0) -> bool:
         """True if every sample is within ``mm`` [mm] and ``deg`` [deg] (4.3.3)."""
@@ -115,10 +134,15 @@ def tracking_of(t, q_desired, q, model, saturated: int = 0, compensation=None) -
     q_desired, q = np.asarray(q_desired, float).reshape(-1, 6), np.asarray(q, float).reshape(-1, 6)
     p_d, R_d = fk(q_desired, model=model)
     p, R = fk(q, model=model)
-    return Tracking(t=np.asarray(t, float), q_desired=q_desired, q=q,
-                    position_error=1e3 * np.linalg.norm(p - p_d, axis=-1),
-                    angle_error=np.degrees(eigen_angle(R_d, R)), saturated=int(saturated),
-                    compensation=compensation)
+    return Tracking(
+        t=np.asarray(t, float),
+        q_desired=q_desired,
+        q=q,
+        position_error=1e3 * np.linalg.norm(p - p_d, axis=-1),
+        angle_error=np.degrees(eigen_angle(R_d, R)),
+        saturated=int(saturated),
+        compensation=compensation,
+    )
 
 
 @dataclasses.dataclass(frozen=True)
@@ -182,7 +206,8 @@ def check_holdable(q, model, payload: float = 0.0, fraction: float = HOLD_FRACTI
             + (f" with {payload * 1e3:.0f} g held" if payload else "")
             + f", over the {have[j]:.2f} N m its servo gives ({fraction:.0%} of the "
             f"{have[j] / fraction:.2f} N m stall torque through its reduction); bring the pose "
-            f"closer to the base or lower; nothing moved.")
+            f"closer to the base or lower; nothing moved."
+        )
     return q
 
 
@@ -200,16 +225,18 @@ def arrival_error(names, error, tick, reasons) -> ArrivalError | None:
     return ArrivalError(
         f"{names[j]} stopped {math.degrees(error[j]):+.2f} deg ({ticks[j]:.1f} ticks) from its "
         f"goal, over the {ARRIVAL_TICKS:g}-tick arrival tolerance: {reasons[j]}. The arm holds "
-        f"where it is; " + _ADVICE.get(reasons[j], "check the servo."), names[j], float(error[j]),
-        reasons[j])
+        f"where it is; " + _ADVICE.get(reasons[j], "check the servo."),
+        names[j],
+        float(error[j]),
+        reasons[j],
+    )
 
 
 _ADVICE = {
     "saturated servo": "its servo was at its torque limit: lighten the load or choose a pose "
-                       "closer to the base.",
+    "closer to the base.",
     "friction band": "friction holds it short; move again, or accept the error.",
-    "timeout": "it had not stopped moving when the wait ended; something is swinging it or "
-               "pushing it.",
+    "timeout": "it had not stopped moving when the wait ended; something is swinging it or pushing it.",
     "servo fault": "read arm.status() for the servo's alarms.",
 }
 
@@ -230,15 +257,18 @@ def check_path(t, q, limits, speed):
     """
     t, q = as_array("t", t, None, "sample times [s]"), as_array("q", q, None, "joint angles [rad]")
     if t.ndim != 1 or q.shape != (len(t), 6) or len(t) == 0:
-        raise InputError(f"a timed joint path is t (n,) [s] and q (n, 6) [rad]; got t {t.shape} "
-                         f"and q {q.shape}.")
+        raise InputError(
+            f"a timed joint path is t (n,) [s] and q (n, 6) [rad]; got t {t.shape} and q {q.shape}."
+        )
     if not (np.isfinite(t).all() and np.isfinite(q).all()):
         raise InputError("the path has NaN or infinite times or angles; give finite values.")
     dt = np.diff(t)
     if np.any(dt <= 0):
         k = int(np.argmax(dt <= 0))
-        raise InputError(f"the path's times must increase: t[{k + 1}] = {t[k + 1]:.4f} s follows "
-                         f"t[{k}] = {t[k]:.4f} s; sort the samples and remove repeats.")
+        raise InputError(
+            f"the path's times must increase: t[{k + 1}] = {t[k + 1]:.4f} s follows "
+            f"t[{k}] = {t[k]:.4f} s; sort the samples and remove repeats."
+        )
     check_within(q, limits, lambda k: (f" at t = {t[k[0]]:.3f} s", f"sample {k[0]}"))
     speed = np.broadcast_to(np.asarray(speed, dtype=float), (6,))
     if len(t) > 1:
@@ -248,7 +278,8 @@ def check_path(t, q, limits, speed):
             raise SpeedLimitError(
                 f"joint {j + 1} would turn at {ratio[k, j] * speed[j]:.3f} rad/s between "
                 f"t = {t[k]:.3f} and {t[k + 1]:.3f} s, over its limit {speed[j]:.3f} rad/s; "
-                f"slow the path down by {ratio.max():.2f} times or more; nothing moved.")
+                f"slow the path down by {ratio.max():.2f} times or more; nothing moved."
+            )
     return t, q
 
 
@@ -317,13 +348,14 @@ class Arm(abc.ABC):
         The arm first moves to ``q[0]`` (as fast as allowed), then along the path. This
         default moves sample to sample with ``move_joints``, each move taking its interval
         times ``motion_profile.PEAK`` (a ``move_joints`` quintic peaks at 15/8 of its mean
-        speed, so no joint outruns its limit): correct on any ``Arm``, but slow, and it stops at every sample.
+        speed, so no joint outruns its limit): correct on any ``Arm``, but slow, and it stops at
+        every sample.
         ``SimArm`` and ``RealArm`` override it and stream the path at its own times.
         """
-        t, q = check_path(t, q, *self.path_bounds())
-        self.move_joints(q[0])
-        for k in range(1, len(t)):
-            self.move_joints(q[k], PEAK * float(t[k] - t[k - 1]))
+        times, path = check_path(t, q, *self.path_bounds())
+        self.move_joints(path[0])
+        for k in range(1, len(times)):
+            self.move_joints(path[k], PEAK * float(times[k] - times[k - 1]))
 
     def __enter__(self):
         return self

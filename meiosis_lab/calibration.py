@@ -40,13 +40,22 @@ from .kinematics import check_q, kinematics_for
 from .model import LENGTHS, load_model
 from .rotations import axis_angle, check_rotation, rotx, roty, rotz
 
-__all__ = ["PARAMETERS", "ARM", "Calibration", "tip_chain", "calibrate", "validate",
-           "apply_calibration", "save", "load", "for_arm"]
+__all__ = [
+    "PARAMETERS",
+    "ARM",
+    "Calibration",
+    "tip_chain",
+    "calibrate",
+    "validate",
+    "apply_calibration",
+    "save",
+    "load",
+    "for_arm",
+]
 
-PARAMETERS = tuple(f"dq{i}" for i in range(1, 7)) + tuple(f"d{n}" for n in LENGTHS) + \
-    ("dtip", "base_yaw")
-ARM = PARAMETERS[:13]          # the default: everything but the measuring frame's yaw
-_AXES = CHAIN.joint_axes      # joint axes z, x, x, y, x, y of the chain (report 5.2)
+PARAMETERS = tuple(f"dq{i}" for i in range(1, 7)) + tuple(f"d{n}" for n in LENGTHS) + ("dtip", "base_yaw")
+ARM = PARAMETERS[:13]  # the default: everything but the measuring frame's yaw
+_AXES = CHAIN.joint_axes  # joint axes z, x, x, y, x, y of the chain (report 5.2)
 _ROT = tuple((rotx, roty, rotz)[a] for a in _AXES)
 
 
@@ -64,21 +73,21 @@ def tip_chain(q, lengths, tip):
     tip = as_number("tip", tip, "the marker tip along the tool's y axis [m]", -100.0, 100.0)
     vectors = [np.array(CHAIN.link_vector(i, float(v)), float) for i, v in enumerate(lengths)]
     T = np.broadcast_to(np.eye(3), q.shape[:-1] + (3, 3))
-    frames, origins, p = [], [], np.zeros(q.shape[:-1] + (3,)) + vectors[0]   # r1
+    frames, origins, p = [], [], np.zeros(q.shape[:-1] + (3,)) + vectors[0]  # r1
     links = vectors[1:5] + [np.zeros(3), np.zeros(3)]  # joints 5 and 6 sit at the wrist centre
     for i in range(6):
         T = T @ _ROT[i](q[..., i])
         frames.append(T)
         origins.append(p)
         p = p + T @ links[i]
-    p = p + frames[4] @ vectors[5]                       # r6 = r5 + T5 [0, l5, 0]
+    p = p + frames[4] @ vectors[5]  # r6 = r5 + T5 [0, l5, 0]
     y6 = frames[5][..., :, 1]
     point = p + tip * y6
     J = np.zeros(q.shape[:-1] + (3, 13))
     for i in range(6):
         J[..., :, i] = np.cross(frames[i][..., :, _AXES[i]], point - origins[i])
-    J[..., 2, 6] = J[..., 2, 7] = 1.0                        # lb, l1 along the base axis
-    for j, f in zip(range(8, 12), (1, 2, 3, 4)):            # l2..l5 along y of T2..T5
+    J[..., 2, 6] = J[..., 2, 7] = 1.0  # lb, l1 along the base axis
+    for j, f in zip(range(8, 12), (1, 2, 3, 4)):  # l2..l5 along y of T2..T5
         J[..., :, j] = frames[f][..., :, 1]
     J[..., :, 12] = y6
     return point, frames[5], J
@@ -110,8 +119,7 @@ class Calibration:
 
     def tool(self, q):
         """Calibrated marker tip (..., 3) [m] and rotation at reported angles ``q`` [rad]."""
-        point, R, _ = tip_chain(check_q(q) + self.offsets, [self.lengths[n] for n in LENGTHS],
-                                self.tip)
+        point, R, _ = tip_chain(check_q(q) + self.offsets, [self.lengths[n] for n in LENGTHS], self.tip)
         Rz = rotz(self.base_yaw)
         return point @ Rz.T, Rz @ R
 
@@ -129,8 +137,17 @@ def _describe(v, names):
     return f"the combination {combo} does not change the measurements: it cannot be determined"
 
 
-def calibrate(q, points, rotations=None, model=None, params=ARM, sigma_p: float = 1e-4,
-              sigma_r: float = 0.0017, rcond: float = 1e-6, iterations: int = 20) -> Calibration:
+def calibrate(
+    q,
+    points,
+    rotations=None,
+    model=None,
+    params=ARM,
+    sigma_p: float = 1e-4,
+    sigma_r: float = 0.0017,
+    rcond: float = 1e-6,
+    iterations: int = 20,
+) -> Calibration:
     """Identify offsets and lengths from measured marker-tip points (report 4.3.3.a).
 
     Args:
@@ -151,21 +168,28 @@ def calibrate(q, points, rotations=None, model=None, params=ARM, sigma_p: float 
     rcond = as_number("rcond", rcond, "a relative singular value", 0.0, 1.0, above=True)
     iterations = int(as_number("iterations", iterations, "a number of iterations", 1, 1000))
     if rotations is not None and not sigma_r > 0:
-        raise InputError("sigma_r must be a positive rotation noise [rad] to weight the "
-                         "rotations; got 0.")
-    if q.ndim != 2 or points.shape != (len(q), 3) or not np.isfinite(points).all() or \
-            (rotations is not None and check_rotation(rotations).shape != (len(q), 3, 3)):
-        raise InputError(f"give K reported configurations q (K, 6) [rad], K measured points "
-                         f"(K, 3) [m] and optionally K rotations (K, 3, 3); got q {q.shape}, "
-                         f"points {points.shape}.")
+        raise InputError("sigma_r must be a positive rotation noise [rad] to weight the rotations; got 0.")
+    if (
+        q.ndim != 2
+        or points.shape != (len(q), 3)
+        or not np.isfinite(points).all()
+        or (rotations is not None and check_rotation(rotations).shape != (len(q), 3, 3))
+    ):
+        raise InputError(
+            f"give K reported configurations q (K, 6) [rad], K measured points "
+            f"(K, 3) [m] and optionally K rotations (K, 3, 3); got q {q.shape}, "
+            f"points {points.shape}."
+        )
     unknown = [p for p in params if p not in PARAMETERS]
     if unknown:
         raise InputError(f"unknown calibration parameters {unknown}; choose from {PARAMETERS}.")
     idx = [PARAMETERS.index(p) for p in params]
     m = 3 * len(q) + (3 * len(q) if rotations is not None else 0)
     if m < len(idx):
-        raise InputError(f"{len(q)} measurements give {m} equations for {len(idx)} parameters; "
-                         f"measure at least {int(np.ceil(len(idx) / 3))} points.")
+        raise InputError(
+            f"{len(q)} measurements give {m} equations for {len(idx)} parameters; "
+            f"measure at least {int(np.ceil(len(idx) / 3))} points."
+        )
     (lengths0, tip0), x = _nominal(model), np.zeros(len(PARAMETERS))
     for _ in range(iterations):
         point, R, J13 = tip_chain(q + x[:6], lengths0 + x[6:12], tip0 + x[12])
@@ -183,8 +207,8 @@ def calibrate(q, points, rotations=None, model=None, params=ARM, sigma_p: float 
             Jw[:, 2, 13] = 1.0
             A = np.vstack([A, Jw.reshape(-1, len(PARAMETERS))[:, idx] / sigma_r])
         scale = np.linalg.norm(A, axis=0)
-        dead = scale <= 1e-9 * scale.max()       # a column that is zero up to rounding
-        scale[dead] = np.inf                      # -> a zero column, its step zero
+        dead = scale <= 1e-9 * scale.max()  # a column that is zero up to rounding
+        scale[dead] = np.inf  # -> a zero column, its step zero
         U, s, Vt = np.linalg.svd(A / scale, full_matrices=False)
         keep = s > rcond * s[0]
         step = (Vt[keep].T @ ((U[:, keep].T @ r) / s[keep])) / scale
@@ -198,11 +222,16 @@ def calibrate(q, points, rotations=None, model=None, params=ARM, sigma_p: float 
     std[idx] = np.sqrt(np.maximum(np.diag(cov), 0.0))
     names = [PARAMETERS[i] for i in idx]
     return Calibration(
-        offsets=x[:6].copy(), lengths={n: float(v) for n, v in zip(LENGTHS, lengths0 + x[6:12])},
-        tip=float(tip0 + x[12]), base_yaw=float(x[13]), std=std,
+        offsets=x[:6].copy(),
+        lengths={n: float(v) for n, v in zip(LENGTHS, lengths0 + x[6:12])},
+        tip=float(tip0 + x[12]),
+        base_yaw=float(x[13]),
+        std=std,
         residual=float(np.sqrt(np.mean(np.sum((points - point) ** 2, -1)))),
-        rank=int(keep.sum()), condition=float(s[0] / s[keep][-1]),
-        unidentifiable=[_describe(v, names) for v in _sparse(Vt[~keep])])
+        rank=int(keep.sum()),
+        condition=float(s[0] / s[keep][-1]),
+        unidentifiable=[_describe(v, names) for v in _sparse(Vt[~keep])],
+    )
 
 
 def _sparse(N, tol=1e-8):
@@ -234,14 +263,17 @@ def validate(calibration: Calibration, q, points, rotations=None) -> dict:
     point, R = calibration.tool(q)
     points = as_array("points", points, (None, 3), "measured marker-tip points (K, 3) [m]")
     if points.shape != point.reshape(-1, 3).shape:
-        raise InputError(f"points must be one measured point a configuration: {len(points)} "
-                         f"points for q of shape {np.shape(point)[:-1]}.")
+        raise InputError(
+            f"points must be one measured point a configuration: {len(points)} "
+            f"points for q of shape {np.shape(point)[:-1]}."
+        )
     out = {"position": np.linalg.norm(points - point.reshape(-1, 3), axis=-1)}
     if rotations is not None:
         rotations = check_rotation(rotations, "rotations")
         if rotations.shape != (len(points), 3, 3):
-            raise InputError(f"rotations must be one rotation a point, shape "
-                             f"({len(points)}, 3, 3); got {rotations.shape}.")
+            raise InputError(
+                f"rotations must be one rotation a point, shape ({len(points)}, 3, 3); got {rotations.shape}."
+            )
         out["orientation"] = eigen_angle(rotations, R.reshape(-1, 3, 3))
     if not len(points):
         raise InputError("validate needs at least one measurement; got none.")
@@ -299,13 +331,21 @@ def save(calibration: Calibration, path) -> pathlib.Path:
 
     calibration = _calibration(calibration)
     path = as_path("path", path)
-    doc = {"offsets": {f"joint{i + 1}": float(v) for i, v in enumerate(calibration.offsets)},
-           "lengths": {**{k: float(v) for k, v in calibration.lengths.items()},
-                       "marker_tip": float(calibration.tip)},
-           "frame": {"base_yaw": float(calibration.base_yaw)},
-           "fit": {"residual_m": calibration.residual, "rank": calibration.rank,
-                   "condition": calibration.condition, "std": [float(v) for v in calibration.std],
-                   "unidentifiable": list(calibration.unidentifiable)}}
+    doc = {
+        "offsets": {f"joint{i + 1}": float(v) for i, v in enumerate(calibration.offsets)},
+        "lengths": {
+            **{k: float(v) for k, v in calibration.lengths.items()},
+            "marker_tip": float(calibration.tip),
+        },
+        "frame": {"base_yaw": float(calibration.base_yaw)},
+        "fit": {
+            "residual_m": calibration.residual,
+            "rank": calibration.rank,
+            "condition": calibration.condition,
+            "std": [float(v) for v in calibration.std],
+            "unidentifiable": list(calibration.unidentifiable),
+        },
+    }
     write_atomic(path, tomli_w.dumps(doc))
     return path
 
@@ -324,30 +364,43 @@ def load(path) -> Calibration:
         tip = float(doc["lengths"]["marker_tip"])
         fit = doc.get("fit", {})
         calibration = Calibration(
-            offsets, lengths, tip, float(doc.get("frame", {}).get("base_yaw", 0.0)),
+            offsets,
+            lengths,
+            tip,
+            float(doc.get("frame", {}).get("base_yaw", 0.0)),
             std=np.array(fit.get("std", [0.0] * len(PARAMETERS)), float),
-            residual=float(fit.get("residual_m", 0.0)), rank=int(fit.get("rank", 13)),
+            residual=float(fit.get("residual_m", 0.0)),
+            rank=int(fit.get("rank", 13)),
             condition=float(fit.get("condition", 1.0)),
-            unidentifiable=list(fit.get("unidentifiable", [])))
+            unidentifiable=list(fit.get("unidentifiable", [])),
+        )
     except (OSError, KeyError, ValueError, TypeError, AttributeError) as exc:
-        raise InputError(f"{path} is not a calibration file ([offsets] joint1..joint6 in rad, "
-                         f"[lengths] lb..l5 and marker_tip in m): {exc!r}.") from exc
+        raise InputError(
+            f"{path} is not a calibration file ([offsets] joint1..joint6 in rad, "
+            f"[lengths] lb..l5 and marker_tip in m): {exc!r}."
+        ) from exc
     return _calibration(calibration, path)
 
 
 def _calibration(calibration, where=None) -> Calibration:
     """``calibration`` if it is a ``Calibration`` of finite offsets (6,) [rad], lengths lb..l5
     and tip [m], else ``InputError`` (``where``: the file it was read from)."""
-    calibration = as_instance("calibration", calibration, Calibration,
-                              "a Calibration (from calibrate or load)")
+    calibration = as_instance(
+        "calibration", calibration, Calibration, "a Calibration (from calibrate or load)"
+    )
     source = f" read from {where}" if where is not None else ""
-    as_array(f"the calibration's offsets{source}", calibration.offsets, (6,),
-             "six joint offsets [rad]")
+    as_array(f"the calibration's offsets{source}", calibration.offsets, (6,), "six joint offsets [rad]")
     if not isinstance(calibration.lengths, dict) or set(calibration.lengths) != set(LENGTHS):
-        raise InputError(f"the calibration's lengths{source} must be a dict of {LENGTHS} [m]; "
-                         f"got {calibration.lengths!r}.")
-    as_array(f"the calibration's lengths{source}", [calibration.lengths[n] for n in LENGTHS],
-             (6,), "link lengths [m]", largest=100.0)
+        raise InputError(
+            f"the calibration's lengths{source} must be a dict of {LENGTHS} [m]; got {calibration.lengths!r}."
+        )
+    as_array(
+        f"the calibration's lengths{source}",
+        [calibration.lengths[n] for n in LENGTHS],
+        (6,),
+        "link lengths [m]",
+        largest=100.0,
+    )
     as_number(f"the calibration's tip{source}", calibration.tip, "a marker tip [m]", -100, 100)
     as_number(f"the calibration's base_yaw{source}", calibration.base_yaw, "an angle [rad]")
     return calibration
@@ -377,14 +430,15 @@ def for_arm(calibration, model=None):
         return None, np.zeros(6), model
     if not isinstance(calibration, Calibration):
         if not isinstance(calibration, (str, os.PathLike)):
-            raise InputError(f"kinematic_calibration must be None, a Calibration or the path of "
-                             f"a calibration TOML file, got {type(calibration).__name__}.")
+            raise InputError(
+                f"kinematic_calibration must be None, a Calibration or the path of "
+                f"a calibration TOML file, got {type(calibration).__name__}."
+            )
         calibration = load(calibration)
     calibration = _calibration(calibration)
     offsets = np.asarray(calibration.offsets, dtype=float)
     if offsets.shape != (6,) or not np.isfinite(offsets).all():
-        raise InputError(f"the calibration's offsets must be six finite angles [rad], got "
-                         f"{offsets!r}.")
+        raise InputError(f"the calibration's offsets must be six finite angles [rad], got {offsets!r}.")
     return calibration, offsets.copy(), apply_calibration(calibration, model)
 
 

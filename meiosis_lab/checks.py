@@ -24,12 +24,26 @@ import numpy as np
 
 from .errors import InputError, MeiosisWarning
 
-__all__ = ["as_array", "as_number", "as_integer", "as_flag", "as_text", "as_choice", "as_path",
-           "as_instance", "as_callable", "as_items", "LARGEST", "degrees_hint", "millimetres_hint",
-           "warn_if_degrees", "warn_if_millimetres"]
+__all__ = [
+    "as_array",
+    "as_number",
+    "as_integer",
+    "as_flag",
+    "as_text",
+    "as_choice",
+    "as_path",
+    "as_instance",
+    "as_callable",
+    "as_items",
+    "LARGEST",
+    "degrees_hint",
+    "millimetres_hint",
+    "warn_if_degrees",
+    "warn_if_millimetres",
+]
 
 LARGEST = 1e9  # [any unit] largest magnitude accepted: far past any arm; its square stays finite
-_TURNS = 2.0   # joint angles beyond this many turns can only be degrees
+_TURNS = 2.0  # joint angles beyond this many turns can only be degrees
 _MM_FACTOR = 20.0  # a tool point this many reaches away, that fits as millimetres, is millimetres
 _PACKAGE = str(pathlib.Path(__file__).resolve().parent)
 
@@ -41,14 +55,18 @@ def _describe(value) -> str:
 
 
 def _shape_words(shape) -> str:
-    return "(" + ", ".join("..." if s is Ellipsis else "n" if s is None else str(s) for s in shape) + \
-        ("," if len(shape) == 1 else "") + ")"
+    return (
+        "("
+        + ", ".join("..." if s is Ellipsis else "n" if s is None else str(s) for s in shape)
+        + ("," if len(shape) == 1 else "")
+        + ")"
+    )
 
 
 def _shape_ok(actual: tuple, shape: tuple) -> bool:
     if shape and shape[0] is Ellipsis:
         tail = shape[1:]
-        return len(actual) >= max(len(tail), 1) and _match(actual[len(actual) - len(tail):], tail)
+        return len(actual) >= max(len(tail), 1) and _match(actual[len(actual) - len(tail) :], tail)
     return len(actual) == len(shape) and _match(actual, shape)
 
 
@@ -56,8 +74,9 @@ def _match(actual, shape) -> bool:
     return all(s is None or a == s for a, s in zip(actual, shape))
 
 
-def as_array(name: str, value, shape: tuple | None = None, expects: str = "numbers",
-             largest: float = LARGEST) -> np.ndarray:
+def as_array(
+    name: str, value, shape: tuple | None = None, expects: str = "numbers", largest: float = LARGEST
+) -> np.ndarray:
     """``value`` as a finite float array of ``shape``, or ``InputError`` naming ``name``.
 
     Args:
@@ -74,63 +93,80 @@ def as_array(name: str, value, shape: tuple | None = None, expects: str = "numbe
     Raises:
         InputError: with the argument's name, what it got and what it expects.
     """
-    want = expects + ("" if shape is None else " (one number)" if tuple(shape) == () else
-                      f" of shape {_shape_words(shape)}")
+    want = expects + (
+        "" if shape is None else " (one number)" if tuple(shape) == () else f" of shape {_shape_words(shape)}"
+    )
     if isinstance(value, (str, bytes)):
-        raise InputError(f"{name} must be {want}; got the text {_describe(value)}. Type numbers "
-                         f"without quotes.")
+        raise InputError(
+            f"{name} must be {want}; got the text {_describe(value)}. Type numbers without quotes."
+        )
     try:
         array = np.asarray(value)
     except (ValueError, TypeError):  # ragged nested lists, objects numpy cannot read
-        raise InputError(f"{name} must be {want}; got {_describe(value)}, which is not a "
-                         f"rectangular block of numbers (rows of unequal length?).") from None
+        raise InputError(
+            f"{name} must be {want}; got {_describe(value)}, which is not a "
+            f"rectangular block of numbers (rows of unequal length?)."
+        ) from None
     kind = array.dtype.kind
     if kind == "c":
-        raise InputError(f"{name} must be {want}: real numbers; got complex numbers "
-                         f"{_describe(value)}. Take the real part (np.real) if it is meant.")
+        raise InputError(
+            f"{name} must be {want}: real numbers; got complex numbers "
+            f"{_describe(value)}. Take the real part (np.real) if it is meant."
+        )
     if kind not in "iuf":
         what = "True/False values" if kind == "b" else f"{_describe(value)} (not numbers)"
         raise InputError(f"{name} must be {want}; got {what}.")
     if shape is not None and not _shape_ok(array.shape, tuple(shape)):
-        raise InputError(f"{name} must be {want}; got shape {array.shape}: "
-                         f"{_describe(value)}.")
+        raise InputError(f"{name} must be {want}; got shape {array.shape}: {_describe(value)}.")
     array = array.astype(float, copy=False)
     if not array.size or np.max(np.abs(array)) <= largest:  # NaN fails the comparison too
         return array
     if not np.isfinite(array).all():
         bad = np.argwhere(~np.isfinite(array))[0]
         where = f" at index {tuple(int(i) for i in bad)}" if array.ndim else ""
-        raise InputError(f"{name} must be {want}, with no NaN or infinite values; got "
-                         f"{array[tuple(bad)]}{where}. Check the calculation that made it.")
-    raise InputError(f"{name} must be {want} of magnitude at most {largest:g}; got "
-                     f"{np.max(np.abs(array)):g}, too large to compute with.")
+        raise InputError(
+            f"{name} must be {want}, with no NaN or infinite values; got "
+            f"{array[tuple(bad)]}{where}. Check the calculation that made it."
+        )
+    raise InputError(
+        f"{name} must be {want} of magnitude at most {largest:g}; got "
+        f"{np.max(np.abs(array)):g}, too large to compute with."
+    )
 
 
-def as_number(name: str, value, expects: str = "a number", low: float = -LARGEST,
-              high: float = LARGEST, above: bool = False) -> float:
+def as_number(
+    name: str,
+    value,
+    expects: str = "a number",
+    low: float = -LARGEST,
+    high: float = LARGEST,
+    above: bool = False,
+) -> float:
     """``value`` as one finite float in [``low``, ``high``], or ``InputError`` naming ``name``.
 
     With ``above``, ``low`` itself is excluded: (``low``, ``high``] (a positive duration).
     """
     number = float(as_array(name, value, (), expects))
     if not (low < number if above else low <= number) or not number <= high:
-        raise InputError(f"{name} must be {expects} in {'(' if above else '['}{low:g}, "
-                         f"{high:g}]; got {number:g}.")
+        raise InputError(
+            f"{name} must be {expects} in {'(' if above else '['}{low:g}, {high:g}]; got {number:g}."
+        )
     return number
 
 
-def as_integer(name: str, value, expects: str = "a whole number", low: int = -10**9,
-               high: int = 10**9) -> int:
+def as_integer(
+    name: str, value, expects: str = "a whole number", low: int = -(10**9), high: int = 10**9
+) -> int:
     """``value`` as an ``int`` in [``low``, ``high``], or ``InputError`` naming ``name``.
 
     Python and numpy integers are taken, and floats with a whole value (``3.0``); booleans,
     texts, fractions, NaN and infinity are not.
     """
     whole = isinstance(value, (int, np.integer)) or (
-        isinstance(value, (float, np.floating)) and math.isfinite(value) and value == int(value))
+        isinstance(value, (float, np.floating)) and math.isfinite(value) and value == int(value)
+    )
     if isinstance(value, (bool, np.bool_)) or not whole:
-        raise InputError(f"{name} must be {expects} (an integer in [{low}, {high}]), got "
-                         f"{_describe(value)}.")
+        raise InputError(f"{name} must be {expects} (an integer in [{low}, {high}]), got {_describe(value)}.")
     number = int(value)
     if not low <= number <= high:
         raise InputError(f"{name} must be {expects} in [{low}, {high}], got {_describe(value)}.")
@@ -141,8 +177,7 @@ def as_items(name: str, value, most: int, expects: str = "a list") -> tuple:
     """``value`` (a list, tuple, range or other iterable) as a tuple of at most ``most`` items,
     or ``InputError`` naming ``name``: a text, a number or an endless iterator is refused."""
     if isinstance(value, (str, bytes, dict)) or not hasattr(value, "__iter__"):
-        raise InputError(f"{name} must be {expects} (at most {most} items), got "
-                         f"{_describe(value)}.")
+        raise InputError(f"{name} must be {expects} (at most {most} items), got {_describe(value)}.")
     if hasattr(value, "__len__") and len(value) > most:
         raise InputError(f"{name} must be {expects} of at most {most} items, got {len(value)}.")
     items = tuple(itertools.islice(iter(value), most + 1))
@@ -178,8 +213,10 @@ def as_path(name: str, value) -> pathlib.Path:
         return pathlib.Path(value)
     if isinstance(value, os.PathLike):
         return pathlib.Path(value)
-    raise InputError(f"{name} must be the path of a file (a text such as 'run.csv' or a "
-                     f"pathlib.Path), got {_describe(value)}.")
+    raise InputError(
+        f"{name} must be the path of a file (a text such as 'run.csv' or a "
+        f"pathlib.Path), got {_describe(value)}."
+    )
 
 
 def as_instance(name: str, value, kind, expects: str, allow_none: bool = False):
@@ -226,8 +263,7 @@ def degrees_hint(q: np.ndarray, limits: np.ndarray | None) -> str:
             fits = bool((outside & ((as_rad >= lo) & (as_rad <= hi)).all(-1)).any())
     if not (beyond or fits):
         return ""
-    return ("these look like degrees: use np.radians(...) (the library takes joint angles in "
-            "radians)")
+    return "these look like degrees: use np.radians(...) (the library takes joint angles in radians)"
 
 
 def millimetres_hint(p: np.ndarray, centre, reach: float) -> str:
@@ -242,21 +278,22 @@ def millimetres_hint(p: np.ndarray, centre, reach: float) -> str:
     d_mm = np.linalg.norm(p * 1e-3 - np.asarray(centre), axis=-1)
     if not ((d > _MM_FACTOR * reach) & (d_mm <= 2 * reach)).any():
         return ""
-    return ("these look like millimetres: the library takes metres (the pose vector takes mm); "
-            "divide by 1000")
+    return "these look like millimetres: the library takes metres (the pose vector takes mm); divide by 1000"
 
 
 def warn_if_degrees(q: np.ndarray, limits: np.ndarray | None, name: str = "q") -> None:
     """Warn (``MeiosisWarning``) when joint angles ``q`` [rad] look like degrees."""
     hint = degrees_hint(q, limits)
     if hint:
-        warnings.warn(f"{name} = {_describe(q.tolist())}: {hint}.", MeiosisWarning,
-                      stacklevel=_caller_level())
+        warnings.warn(
+            f"{name} = {_describe(q.tolist())}: {hint}.", MeiosisWarning, stacklevel=_caller_level()
+        )
 
 
 def warn_if_millimetres(p: np.ndarray, centre, reach: float, name: str = "p") -> None:
     """Warn (``MeiosisWarning``) when tool points ``p`` [m] look like millimetres."""
     hint = millimetres_hint(p, centre, reach)
     if hint:
-        warnings.warn(f"{name} = {_describe(p.tolist())}: {hint}.", MeiosisWarning,
-                      stacklevel=_caller_level())
+        warnings.warn(
+            f"{name} = {_describe(p.tolist())}: {hint}.", MeiosisWarning, stacklevel=_caller_level()
+        )

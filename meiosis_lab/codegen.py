@@ -141,8 +141,8 @@ class Program:
         self.sympy = sympy
         self.inputs = list(inputs)
         self.assignments: list = []  # (symbol, expression)
-        self.branches: list = []     # sign symbols, each +1 or -1
-        self.guards: list = []       # conditions that prune the branches below them (math backend)
+        self.branches: list = []  # sign symbols, each +1 or -1
+        self.guards: list = []  # conditions that prune the branches below them (math backend)
         self.frame_outputs: list = []  # a second output set (the chain's frames), where one is made
         self._count = itertools.count()
 
@@ -178,8 +178,10 @@ class Program:
         """
         printer, subs = _printer("math"), dict(constants or {})
         depends = self._branch_dependence()
-        guard_deps = [{b for s in g.free_symbols for b in depends.get(s, set()) | ({s} & set(self.branches))}
-                      for g in self.guards]
+        guard_deps = [
+            {b for s in g.free_symbols for b in depends.get(s, set()) | ({s} & set(self.branches))}
+            for g in self.guards
+        ]
         lines = [f"def {function}({', '.join(str(s) for s in self.inputs)}):", "    out = []"]
 
         def printed(expr, signs):
@@ -190,8 +192,9 @@ class Program:
             for i, g in enumerate(self.guards):
                 if not guard_deps[i] <= set(signs):
                     continue
-                tag = f"guard{i}" + "".join("p" if signs[b] > 0 else "m" for b in self.branches
-                                            if b in guard_deps[i])
+                tag = f"guard{i}" + "".join(
+                    "p" if signs[b] > 0 else "m" for b in self.branches if b in guard_deps[i]
+                )
                 needed = {self._tag(s, depends, signs) for s in g.free_symbols if s not in self.inputs}
                 if tag not in emitted and needed <= emitted:
                     emitted.add(tag)
@@ -279,8 +282,11 @@ class Program:
         return f"{symbol}_{suffix}"
 
     def _renames(self, expr, depends, signs):
-        return {s: self.sympy.Symbol(self._tag(s, depends, signs), real=True)
-                for s in expr.free_symbols if depends.get(s)}
+        return {
+            s: self.sympy.Symbol(self._tag(s, depends, signs), real=True)
+            for s in expr.free_symbols
+            if depends.get(s)
+        }
 
 
 def _printer(backend: str):

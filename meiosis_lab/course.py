@@ -23,8 +23,16 @@ from dataclasses import dataclass, field
 
 from .errors import MeiosisError
 
-__all__ = ["course_source", "default_folder", "copy_course", "CourseCopy", "lab_command",
-           "forget_live_views", "FIRST_LAB", "RERUN_NOTE"]
+__all__ = [
+    "course_source",
+    "default_folder",
+    "copy_course",
+    "CourseCopy",
+    "lab_command",
+    "forget_live_views",
+    "FIRST_LAB",
+    "RERUN_NOTE",
+]
 
 PARTS = ("notebooks", "assignments")
 FIRST_LAB = "notebooks/00_welcome.ipynb"
@@ -47,8 +55,10 @@ def course_source() -> pathlib.Path:
     for root in (package / "course", package.parent):
         if (root / FIRST_LAB).is_file():
             return root
-    raise CourseError(f"no course files in {package / 'course'} or {package.parent}: reinstall with "
-                      "pip install 'meiosis-lab[lab]' (the wheel carries the notebooks).")
+    raise CourseError(
+        f"no course files in {package / 'course'} or {package.parent}: reinstall with "
+        "pip install 'meiosis-lab[lab]' (the wheel carries the notebooks)."
+    )
 
 
 def default_folder() -> pathlib.Path:
@@ -97,8 +107,10 @@ def copy_course(folder: os.PathLike | str, source: os.PathLike | str | None = No
     source = pathlib.Path(source) if source is not None else course_source()
     folder = pathlib.Path(folder).expanduser().resolve()
     if not (source / FIRST_LAB).is_file():
-        raise CourseError(f"no course at {source}: it needs {FIRST_LAB}; give the folder that holds "
-                          "notebooks/ and assignments/.")
+        raise CourseError(
+            f"no course at {source}: it needs {FIRST_LAB}; give the folder that holds "
+            "notebooks/ and assignments/."
+        )
     if folder.exists() and not folder.is_dir():
         raise CourseError(f"the working folder {folder} is a file; give a folder (--folder PATH).")
     manifest_path = folder / MANIFEST
@@ -132,9 +144,16 @@ def copy_course(folder: os.PathLike | str, source: os.PathLike | str | None = No
 
 def lab_command(folder: pathlib.Path, *, port: int | None = None, browser: bool = True) -> list[str]:
     """The command that starts JupyterLab in ``folder`` on lab 00, bound to 127.0.0.1."""
-    command = [sys.executable, "-m", "jupyter", "lab", f"--ServerApp.root_dir={folder}",
-               "--ServerApp.ip=127.0.0.1", f"--LabApp.default_url=/lab/tree/{FIRST_LAB}",
-               "--FileContentsManager.pre_save_hook=meiosis_lab.course.forget_live_views"]
+    command = [
+        sys.executable,
+        "-m",
+        "jupyter",
+        "lab",
+        f"--ServerApp.root_dir={folder}",
+        "--ServerApp.ip=127.0.0.1",
+        f"--LabApp.default_url=/lab/tree/{FIRST_LAB}",
+        "--FileContentsManager.pre_save_hook=meiosis_lab.course.forget_live_views",
+    ]
     if port is not None:
         command.append(f"--ServerApp.port={port}")
     if not browser:
@@ -166,15 +185,21 @@ def forget_live_views(model: dict, **_) -> None:
         if not outputs or not any(_is_live(o) for o in outputs):
             continue
         kept = [o for o in outputs if not _is_live(o)]
-        kept.append({"output_type": "display_data", "metadata": {},
-                     "data": {"text/markdown": f"*{RERUN_NOTE}*", "text/plain": RERUN_NOTE}})
+        kept.append(
+            {
+                "output_type": "display_data",
+                "metadata": {},
+                "data": {"text/markdown": f"*{RERUN_NOTE}*", "text/plain": RERUN_NOTE},
+            }
+        )
         cell["outputs"] = kept
 
 
 def add_arguments(parser) -> None:
     """The options of ``meiosis-lab lab``."""
-    parser.add_argument("--folder", default=None,
-                        help="the working folder (default: work/ in a checkout, else ~/meiosis-lab)")
+    parser.add_argument(
+        "--folder", default=None, help="the working folder (default: work/ in a checkout, else ~/meiosis-lab)"
+    )
     parser.add_argument("--port", type=int, default=None, help="JupyterLab's port on 127.0.0.1")
     parser.add_argument("--no-browser", action="store_true", help="start the server without a browser")
     parser.add_argument("--copy-only", action="store_true", help="copy the course, do not start JupyterLab")

@@ -33,9 +33,9 @@ def write_demo(text: str, height: float, out: pathlib.Path, html: bool = True):
     import matplotlib
 
     matplotlib.use("Agg")
-    from .sim import SimArm
     from .marker.write_sim import plot_ink, simulate_writing
     from .marker.writing import plan_writing
+    from .sim import SimArm
 
     out.mkdir(parents=True, exist_ok=True)
     plan = plan_writing(text, height=height, press=0.002)
@@ -65,4 +65,3 @@ def _animation(sim, result, path):
         return viewer.export_html(path)
     finally:
         viewer.close()
-

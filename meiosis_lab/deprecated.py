@@ -18,24 +18,48 @@ import warnings
 
 from .errors import InputError, MeiosisDeprecationWarning
 
-__all__ = ["MODULES", "NAMES", "install", "old_attribute", "renamed_attribute", "warn_moved",
-           "warn_outside", "metres_from_mm"]
+__all__ = [
+    "MODULES",
+    "NAMES",
+    "install",
+    "old_attribute",
+    "renamed_attribute",
+    "warn_moved",
+    "warn_outside",
+    "metres_from_mm",
+]
 
-_H, _D, _E, _M = ("meiosis_lab.hardware", "meiosis_lab.hardware.driver",
-                  "meiosis_lab.hardware.emulator", "meiosis_lab.marker")
+_H, _D, _E, _M = (
+    "meiosis_lab.hardware",
+    "meiosis_lab.hardware.driver",
+    "meiosis_lab.hardware.emulator",
+    "meiosis_lab.marker",
+)
 MODULES = {
-    **{f"{_H}.{n}": f"{_D}.{n}" for n in ("port", "protocol", "bus", "bus_errors", "control_table",
-                                           "units", "status", "servo_map", "motion", "real_arm",
-                                           "bringup", "latency")},
+    **{
+        f"{_H}.{n}": f"{_D}.{n}"
+        for n in (
+            "port",
+            "protocol",
+            "bus",
+            "bus_errors",
+            "control_table",
+            "units",
+            "status",
+            "servo_map",
+            "motion",
+            "real_arm",
+            "bringup",
+            "latency",
+        )
+    },
     f"{_H}.calibration": f"{_D}.servo_mounting",
     # meiosis_lab.hardware.emulator, the module, is now the package: its names are forwarded
     # by the package's __getattr__ from pty_server.
-    **{f"{_H}.{n}": f"{_E}.{n}"
-       for n in ("emulated_bus", "emulated_servo", "arm_physics", "faults")},
+    **{f"{_H}.{n}": f"{_E}.{n}" for n in ("emulated_bus", "emulated_servo", "arm_physics", "faults")},
     f"{_H}.loopback": "tests.loopback",  # a test double: reachable from a checkout only
     "meiosis_lab.simulate": "meiosis_lab.open_loop",
-    **{f"meiosis_lab.{n}": f"{_M}.{n}"
-       for n in ("writing", "write_sim", "ink", "grip", "pick_place")},
+    **{f"meiosis_lab.{n}": f"{_M}.{n}" for n in ("writing", "write_sim", "ink", "grip", "pick_place")},
 }
 # (module, old name) -> new name, in that module.
 NAMES = {
@@ -48,8 +72,11 @@ NAMES = {
 
 
 def _warn(old: str, new: str, stacklevel: int = 4) -> None:
-    warnings.warn(f"{old} is deprecated: use {new} (the old name goes in the next release)",
-                  MeiosisDeprecationWarning, stacklevel=stacklevel)
+    warnings.warn(
+        f"{old} is deprecated: use {new} (the old name goes in the next release)",
+        MeiosisDeprecationWarning,
+        stacklevel=stacklevel,
+    )
 
 
 class _OldPaths:
@@ -59,7 +86,7 @@ class _OldPaths:
     def find_spec(self, fullname, path=None, target=None):
         if fullname not in MODULES:
             return None
-        return importlib.machinery.ModuleSpec(fullname, self)
+        return importlib.machinery.ModuleSpec(fullname, self)  # type: ignore[arg-type]  # a loader by protocol (create_module/exec_module), not by base class
 
     def create_module(self, spec):
         _warn(spec.name, MODULES[spec.name])

@@ -46,20 +46,22 @@ def _fingers(model: ArmModel, fingers) -> np.ndarray:
     """``fingers`` as the two finger joint positions [m], inside their joint range."""
     values = as_array("fingers", fingers, None, "finger joint positions [m] (left, right)")
     if values.shape not in ((), (1,), (2,)):
-        raise InputError(f"fingers must be one or two finger joint positions [m], got shape "
-                         f"{values.shape}.")
+        raise InputError(f"fingers must be one or two finger joint positions [m], got shape {values.shape}.")
     mj = model.mj_model
     lo, hi = mj.jnt_range[mj.joint("finger_left").id]
     if values.size and not (lo - 1e-9 <= values.min() and values.max() <= hi + 1e-9):
-        raise InputError(f"fingers must lie in the finger joints' range [{lo:g}, {hi:g}] m, "
-                         f"got {values.tolist()}.")
+        raise InputError(
+            f"fingers must lie in the finger joints' range [{lo:g}, {hi:g}] m, got {values.tolist()}."
+        )
     return np.broadcast_to(values, (2,)).copy()
 
 
 def _model(model) -> ArmModel:
     """``model`` if it is an ``ArmModel``; None gives the kit's."""
-    return as_instance("model", model, ArmModel, "an ArmModel (ml.load_model(...)), or None",
-                       allow_none=True) or default_model()
+    return (
+        as_instance("model", model, ArmModel, "an ArmModel (ml.load_model(...)), or None", allow_none=True)
+        or default_model()
+    )
 
 
 def dynamic_numbers(model: ArmModel, fingers=None) -> dict:
@@ -105,12 +107,15 @@ def dynamic_numbers(model: ArmModel, fingers=None) -> dict:
         parts = []
         for b in owner[link]:
             Rb = R.T @ data.ximat[b].reshape(3, 3)
-            parts.append((mj.body_mass[b], R.T @ (data.xipos[b] - origin),
-                          Rb @ np.diag(mj.body_inertia[b]) @ Rb.T))
+            parts.append(
+                (mj.body_mass[b], R.T @ (data.xipos[b] - origin), Rb @ np.diag(mj.body_inertia[b]) @ Rb.T)
+            )
         m = sum(p[0] for p in parts)
         c = np.sum([p[0] * p[1] for p in parts], axis=0) / m
-        inertia = np.sum([I + mb * ((cb - c) @ (cb - c) * np.eye(3) - np.outer(cb - c, cb - c))
-                          for mb, cb, I in parts], axis=0)
+        inertia = np.sum(
+            [I + mb * ((cb - c) @ (cb - c) * np.eye(3) - np.outer(cb - c, cb - c)) for mb, cb, I in parts],
+            axis=0,
+        )
         scale = np.trace(inertia)
         numbers[f"m{i}"] = float(m)
         for k, axis in enumerate("xyz"):
@@ -131,7 +136,7 @@ class Dynamics:
     def __init__(self, model: ArmModel, fingers=None):
         self.model = model
         self.numbers = dynamic_numbers(model, fingers)
-        self.damping = np.array([self.numbers[f"b{i}"] for i in range(1, 7)])      # B [N m s/rad]
+        self.damping = np.array([self.numbers[f"b{i}"] for i in range(1, 7)])  # B [N m s/rad]
         self.frictionloss = np.array([self.numbers[f"f{i}"] for i in range(1, 7)])  # C [N m]
         key = source_digest(*_SOURCES) + model.digest + repr(sorted(self.numbers.items()))
         self.np = cached_module("dynamics_numpy", key, lambda: self._source("numpy"))
@@ -143,13 +148,14 @@ class Dynamics:
             from .symbolic import dynamics as sd
 
             n = self.numbers
-            self._programs = (("mass_matrix", sd.mass_matrix_program(n)),
-                              ("bias", sd.bias_program(n)),
-                              ("potential", sd.potential_program(n)),
-                              ("solve", sd.solve_program()))
+            self._programs = (
+                ("mass_matrix", sd.mass_matrix_program(n)),
+                ("bias", sd.bias_program(n)),
+                ("potential", sd.potential_program(n)),
+                ("solve", sd.solve_program()),
+            )
         head = "from math import sin, cos\n" if backend == "math" else "from numpy import sin, cos\n"
-        return "\n\n".join([head] + [prog.emit(name, out, backend)
-                                      for name, (prog, out) in self._programs])
+        return "\n\n".join([head] + [prog.emit(name, out, backend) for name, (prog, out) in self._programs])
 
     # -- evaluation ------------------------------------------------------------------------
     def _call(self, name, rows, *arrays):
@@ -163,8 +169,10 @@ class Dynamics:
         try:
             arrays = np.broadcast_arrays(*arrays)
         except ValueError:
-            raise InputError(f"q and qd must have shapes that broadcast together; got "
-                             f"{arrays[0].shape} and {arrays[1].shape}.") from None
+            raise InputError(
+                f"q and qd must have shapes that broadcast together; got "
+                f"{arrays[0].shape} and {arrays[1].shape}."
+            ) from None
         shape = arrays[0].shape[:-1]
         res = getattr(self.np, name)(*[x for a in arrays for x in np.moveaxis(a, -1, 0)])
         out = np.empty(shape + (len(res),))
@@ -239,8 +247,10 @@ class Dynamics:
         try:
             q, qd, tau = np.broadcast_arrays(q, qd, tau)
         except ValueError:
-            raise InputError(f"q, qd and tau must have shapes that broadcast together; got "
-                             f"{q.shape}, {qd.shape} and {tau.shape}.") from None
+            raise InputError(
+                f"q, qd and tau must have shapes that broadcast together; got "
+                f"{q.shape}, {qd.shape} and {tau.shape}."
+            ) from None
         h = float(as_array("h", h, (), "an integrator step [s]"))
         rhs = tau - self.bias(q, qd)
         A = self.H(q)

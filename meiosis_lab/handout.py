@@ -24,17 +24,31 @@ from .errors import InputError, MeiosisError
 
 __all__ = ["INCLUDED", "write_handout", "add_arguments", "run"]
 
-INCLUDED = ("notebooks", "assignments", "meiosis_lab", "models", "pyproject.toml", "setup.py",
-            "environment.txt", "README.md", "LICENSE", "Makefile")
-_SKIP = shutil.ignore_patterns("__pycache__", "*.pyc", ".ipynb_checkpoints", ".*", "conftest.py", "*.egg-info")
+INCLUDED = (
+    "notebooks",
+    "assignments",
+    "meiosis_lab",
+    "models",
+    "pyproject.toml",
+    "setup.py",
+    "environment.txt",
+    "README.md",
+    "LICENSE",
+    "Makefile",
+)
+_SKIP = shutil.ignore_patterns(
+    "__pycache__", "*.pyc", ".ipynb_checkpoints", ".*", "conftest.py", "*.egg-info"
+)
 
 
 def repository_root() -> pathlib.Path:
     """The repository the kit runs from (the folder holding ``notebooks/`` and ``meiosis_lab/``)."""
     root = pathlib.Path(__file__).resolve().parents[1]
     if not (root / "notebooks").is_dir() or not (root / "pyproject.toml").is_file():
-        raise MeiosisError(f"no course repository at {root} (the kit is installed without its labs); "
-                           f"run meiosis-lab handout from a checkout of the repository.")
+        raise MeiosisError(
+            f"no course repository at {root} (the kit is installed without its labs); "
+            f"run meiosis-lab handout from a checkout of the repository."
+        )
     return root
 
 
@@ -74,6 +88,8 @@ def run(args) -> int:
     files = write_handout(args.out)
     labs = sum(1 for p in files if p.parent.name == "notebooks" and p.suffix == ".ipynb")
     assignments = sum(1 for p in files if p.parent.name == "assignments" and p.suffix == ".ipynb")
-    print(f"wrote {len(files)} files to {args.out}: {labs} labs, {assignments} assignments and the kit "
-          f"(install it there with: pip install \".[lab]\"); no solutions, answer keys or tests")
+    print(
+        f"wrote {len(files)} files to {args.out}: {labs} labs, {assignments} assignments and the kit "
+        f'(install it there with: pip install ".[lab]"); no solutions, answer keys or tests'
+    )
     return 0

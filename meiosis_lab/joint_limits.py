@@ -14,6 +14,7 @@ solution found just past a limit on it, and a float's rounding must not refuse i
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 
@@ -31,8 +32,7 @@ def limit_excess(q, limits) -> np.ndarray:
     return np.maximum(limits[:, 0] - q, 0.0) + np.maximum(q - limits[:, 1], 0.0)
 
 
-def limit_message(joint: str, value: float, lo: float, hi: float, at: str = "",
-                  where: str = "") -> str:
+def limit_message(joint: str, value: float, lo: float, hi: float, at: str = "", where: str = "") -> str:
     """The kit's one message for ``joint`` at ``value`` [rad] outside ``lo..hi`` [rad].
 
     Args:
@@ -41,12 +41,14 @@ def limit_message(joint: str, value: float, lo: float, hi: float, at: str = "",
             (``"sample 40"``), put before the report's section.
     """
     over = max(lo - value, value - hi, 0.0)
-    return (f"{joint}: {math.degrees(value):.2f} deg{at} is outside its limits "
-            f"{math.degrees(lo):.1f} to {math.degrees(hi):.1f} deg by {math.degrees(over):.2f} "
-            f"deg; nothing moved ({where + ', ' if where else ''}report 4.3.6.a).")
+    return (
+        f"{joint}: {math.degrees(value):.2f} deg{at} is outside its limits "
+        f"{math.degrees(lo):.1f} to {math.degrees(hi):.1f} deg by {math.degrees(over):.2f} "
+        f"deg; nothing moved ({where + ', ' if where else ''}report 4.3.6.a)."
+    )
 
 
-def check_within(q, limits, describe=None, hint: str = "") -> np.ndarray:
+def check_within(q, limits, describe=None, hint: str | Callable[[], str] = "") -> np.ndarray:
     """``q`` [rad] (..., 6) if every joint is inside ``limits`` [rad] (6, 2), else
     ``JointLimitError`` (``limit_message``) naming, in the configuration (or path sample)
     farthest outside, the first joint outside.
@@ -70,6 +72,7 @@ def check_within(q, limits, describe=None, hint: str = "") -> np.ndarray:
             at, where = "", (f"configuration {lead}" if lead else "")
         lo, hi = np.asarray(limits, dtype=float)[j]
         hint = hint() if callable(hint) else hint
-        raise JointLimitError(limit_message(f"joint {j + 1}", float(q[index]), lo, hi, at, where)
-                              + (f" {hint}" if hint else ""))
+        raise JointLimitError(
+            limit_message(f"joint {j + 1}", float(q[index]), lo, hi, at, where) + (f" {hint}" if hint else "")
+        )
     return q

@@ -14,16 +14,32 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .checks import (LARGEST, as_array, as_flag, degrees_hint, millimetres_hint, warn_if_degrees,
-                     warn_if_millimetres)
+from .checks import (
+    LARGEST,
+    as_array,
+    as_flag,
+    degrees_hint,
+    millimetres_hint,
+    warn_if_degrees,
+    warn_if_millimetres,
+)
 from .codegen import cached_module, source_digest
 from .errors import InputError, JointLimitError, UnreachableError
 from .joint_limits import check_within, limit_excess
 from .model import ArmModel, default_model
 from .orientation import orientation_words
 
-__all__ = ["fk", "fk_frames", "jacobian", "ik", "ik_nearest", "ik_batch", "check_joint_limits",
-           "Kinematics", "kinematics_for"]
+__all__ = [
+    "fk",
+    "fk_frames",
+    "jacobian",
+    "ik",
+    "ik_nearest",
+    "ik_batch",
+    "check_joint_limits",
+    "Kinematics",
+    "kinematics_for",
+]
 
 _SOURCES = ("kinematics.py",)  # and every package module it imports (codegen.source_digest)
 _TOL = 1e-9  # [rad] solutions within this of a limit count as inside it
@@ -49,10 +65,13 @@ class Kinematics:
 
         fk_prog, fk_out = kinematics_program(self.lengths)
         ik_prog, ik_out = ik_program(self.lengths, self.limits, _TOL)
-        parts = [_header(backend), fk_prog.emit("fk_jac", fk_out, backend),
-                 fk_prog.emit("fk", fk_out[:12], backend),
-                 fk_prog.emit("frames", fk_prog.frame_outputs, backend),
-                 ik_prog.emit("ik_all", ik_out, backend)]
+        parts = [
+            _header(backend),
+            fk_prog.emit("fk_jac", fk_out, backend),
+            fk_prog.emit("fk", fk_out[:12], backend),
+            fk_prog.emit("frames", fk_prog.frame_outputs, backend),
+            ik_prog.emit("ik_all", ik_out, backend),
+        ]
         if backend == "math":  # the pruned form also puts solutions found within _TOL on the limit
             import sympy
 
@@ -123,19 +142,20 @@ class Kinematics:
         if within_limits:
             found = [row[:6] for row in self.math.ik_within(*args) if row[7]]
         else:  # every branch that exists, each angle in [-pi, pi) (all limits lie inside it)
-            found = [[(a + math.pi) % TAU - math.pi for a in row[:6]]
-                     for row in self.math.ik_all(*args) if abs(row[6]) <= 1.0 + _TOL]
+            found = [
+                [(a + math.pi) % TAU - math.pi for a in row[:6]]
+                for row in self.math.ik_all(*args)
+                if abs(row[6]) <= 1.0 + _TOL
+            ]
         if not found:
-            self._explain(np.array(args[:3]), np.array(args[3:]).reshape(3, 3),
-                          self.math.ik_all(*args))
+            self._explain(np.array(args[:3]), np.array(args[3:]).reshape(3, 3), self.math.ik_all(*args))
         return np.array(found)
 
     def ik_nearest(self, p, R, q_ref) -> np.ndarray:
         """The solution inside the limits closest to ``q_ref`` [rad] (Euclidean, joint space)."""
         q_ref = check_q(q_ref, "q_ref", limits=self.limits)
         if q_ref.ndim != 1:
-            raise InputError(f"q_ref must be joint angles [rad] of shape (6,), got shape "
-                             f"{q_ref.shape}.")
+            raise InputError(f"q_ref must be joint angles [rad] of shape (6,), got shape {q_ref.shape}.")
         solutions = self.ik(p, R)
         return solutions[np.argmin(np.sum((solutions - q_ref) ** 2, axis=1))]
 
@@ -163,8 +183,10 @@ class Kinematics:
                 f"the pose is {gap * 1e3:.1f} mm out of reach: its wrist centre is "
                 f"{d * 1e3:.1f} mm from the shoulder, {where} (the wrist centre can be "
                 f"{near * 1e3:.1f} to {far * 1e3:.1f} mm from it). Move the target closer "
-                f"to the arm's working shell." + aim
-                + _also(millimetres_hint(p, self._shoulder(), self._reach())))
+                f"to the arm's working shell."
+                + aim
+                + _also(millimetres_hint(p, self._shoulder(), self._reach()))
+            )
         best: tuple[np.ndarray, np.ndarray] | None = None
         worst = np.inf
         for row in rows:
@@ -186,7 +208,9 @@ class Kinematics:
             f"q{j + 1} = {math.degrees(q[j]):.2f} deg, outside its limits {lo:.1f} to "
             f"{hi:.1f} deg (report 4.3.6.a), by {math.degrees(over[j]):.2f} deg"
             + (f" (and {n_more} more joint{'s' if n_more > 1 else ''} outside)" if n_more else "")
-            + ". Choose another orientation, or move the target away from the base." + aim)
+            + ". Choose another orientation, or move the target away from the base."
+            + aim
+        )
 
 
 def _clamp(sympy, w, lo, hi):
@@ -201,11 +225,15 @@ def _clamp(sympy, w, lo, hi):
 def _header(backend: str) -> str:
     """Module prologue: the functions the printed programs call."""
     if backend == "numpy":
-        return ("import numpy\nfrom numpy import (arctan2, sqrt, sin, cos, floor, select, greater,\n"
-                "                   less_equal, logical_and, nan)\n\n\n"
-                "def clip_unit(x):\n    return numpy.clip(x, -1.0, 1.0)\n")
-    return ("from math import atan2, sqrt, sin, cos, floor\n\n\n"
-            "def clip_unit(x):\n    return -1.0 if x < -1.0 else (1.0 if x > 1.0 else x)\n")
+        return (
+            "import numpy\nfrom numpy import (arctan2, sqrt, sin, cos, floor, select, greater,\n"
+            "                   less_equal, logical_and, nan)\n\n\n"
+            "def clip_unit(x):\n    return numpy.clip(x, -1.0, 1.0)\n"
+        )
+    return (
+        "from math import atan2, sqrt, sin, cos, floor\n\n\n"
+        "def clip_unit(x):\n    return -1.0 if x < -1.0 else (1.0 if x > 1.0 else x)\n"
+    )
 
 
 def _also(hint: str) -> str:
@@ -213,8 +241,9 @@ def _also(hint: str) -> str:
     return f" {hint[0].upper()}{hint[1:]}." if hint else ""
 
 
-def check_q(q, name: str = "q", what: str = "joint angles [rad]", limits=None,
-            angles: bool = True) -> np.ndarray:
+def check_q(
+    q, name: str = "q", what: str = "joint angles [rad]", limits=None, angles: bool = True
+) -> np.ndarray:
     """``q`` as a finite float array (..., 6) through the one input check (``checks.as_array``).
 
     Args:
@@ -226,8 +255,11 @@ def check_q(q, name: str = "q", what: str = "joint angles [rad]", limits=None,
     if type(q) is np.ndarray and q.dtype == float and q.shape == (6,):  # one configuration, fast
         bound = _TURNS if angles else LARGEST
         if all(-bound <= x <= bound for x in q.tolist()):  # NaN fails the comparison too
-            if not angles or limits is None or (
-                    (limits[:, 0] - 1e-9 <= q) & (q <= limits[:, 1] + 1e-9)).all():
+            if (
+                not angles
+                or limits is None
+                or ((limits[:, 0] - 1e-9 <= q) & (q <= limits[:, 1] + 1e-9)).all()
+            ):
                 return q  # finite, and inside the limits: nothing to warn about
     q = as_array(name, q, (..., 6), what)
     if angles:
@@ -238,21 +270,33 @@ def check_q(q, name: str = "q", what: str = "joint angles [rad]", limits=None,
 def _one_pose(p, R, tol: float = 1e-6) -> list:
     """One pose as 12 floats ``p_x, p_y, p_z, r_11 ... r_33`` after the checks of
     ``check_pose``, in plain Python (a few microseconds, for the single-pose fast path)."""
-    if not (type(p) is np.ndarray and type(R) is np.ndarray and p.dtype == R.dtype == float
-            and p.shape == (3,) and R.shape == (3, 3)):
+    if not (
+        type(p) is np.ndarray
+        and type(R) is np.ndarray
+        and p.dtype == R.dtype == float
+        and p.shape == (3,)
+        and R.shape == (3, 3)
+    ):
         p, R = check_pose(p, R)
         if p.shape != (3,) or R.shape != (3, 3):
-            raise InputError(f"ik takes one pose (p of shape (3,), R of shape (3, 3)); got p of "
-                             f"shape {p.shape} and R of shape {R.shape}: use ik_batch for many "
-                             f"poses.")
+            raise InputError(
+                f"ik takes one pose (p of shape (3,), R of shape (3, 3)); got p of "
+                f"shape {p.shape} and R of shape {R.shape}: use ik_batch for many "
+                f"poses."
+            )
     flat = p.tolist() + R.ravel().tolist()
     if not all(-LARGEST <= x <= LARGEST for x in flat):  # NaN fails the comparison too
         check_pose(p, R)  # raises the detailed error
     _, _, _, a0, b0, c0, a1, b1, c1, a2, b2, c2 = flat  # rows of R; columns (a, b, c)
-    if (abs(a0 * a0 + a1 * a1 + a2 * a2 - 1.0) > tol or abs(b0 * b0 + b1 * b1 + b2 * b2 - 1.0) > tol
-            or abs(c0 * c0 + c1 * c1 + c2 * c2 - 1.0) > tol or abs(a0 * b0 + a1 * b1 + a2 * b2) > tol
-            or abs(a0 * c0 + a1 * c1 + a2 * c2) > tol or abs(b0 * c0 + b1 * c1 + b2 * c2) > tol
-            or (a1 * b2 - a2 * b1) * c0 + (a2 * b0 - a0 * b2) * c1 + (a0 * b1 - a1 * b0) * c2 < 0):
+    if (
+        abs(a0 * a0 + a1 * a1 + a2 * a2 - 1.0) > tol
+        or abs(b0 * b0 + b1 * b1 + b2 * b2 - 1.0) > tol
+        or abs(c0 * c0 + c1 * c1 + c2 * c2 - 1.0) > tol
+        or abs(a0 * b0 + a1 * b1 + a2 * b2) > tol
+        or abs(a0 * c0 + a1 * c1 + a2 * c2) > tol
+        or abs(b0 * c0 + b1 * c1 + b2 * c2) > tol
+        or (a1 * b2 - a2 * b1) * c0 + (a2 * b0 - a0 * b2) * c1 + (a0 * b1 - a1 * b0) * c2 < 0
+    ):
         check_pose(p, R)  # raises the detailed error
     return flat
 
@@ -267,8 +311,10 @@ def check_pose(p, R):
         try:
             shape = np.broadcast_shapes(p.shape[:-1], R.shape[:-2])
         except ValueError:
-            raise InputError(f"p (..., 3) and R (..., 3, 3) must have leading shapes that "
-                             f"broadcast together; got {p.shape} and {R.shape}.") from None
+            raise InputError(
+                f"p (..., 3) and R (..., 3, 3) must have leading shapes that "
+                f"broadcast together; got {p.shape} and {R.shape}."
+            ) from None
         p, R = np.broadcast_to(p, shape + (3,)), np.broadcast_to(R, shape + (3, 3))
     return p, R
 
@@ -303,8 +349,9 @@ def check_joint_limits(q: ArrayLike, model: ArmModel | None = None) -> np.ndarra
     return kinematics_for(model).check_limits(q)
 
 
-def fk(q: ArrayLike, tool: str | ArrayLike | None = None,
-       model: ArmModel | None = None) -> tuple[np.ndarray, np.ndarray]:
+def fk(
+    q: ArrayLike, tool: str | ArrayLike | None = None, model: ArmModel | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """Forward kinematics (report 5.2): tool point (..., 3) [m] and rotation (..., 3, 3).
 
     Args:
@@ -317,10 +364,14 @@ def fk(q: ArrayLike, tool: str | ArrayLike | None = None,
     p, R = kin.fk(q)
     if tool is not None:
         if isinstance(tool, str) and tool != "marker_tip":
-            raise InputError(f"tool must be None, 'marker_tip' or an offset (3,) [m] in the tool "
-                             f"frame; got {tool!r}.")
-        offset = kin.model.marker_tip if isinstance(tool, str) else \
-            as_array("tool", tool, (3,), "None, 'marker_tip' or an offset in the tool frame [m]")
+            raise InputError(
+                f"tool must be None, 'marker_tip' or an offset (3,) [m] in the tool frame; got {tool!r}."
+            )
+        offset = (
+            kin.model.marker_tip
+            if isinstance(tool, str)
+            else as_array("tool", tool, (3,), "None, 'marker_tip' or an offset in the tool frame [m]")
+        )
         p = p + R @ offset
     return p, R
 

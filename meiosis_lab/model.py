@@ -31,8 +31,17 @@ LENGTHS = CHAIN.lengths
 _AXES = tuple(CHAIN.joint_axis_vector(i) for i in range(6))
 _LINK_AXIS = tuple(a if body else None for a, body in zip(CHAIN.link_axes, CHAIN.length_bodies))
 _BODIES = CHAIN.bodies
-_AX12A = ("gear_ratio", "stall_torque", "no_load_speed", "mass", "resolution",
-          "rotor_inertia", "resistance", "torque_constant", "efficiency")
+_AX12A = (
+    "gear_ratio",
+    "stall_torque",
+    "no_load_speed",
+    "mass",
+    "resolution",
+    "rotor_inertia",
+    "resistance",
+    "torque_constant",
+    "efficiency",
+)
 
 
 def model_path(name: str = "meiosis.xml") -> pathlib.Path:
@@ -87,10 +96,11 @@ class ArmModel:
     def numeric(self, name: str, default: float | None = None) -> float | np.ndarray:
         """The model's ``<custom>`` number ``name``; ``ModelError`` if it has none (see ``custom_number``)."""
         name = as_text("name", name, "the name of a <custom> number ('ax12a_stall_torque')")
+        fallback: float | np.ndarray | None = None
         if default is not None:
-            default = as_array("default", default, None, "the number to return if it is missing")
-            default = float(default) if default.ndim == 0 else default
-        return custom_number(self.mj_model, name, default)
+            given = as_array("default", default, None, "the number to return if it is missing")
+            fallback = float(given) if given.ndim == 0 else given
+        return custom_number(self.mj_model, name, fallback)
 
     @functools.cached_property
     def digest(self) -> str:
@@ -130,8 +140,9 @@ def _require(model, kind, name):
 
     index = mujoco.mj_name2id(model, getattr(mujoco.mjtObj, f"mjOBJ_{kind.upper()}"), name)
     if index < 0:
-        raise ModelError(f"the model has no {kind} named '{name}'; the kit needs it (see "
-                         f"models/meiosis/README.md).")
+        raise ModelError(
+            f"the model has no {kind} named '{name}'; the kit needs it (see models/meiosis/README.md)."
+        )
     return index
 
 
@@ -142,18 +153,23 @@ def _check_chain(model, body_ids, joint_ids):
         if model.jnt_type[j] != mujoco.mjtJoint.mjJNT_HINGE or model.jnt_bodyid[j] != b:
             raise ModelError(f"joint{k + 1} must be the hinge of body {_BODIES[k]}.")
         if not np.allclose(model.jnt_axis[j], _AXES[k], atol=1e-12):
-            raise ModelError(f"joint{k + 1} axis is {model.jnt_axis[j]}, the report's chain "
-                             f"(5.2) needs {_AXES[k]}.")
+            raise ModelError(
+                f"joint{k + 1} axis is {model.jnt_axis[j]}, the report's chain (5.2) needs {_AXES[k]}."
+            )
         if not np.allclose(model.body_quat[b], (1, 0, 0, 0), atol=1e-12):
-            raise ModelError(f"body {_BODIES[k]} is rotated (quat {model.body_quat[b]}); the "
-                             f"chain's frames are parallel at q = 0.")
+            raise ModelError(
+                f"body {_BODIES[k]} is rotated (quat {model.body_quat[b]}); the "
+                f"chain's frames are parallel at q = 0."
+            )
         pos = model.body_pos[b].copy()
         axis = _LINK_AXIS[k]
         if axis is not None:
             pos[axis] = 0.0
         if np.abs(pos).max() > 1e-12 or not np.allclose(model.jnt_pos[j], 0, atol=1e-12):
-            raise ModelError(f"body {_BODIES[k]} has a link offset {model.body_pos[b]}; the "
-                             f"report's arm has none (4.3.2.b).")
+            raise ModelError(
+                f"body {_BODIES[k]} has a link offset {model.body_pos[b]}; the "
+                f"report's arm has none (4.3.2.b)."
+            )
         if not model.jnt_limited[j]:
             raise ModelError(f"joint{k + 1} has no range; give it the report's limits (4.3.6.a).")
 
@@ -175,10 +191,12 @@ def custom_number(model, name: str, default=None):
     if index < 0:
         if default is not None:
             return default
-        raise ModelError(f"the model's <custom> block has no numeric '{name}' (models/meiosis/"
-                         f"README.md lists the numbers the kit reads).")
+        raise ModelError(
+            f"the model's <custom> block has no numeric '{name}' (models/meiosis/"
+            f"README.md lists the numbers the kit reads)."
+        )
     adr, size = model.numeric_adr[index], model.numeric_size[index]
-    values = model.numeric_data[adr:adr + size]
+    values = model.numeric_data[adr : adr + size]
     return float(values[0]) if size == 1 else values.copy()
 
 
@@ -213,25 +231,36 @@ def load_model(path: str | pathlib.Path | None = None) -> ArmModel:
     tool, link6 = _require(model, "site", "tool"), body_ids[5]
     offset = data.site_xpos[tool] - data.xpos[link6]
     if abs(offset[0]) > 1e-12 or abs(offset[2]) > 1e-12:
-        raise ModelError(f"the tool site is off the wrist's y axis by {offset} m; the chain "
-                         f"(5.2) puts it at [0, l5, 0] from the wrist centre.")
+        raise ModelError(
+            f"the tool site is off the wrist's y axis by {offset} m; the chain "
+            f"(5.2) puts it at [0, l5, 0] from the wrist centre."
+        )
     if not np.allclose(data.site_xmat[tool], data.xmat[link6], atol=1e-12):
         raise ModelError("the tool site is rotated against link6; its frame must be T6.")
-    lengths = {name: float(model.body_pos[b][axis])
-               for name, b, axis in zip(LENGTHS, body_ids, _LINK_AXIS) if axis is not None}
+    lengths = {
+        name: float(model.body_pos[b][axis])
+        for name, b, axis in zip(LENGTHS, body_ids, _LINK_AXIS)
+        if axis is not None
+    }
     lengths["l5"] = float(offset[1])
 
     marker = _require(model, "site", "marker_tip")
     marker_tip = data.xmat[link6].reshape(3, 3).T @ (data.site_xpos[marker] - data.site_xpos[tool])
     home = _home(model, qpos_ids)
     return ArmModel(
-        mj_model=model, path=path, lengths=lengths,
+        mj_model=model,
+        path=path,
+        lengths=lengths,
         limits=model.jnt_range[list(joint_ids)].copy(),
         reductions=np.array([custom_number(model, f"reduction_{j}") for j in JOINTS]),
         ax12a={name: custom_number(model, f"ax12a_{name}") for name in _AX12A},
-        marker_tip=marker_tip, gripper_width_range=_gripper_widths(model),
-        home=home, joint_ids=joint_ids, qpos_ids=qpos_ids,
-        dof_ids=model.jnt_dofadr[list(joint_ids)].copy())
+        marker_tip=marker_tip,
+        gripper_width_range=_gripper_widths(model),
+        home=home,
+        joint_ids=joint_ids,
+        qpos_ids=qpos_ids,
+        dof_ids=model.jnt_dofadr[list(joint_ids)].copy(),
+    )
 
 
 def _home(model, qpos_ids):

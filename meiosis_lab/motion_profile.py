@@ -19,14 +19,24 @@ This module is the one home of these formulas (``tests/test_one_source.py`` fail
 from __future__ import annotations
 
 import math
-from typing import Callable, NamedTuple
+from collections.abc import Callable
+from typing import NamedTuple
 
 import numpy as np
 
 from .errors import SpeedLimitError
 
-__all__ = ["PEAK", "PEAK_ACCEL", "quintic", "quintic_speed", "quintic_accel", "Scaling",
-           "SCALINGS", "shortest_duration", "check_duration"]
+__all__ = [
+    "PEAK",
+    "PEAK_ACCEL",
+    "quintic",
+    "quintic_speed",
+    "quintic_accel",
+    "Scaling",
+    "SCALINGS",
+    "shortest_duration",
+    "check_duration",
+]
 
 PEAK = 15 / 8  # peak / mean speed of the quintic: s'(1/2)
 PEAK_ACCEL = 10 / math.sqrt(3)  # peak |s''| of the quintic, at tau = 1/2 -+ sqrt(3)/6
@@ -66,8 +76,9 @@ class Scaling(NamedTuple):
 
 
 SCALINGS = {
-    "cubic": Scaling(lambda u: 3 * u**2 - 2 * u**3, lambda u: 6 * u - 6 * u**2,
-                     lambda u: 6 - 12 * u, 1.5, 6.0),
+    "cubic": Scaling(
+        lambda u: 3 * u**2 - 2 * u**3, lambda u: 6 * u - 6 * u**2, lambda u: 6 - 12 * u, 1.5, 6.0
+    ),
     "quintic": Scaling(quintic, quintic_speed, quintic_accel, PEAK, PEAK_ACCEL),
 }
 
@@ -90,8 +101,7 @@ def check_duration(duration, travel, speed, names, what: str = "") -> float:
         names: the joints' names for the message (n,).
         what: where the speeds are measured, for the message (e.g. ``" at its servo"``).
     """
-    if not (isinstance(duration, (int, float, np.number)) and math.isfinite(duration)
-            and duration >= 0):
+    if not (isinstance(duration, (int, float, np.number)) and math.isfinite(duration) and duration >= 0):
         raise SpeedLimitError(f"duration = {duration!r} s must be a number of seconds >= 0.")
     travel = np.abs(np.asarray(travel, dtype=float))
     speed = np.broadcast_to(np.asarray(speed, dtype=float), travel.shape)
@@ -102,5 +112,6 @@ def check_duration(duration, travel, speed, names, what: str = "") -> float:
             f"duration {duration:.3f} s is too short: {names[j]} would need "
             f"{PEAK * travel[j] / duration if duration else math.inf:.2f} rad/s{what}, over its "
             f"speed limit {speed[j]:.2f} rad/s; use duration >= {fastest:.3f} s or None; "
-            f"nothing moved.")
+            f"nothing moved."
+        )
     return float(duration)

@@ -27,8 +27,8 @@ import dataclasses
 
 import numpy as np
 
-from .dynamics import _finger_qpos, dynamics_for
 from .checks import as_array, as_choice, as_flag, as_number
+from .dynamics import _finger_qpos, dynamics_for
 from .errors import InputError
 from .kinematics import check_q
 from .model import ArmModel, default_model
@@ -49,23 +49,27 @@ def _state(q0, qd0) -> tuple:
     """The initial state as two lists of six floats: ``q0`` [rad] and ``qd0`` [rad/s]."""
     q, qd = check_q(q0, "q0"), check_q(qd0, "qd0", "joint velocities [rad/s]", angles=False)
     if q.shape != (6,) or qd.shape != (6,):
-        raise InputError(f"q0 and qd0 must be one state, six values each; got shapes {q.shape} "
-                         f"and {qd.shape}.")
+        raise InputError(
+            f"q0 and qd0 must be one state, six values each; got shapes {q.shape} and {qd.shape}."
+        )
     return q.tolist(), qd.tolist()
 
 
 def _torques(torque, steps: int):
     """torque as a function (k, t, q, qd) -> list of 6 [N m] held over step k."""
     if callable(torque):
-        return lambda k, t, q, qd: as_array("torque(t, q, qd)", torque(t, np.array(q), np.array(
-            qd)), (6,), "joint torques [N m]").tolist()
+        return lambda k, t, q, qd: as_array(
+            "torque(t, q, qd)", torque(t, np.array(q), np.array(qd)), (6,), "joint torques [N m]"
+        ).tolist()
     tau = np.zeros(6) if torque is None else as_array("torque", torque, None, "joint torques [N m]")
     if tau.shape == (6,):
         tau = check_q(tau).tolist()
         return lambda k, t, q, qd: tau
     if tau.shape != (steps, 6) or not np.isfinite(tau).all():
-        raise InputError(f"torque must be None, (6,), ({steps}, 6) finite [N m] or a function "
-                         f"(t, q, qd) -> (6,); got shape {tau.shape}.")
+        raise InputError(
+            f"torque must be None, (6,), ({steps}, 6) finite [N m] or a function "
+            f"(t, q, qd) -> (6,); got shape {tau.shape}."
+        )
     rows = tau.tolist()
     return lambda k, t, q, qd: rows[k]
 
@@ -79,15 +83,26 @@ def _steps(duration: float, dt: float) -> int:
     dt = as_number("dt", dt, "a time step [s]", 0.0, 1.0, above=True)
     n = int(round(duration / dt))
     if n > _MOST_STEPS:
-        raise InputError(f"duration {duration:g} s at dt = {dt:g} s is {n} steps, over the "
-                         f"{_MOST_STEPS} a simulation may take; use a larger dt or a shorter "
-                         f"duration.")
+        raise InputError(
+            f"duration {duration:g} s at dt = {dt:g} s is {n} steps, over the "
+            f"{_MOST_STEPS} a simulation may take; use a larger dt or a shorter "
+            f"duration."
+        )
     return n
 
 
-def run_derived(q0, qd0, torque=None, duration: float = 2.0, dt: float = 0.002,
-            integrator: str = "semi_implicit", damping: bool = True, coulomb: bool = True,
-            model: ArmModel | None = None, fingers=None) -> StateHistory:
+def run_derived(
+    q0,
+    qd0,
+    torque=None,
+    duration: float = 2.0,
+    dt: float = 0.002,
+    integrator: str = "semi_implicit",
+    damping: bool = True,
+    coulomb: bool = True,
+    model: ArmModel | None = None,
+    fingers=None,
+) -> StateHistory:
     """Integrate eq. 1 (report 5.5) with a fixed step.
 
     Args:
@@ -113,8 +128,9 @@ def run_derived(q0, qd0, torque=None, duration: float = 2.0, dt: float = 0.002,
     def acc(q, qd, tau, h):
         """(H + h B) qdd = tau - d - G - B qd - C sgn(qd), eq. 1, in plain floats."""
         A, dG = mass(*q), bias(*q, *qd)
-        rhs = [tau[i] - dG[i] - b[i] * qd[i] - (f[i] if qd[i] > 0 else (-f[i] if qd[i] < 0 else 0.0))
-               for i in r]
+        rhs = [
+            tau[i] - dG[i] - b[i] * qd[i] - (f[i] if qd[i] > 0 else (-f[i] if qd[i] < 0 else 0.0)) for i in r
+        ]
         if h and damping:
             A = list(A)
             for i in r:
@@ -169,9 +185,18 @@ def locked_model(model: ArmModel | None = None, fingers=None):
     return spec.compile()
 
 
-def run_mujoco(q0, qd0, torque=None, duration: float = 2.0, dt: float = 0.002,
-           integrator: str = "implicitfast", damping: bool = True, coulomb: bool = False,
-           model: ArmModel | None = None, fingers=None) -> StateHistory:
+def run_mujoco(
+    q0,
+    qd0,
+    torque=None,
+    duration: float = 2.0,
+    dt: float = 0.002,
+    integrator: str = "implicitfast",
+    damping: bool = True,
+    coulomb: bool = False,
+    model: ArmModel | None = None,
+    fingers=None,
+) -> StateHistory:
     """``mj_step`` on ``locked_model`` with contacts and limits off; arguments as ``run_derived``.
 
     ``integrator`` is MuJoCo's: ``"implicitfast"``, ``"euler"`` or ``"rk4"``. ``coulomb``
@@ -185,9 +210,11 @@ def run_mujoco(q0, qd0, torque=None, duration: float = 2.0, dt: float = 0.002,
     n = _steps(duration, dt)
     m = locked_model(model, fingers)
     m.opt.timestep = dt
-    m.opt.integrator = {"implicitfast": mj.mjtIntegrator.mjINT_IMPLICITFAST,
-                        "euler": mj.mjtIntegrator.mjINT_EULER,
-                        "rk4": mj.mjtIntegrator.mjINT_RK4}[integrator]
+    m.opt.integrator = {
+        "implicitfast": mj.mjtIntegrator.mjINT_IMPLICITFAST,
+        "euler": mj.mjtIntegrator.mjINT_EULER,
+        "rk4": mj.mjtIntegrator.mjINT_RK4,
+    }[integrator]
     m.opt.disableflags |= mj.mjtDisableBit.mjDSBL_CONTACT | mj.mjtDisableBit.mjDSBL_LIMIT
     if not coulomb:
         m.opt.disableflags |= mj.mjtDisableBit.mjDSBL_FRICTIONLOSS
@@ -206,9 +233,16 @@ def run_mujoco(q0, qd0, torque=None, duration: float = 2.0, dt: float = 0.002,
     return StateHistory(np.arange(n + 1) * dt, np.array(Q), np.array(QD))
 
 
-def side_by_side(q0, qd0, torque=None, duration: float = 2.0, dt: float = 0.002,
-                 integrator: str = "semi_implicit", damping: bool = True,
-                 model: ArmModel | None = None):
+def side_by_side(
+    q0,
+    qd0,
+    torque=None,
+    duration: float = 2.0,
+    dt: float = 0.002,
+    integrator: str = "semi_implicit",
+    damping: bool = True,
+    model: ArmModel | None = None,
+):
     """Both simulators from one state under the same torques, without Coulomb friction.
 
     ``integrator`` names the derived one; MuJoCo runs its matching scheme
@@ -220,8 +254,10 @@ def side_by_side(q0, qd0, torque=None, duration: float = 2.0, dt: float = 0.002,
     integrator = as_choice("integrator", integrator, ("semi_implicit", "rk4"))
     mj_integrator = {"semi_implicit": "implicitfast", "rk4": "rk4"}[integrator]
     common: dict = dict(duration=duration, dt=dt, damping=damping, model=model)
-    return (run_derived(q0, qd0, torque, integrator=integrator, coulomb=False, **common),
-            run_mujoco(q0, qd0, torque, integrator=mj_integrator, coulomb=False, **common))
+    return (
+        run_derived(q0, qd0, torque, integrator=integrator, coulomb=False, **common),
+        run_mujoco(q0, qd0, torque, integrator=mj_integrator, coulomb=False, **common),
+    )
 
 
 def __getattr__(name: str):

@@ -59,13 +59,13 @@ def pointing(direction: str, at: ArrayLike, jaw: float = 0.0, toward: ArrayLike 
         prints its direction in words), for ``move_to`` and wherever a pose vector is taken.
     """
     if not isinstance(direction, str):
-        raise InputError(f"direction must be one of {', '.join(DIRECTIONS)} (a word in quotes); "
-                         f"got {direction!r}.")
+        raise InputError(
+            f"direction must be one of {', '.join(DIRECTIONS)} (a word in quotes); got {direction!r}."
+        )
     at = _vector3("at", at)
     radial = _radial(at * 1e-3)
     left = np.cross(_UP, radial)
-    approaches = {"down": -_UP, "up": _UP, "forward": radial, "back": -radial, "left": left,
-                  "right": -left}
+    approaches = {"down": -_UP, "up": _UP, "forward": radial, "back": -radial, "left": left, "right": -left}
     if direction == "toward":
         if toward is None:
             raise InputError('pointing("toward", ...) needs the point: toward=[x, y, z] in mm.')

@@ -53,7 +53,7 @@ def describe_pose(v: ArrayLike) -> str:
     pointing straight down at the table, jaws along x"``.
     """
     v = as_array("the pose vector", v, (6,), "[x, y, z (mm), roll, pitch, yaw (deg)]")
-    p, R = vector_to_pose(v)
+    _p, R = vector_to_pose(v)
     x, y, z = (f"{c:.0f}" if abs(c) >= 0.5 else "0" for c in v[:3])
     return f"tool point at ({x}, {y}, {z}) mm, {orientation_words(R, at=v[:3])}"
 
@@ -69,8 +69,10 @@ def pose_to_vector(p: ArrayLike, R: ArrayLike) -> PoseVector:
     try:
         shape = np.broadcast_shapes(p.shape[:-1], R.shape[:-2])
     except ValueError:
-        raise InputError(f"p (..., 3) and R (..., 3, 3) must have leading shapes that broadcast "
-                         f"together; got {p.shape} and {R.shape}.") from None
+        raise InputError(
+            f"p (..., 3) and R (..., 3, 3) must have leading shapes that broadcast "
+            f"together; got {p.shape} and {R.shape}."
+        ) from None
     rpy = np.degrees(matrix_to_rpy(np.broadcast_to(R, shape + (3, 3))))
     v = np.concatenate([np.broadcast_to(p, shape + (3,)) * 1e3, rpy], axis=-1)
     return v.view(PoseVector)
@@ -78,7 +80,8 @@ def pose_to_vector(p: ArrayLike, R: ArrayLike) -> PoseVector:
 
 def vector_to_pose(v: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     """Pose vectors (..., 6) ``[x, y, z] mm, [roll, pitch, yaw] deg`` to ``(p [m], R)``."""
-    v = as_array("the pose vector", v, (..., 6),
-                 "six elements [x, y, z (mm), roll, pitch, yaw (deg)] (report 4.4.2.a)")
+    v = as_array(
+        "the pose vector", v, (..., 6), "six elements [x, y, z (mm), roll, pitch, yaw (deg)] (report 4.4.2.a)"
+    )
     roll, pitch, yaw = np.radians(np.moveaxis(v[..., 3:], -1, 0))
     return v[..., :3] * 1e-3, rpy_to_matrix(roll, pitch, yaw)

@@ -98,13 +98,17 @@ def rpy_to_matrix(roll: Angle, pitch: Angle, yaw: Angle) -> Rotation:
     """Fixed-axis roll-pitch-yaw [rad] to ``R = Rz(yaw) @ Ry(pitch) @ Rx(roll)`` (report 4.4.2.a)."""
     if any(_is_symbolic(a) for a in (roll, pitch, yaw)):
         return rotz(yaw) * roty(pitch) * rotx(roll)
-    roll, pitch, yaw = (as_array(name, a, None, "angles [rad]")
-                        for name, a in (("roll", roll), ("pitch", pitch), ("yaw", yaw)))
+    roll, pitch, yaw = (
+        as_array(name, a, None, "angles [rad]")
+        for name, a in (("roll", roll), ("pitch", pitch), ("yaw", yaw))
+    )
     try:
         shape = np.broadcast_shapes(roll.shape, pitch.shape, yaw.shape)
     except ValueError:
-        raise InputError(f"roll, pitch and yaw must have shapes that broadcast together; got "
-                         f"{roll.shape}, {pitch.shape} and {yaw.shape}.") from None
+        raise InputError(
+            f"roll, pitch and yaw must have shapes that broadcast together; got "
+            f"{roll.shape}, {pitch.shape} and {yaw.shape}."
+        ) from None
     roll, pitch, yaw = (np.broadcast_to(a, shape) for a in (roll, pitch, yaw))
     return rotz(yaw) @ roty(pitch) @ rotx(roll)
 
@@ -124,8 +128,7 @@ def matrix_to_rpy(R: ArrayLike, gimbal_tol: float = 1e-9) -> np.ndarray:
     locked = cp < gimbal_tol
     roll = np.where(locked, 0.0, np.arctan2(R[..., 2, 1], R[..., 2, 2]))
     # At lock, R[0,1] = sp sr cy - sy cr -> with roll = 0: -sin(yaw); R[1,1] = cos(yaw).
-    yaw = np.where(locked, np.arctan2(-R[..., 0, 1], R[..., 1, 1]),
-                   np.arctan2(R[..., 1, 0], R[..., 0, 0]))
+    yaw = np.where(locked, np.arctan2(-R[..., 0, 1], R[..., 1, 1]), np.arctan2(R[..., 1, 0], R[..., 0, 0]))
     return np.stack([roll, pitch, yaw], axis=-1)
 
 
@@ -137,8 +140,9 @@ def axis_angle(R) -> tuple[np.ndarray, np.ndarray]:
     from the symmetric part ``(R + R^T) / 2 = cos(a) I + (1 - cos(a)) u u^T``.
     """
     R = check_rotation(R)
-    v = 0.5 * np.stack([R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0],
-                        R[..., 1, 0] - R[..., 0, 1]], axis=-1)
+    v = 0.5 * np.stack(
+        [R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0], R[..., 1, 0] - R[..., 0, 1]], axis=-1
+    )
     sin_a = np.linalg.norm(v, axis=-1)
     cos_a = 0.5 * (np.trace(R, axis1=-2, axis2=-1) - 1.0)
     angle = np.arctan2(sin_a, cos_a)
@@ -150,8 +154,9 @@ def _axis(R, v, sin_a, cos_a):
     axis = v / sin_a[..., None]
     # Near pi: (R + R^T) / 2 = cos(a) I + (1 - cos(a)) u u^T; take u u^T's largest column,
     # its sign fixed by v.
-    S = (0.5 * (R + np.swapaxes(R, -1, -2)) - cos_a[..., None, None] * np.eye(3)) / \
-        (1.0 - cos_a[..., None, None])
+    S = (0.5 * (R + np.swapaxes(R, -1, -2)) - cos_a[..., None, None] * np.eye(3)) / (
+        1.0 - cos_a[..., None, None]
+    )
     k = np.argmax(np.diagonal(S, axis1=-2, axis2=-1), axis=-1)
     col = np.take_along_axis(S, k[..., None, None], axis=-1)[..., 0]
     col = col / np.linalg.norm(col, axis=-1, keepdims=True)
@@ -171,8 +176,9 @@ def eigen_angle(R_a: ArrayLike, R_b: ArrayLike) -> np.ndarray:
     try:
         np.broadcast_shapes(R_a.shape, R_b.shape)
     except ValueError:
-        raise InputError(f"R_a and R_b must have shapes that broadcast together; got "
-                         f"{R_a.shape} and {R_b.shape}.") from None
+        raise InputError(
+            f"R_a and R_b must have shapes that broadcast together; got {R_a.shape} and {R_b.shape}."
+        ) from None
     return axis_angle(np.swapaxes(R_a, -1, -2) @ R_b)[1]
 
 
@@ -194,5 +200,6 @@ def check_rotation(R, name: str = "R", tol: float = 1e-6) -> np.ndarray:
         raise InputError(
             f"{name} is not a rotation matrix: |R^T R - I| = {float(np.max(error)):.3g} "
             f"(allowed {tol:g}) and det R = {float(np.min(det)):.6g} (must be +1). Build it with "
-            f"rpy_to_matrix or vector_to_pose.")
+            f"rpy_to_matrix or vector_to_pose."
+        )
     return R

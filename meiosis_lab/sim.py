@@ -9,7 +9,8 @@ accuracy requirement (4.3.3: +-1 mm, +-5 deg).
 
 Gravity compensation, from the derived ``G(q)`` (``meiosis_lab.dynamics``):
 
-- ``"offset"`` (the default; what a real AX-12A can do, and what ``RealArm`` does): it has no torque input, only a goal, and it pushes
+- ``"offset"`` (the default; what a real AX-12A can do, and what ``RealArm`` does): it has no torque
+  input, only a goal, and it pushes
   ``kp (goal - q)``. Aiming at ``q_d + G(q_d) / kp`` makes it push ``G(q_d)`` when it is at
   ``q_d``, which is the torque gravity needs there. G is evaluated at the planned ``q_d``, not
   the measured q: a feedforward that adds no feedback loop (no new instability, no encoder
@@ -53,11 +54,19 @@ import warnings
 
 import numpy as np
 
-from .arm import (STILL_SPEED, Arm, Tracking,
-                  check_holdable, check_path, check_seconds, resample_path, tracking_of)
+from .arm import (
+    STILL_SPEED,
+    Arm,
+    Tracking,
+    check_holdable,
+    check_path,
+    check_seconds,
+    resample_path,
+    tracking_of,
+)
 from .checks import as_array, as_flag, as_instance, as_integer, as_number
-from .errors import InputError, JointLimitError, MeiosisWarning
 from .deprecated import renamed_attribute
+from .errors import InputError, JointLimitError, MeiosisWarning
 from .kinematics import check_joint_limits, check_q, ik_nearest
 from .model import JOINTS, load_model, model_path
 from .motion_profile import check_duration, quintic, shortest_duration
@@ -74,11 +83,11 @@ COMPENSATIONS = (None, "offset", "feedforward", "torque")
 class Record:
     """What the simulated arm did: one row per physics step."""
 
-    time: list = dataclasses.field(default_factory=list)      # [s]
-    q: list = dataclasses.field(default_factory=list)         # measured joint angles [rad]
-    goal: list = dataclasses.field(default_factory=list)      # commanded joint angles [rad]
-    ctrl: list = dataclasses.field(default_factory=list)      # goal sent, with offsets [rad]
-    force: list = dataclasses.field(default_factory=list)     # actuator torques [N m]
+    time: list = dataclasses.field(default_factory=list)  # [s]
+    q: list = dataclasses.field(default_factory=list)  # measured joint angles [rad]
+    goal: list = dataclasses.field(default_factory=list)  # commanded joint angles [rad]
+    ctrl: list = dataclasses.field(default_factory=list)  # goal sent, with offsets [rad]
+    force: list = dataclasses.field(default_factory=list)  # actuator torques [N m]
 
     def arrays(self):
         """``(t (n,), q (n, 6), goal (n, 6))`` as numpy arrays."""
@@ -114,19 +123,33 @@ class SimArm(SimArrival, SimCompensation, Arm):
         zero_errors: the simulated servos' zero errors [rad] (6,): each reports its joint's
             angle minus its error (a horn mounted a spline off); None: none.
     """
+
     arm_model = property(lambda self: self.arm, doc="The ``ArmModel``; ``mj_model``: its MjModel.")
     model = renamed_attribute("model", "mj_model", "SimArm")
 
-    def __init__(self, scene: bool = True, realtime: bool = False, speed: float = 0.5,
-                 settle: float = 0.3, record: bool = True, compensation: str | None = "offset",
-                 model=None, kinematic_calibration=None, zero_errors=None, *,
-                 timeout: float = 3.0, corrections: int = 6, payload: float = 0.0):
+    def __init__(
+        self,
+        scene: bool = True,
+        realtime: bool = False,
+        speed: float = 0.5,
+        settle: float = 0.3,
+        record: bool = True,
+        compensation: str | None = "offset",
+        model=None,
+        kinematic_calibration=None,
+        zero_errors=None,
+        *,
+        timeout: float = 3.0,
+        corrections: int = 6,
+        payload: float = 0.0,
+    ):
         import mujoco
 
         from .model import ArmModel
 
-        scene, realtime, record = (as_flag(n, v) for n, v in
-                                   (("scene", scene), ("realtime", realtime), ("record", record)))
+        scene, realtime, record = (
+            as_flag(n, v) for n, v in (("scene", scene), ("realtime", realtime), ("record", record))
+        )
         speed = as_number("speed", speed, "a fraction of the servos' no-load speed", 0, 1, True)
         settle, timeout = check_seconds("settle", settle), check_seconds("timeout", timeout)
         corrections = as_integer("corrections", corrections, "rounds of sag correction", 0, 100)
@@ -197,11 +220,9 @@ class SimArm(SimArrival, SimCompensation, Arm):
         delta = q - self.goal
         turning = np.abs(delta) > 0.5 * self.tick
         if duration is None:
-            duration = max(shortest_duration(delta, self.max_speed),
-                           float(np.max(self._min_time * turning)))
+            duration = max(shortest_duration(delta, self.max_speed), float(np.max(self._min_time * turning)))
         else:
-            duration = check_duration(duration, delta, self.max_speed,
-                                      [f"joint {j + 1}" for j in range(6)])
+            duration = check_duration(duration, delta, self.max_speed, [f"joint {j + 1}" for j in range(6)])
         saturated = self._travel(q, duration)
         if not turning.any():  # already there (within half a tick): hold, nothing to arrive
             self._hold(self.settle)
@@ -233,8 +254,10 @@ class SimArm(SimArrival, SimCompensation, Arm):
         as_number("width_mm", width_mm, "the finger gap [mm]")  # then named as it was given
         lo, hi = self.arm.gripper_width_range * 1e3
         if not np.isfinite(width_mm) or not lo <= width_mm <= hi:
-            raise JointLimitError(f"gripper width {width_mm} mm is outside its range {lo:.1f} to "
-                                  f"{hi:.1f} mm (report 4.3.7.a); nothing moved.")
+            raise JointLimitError(
+                f"gripper width {width_mm} mm is outside its range {lo:.1f} to "
+                f"{hi:.1f} mm (report 4.3.7.a); nothing moved."
+            )
         self.data.ctrl[self._grip] = self.arm.width_to_finger(width_mm * 1e-3)
         self._hold(max(self.settle, 0.3))  # the fingers stop on what they hold: no arrival
 
@@ -259,8 +282,10 @@ class SimArm(SimArrival, SimCompensation, Arm):
         """
         need = ("t", "q") + (("qd", "qdd") if self.compensation == "feedforward" else ())
         if not all(hasattr(traj, a) for a in need):
-            raise InputError(f"traj must be a Trajectory (ml.trajectory.joint_trajectory), with "
-                             f"{', '.join(need)}; got {type(traj).__name__}.")
+            raise InputError(
+                f"traj must be a Trajectory (ml.trajectory.joint_trajectory), with "
+                f"{', '.join(need)}; got {type(traj).__name__}."
+            )
         check_path(traj.t, traj.q, self.arm.limits, np.inf)  # types, shapes, NaN: named
         for a in need[2:]:
             if as_array(f"traj.{a}", getattr(traj, a), None).shape != np.shape(traj.q):
@@ -268,8 +293,9 @@ class SimArm(SimArrival, SimCompensation, Arm):
         settle, lead_in = check_seconds("settle", settle), check_seconds("lead_in", lead_in)
         dt = self.model.opt.timestep
         if not np.allclose(np.diff(traj.t), dt, rtol=1e-6, atol=1e-12):
-            raise InputError(f"the trajectory must be sampled every {dt} s (the simulator's "
-                             f"step); make it with dt={dt}.")
+            raise InputError(
+                f"the trajectory must be sampled every {dt} s (the simulator's step); make it with dt={dt}."
+            )
         top = self.arm.ax12a["no_load_speed"] / self.arm.reductions  # [rad/s] servos' no-load speed
         check_path(traj.t, traj.q, self.arm.limits, top)
         if np.abs(self.goal - traj.q[0]).max() > 1e-9:  # the servo as it is: no arrival
@@ -292,8 +318,14 @@ class SimArm(SimArrival, SimCompensation, Arm):
         for goal, offset in zip(desired, offsets):
             self._step(goal, offset)
             measured.append(self.q)
-        return tracking_of(traj.t[1] + dt * np.arange(len(desired)), desired, measured,
-                           self.kinematic_model, self.saturated - before, self.compensation)
+        return tracking_of(
+            traj.t[1] + dt * np.arange(len(desired)),
+            desired,
+            measured,
+            self.kinematic_model,
+            self.saturated - before,
+            self.compensation,
+        )
 
     def path_bounds(self):
         """Joint limits [rad] (6, 2) and this arm's speed limit ``max_speed`` [rad/s] (6,)."""
@@ -331,8 +363,7 @@ class SimArm(SimArrival, SimCompensation, Arm):
             times, path = np.array([0.0, dt]), np.repeat(path, 2, axis=0)
         qd = np.gradient(path, dt, axis=0)
         traj = Trajectory(t=times, q=path, qd=qd, qdd=np.gradient(qd, dt, axis=0))
-        tracking = self.track(traj, settle=self.settle if settle is None else settle,
-                              lead_in=lead_in)
+        tracking = self.track(traj, settle=self.settle if settle is None else settle, lead_in=lead_in)
         self._arrive(float(t[-1] - t[0]), np.zeros(6, bool))
         return tracking
 

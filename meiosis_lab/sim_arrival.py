@@ -50,12 +50,17 @@ class SimArrival:
             still = self._wait_still()
         q = self.q
         at_limit = self._at_limit
-        self.last_move = MoveRecord(goal=self.goal.copy(), q=q, error=q - self.goal, still=still,
-                                    saturated=tuple(n for n, s in zip(JOINTS, saturated) if s),
-                                    corrections=rounds, duration=duration)
+        self.last_move = MoveRecord(
+            goal=self.goal.copy(),
+            q=q,
+            error=q - self.goal,
+            still=still,
+            saturated=tuple(n for n, s in zip(JOINTS, saturated) if s),
+            corrections=rounds,
+            duration=duration,
+        )
         if check:
-            reasons = ["saturated servo" if a else "friction band" if still else "timeout"
-                       for a in at_limit]
+            reasons = ["saturated servo" if a else "friction band" if still else "timeout" for a in at_limit]
             miss = arrival_error(JOINTS, q - self.goal, self.tick, reasons)
             if miss is not None:
                 raise miss

@@ -40,5 +40,9 @@ class SimCompensation:
 
         dyn, dofs = dynamics_for(self.arm), self.arm.dof_ids
         payload = self._gravity(q) - dyn.G(q) if self.payload else 0.0
-        return (dyn.inverse(q, qd, qdd, friction=False) + payload
-                + self.model.dof_damping[dofs] * qd + self.model.dof_frictionloss[dofs] * np.sign(qd))
+        return (
+            dyn.inverse(q, qd, qdd, friction=False)
+            + payload
+            + self.model.dof_damping[dofs] * qd
+            + self.model.dof_frictionloss[dofs] * np.sign(qd)
+        )

@@ -41,9 +41,15 @@ class Singularity:
 
     def near(self, shoulder: float = 0.02, elbow: float = 0.05, wrist: float = 0.05) -> list:
         """Names of the singularities closer than the given thresholds (single configuration)."""
-        found = [name for name, value, limit in (("shoulder", self.shoulder, shoulder),
-                 ("elbow", self.elbow, elbow), ("wrist", self.wrist, wrist))
-                 if np.any(value < limit)]
+        found = [
+            name
+            for name, value, limit in (
+                ("shoulder", self.shoulder, shoulder),
+                ("elbow", self.elbow, elbow),
+                ("wrist", self.wrist, wrist),
+            )
+            if np.any(value < limit)
+        ]
         return found
 
 
@@ -58,6 +64,9 @@ def singularities(q: ArrayLike, model: ArmModel | None = None) -> Singularity:
     kin = kinematics_for(model)
     p, R, J = kin.fk_jac(q)
     centre = p - kin.lengths["l5"] * R[..., :, 1]
-    return Singularity(shoulder=np.hypot(centre[..., 0], centre[..., 1]),
-                       elbow=np.abs(np.sin(q[..., 2])), wrist=np.abs(np.sin(q[..., 4])),
-                       manipulability=np.abs(np.linalg.det(J)))
+    return Singularity(
+        shoulder=np.hypot(centre[..., 0], centre[..., 1]),
+        elbow=np.abs(np.sin(q[..., 2])),
+        wrist=np.abs(np.sin(q[..., 4])),
+        manipulability=np.abs(np.linalg.det(J)),
+    )

@@ -60,14 +60,15 @@ class Trajectory:
 def servo_speed(model: ArmModel | None = None, fraction: float = 1.0) -> np.ndarray:
     """Fastest joint speeds [rad/s], shape (6,): ``fraction`` x no-load speed / reduction."""
     model = _model(model)
-    fraction = as_number("fraction", fraction, "a fraction of the no-load speed", 0.0, 1.0,
-                         above=True)
+    fraction = as_number("fraction", fraction, "a fraction of the no-load speed", 0.0, 1.0, above=True)
     return fraction * model.joint_speed_limit
 
 
 def _model(model):
-    return as_instance("model", model, ArmModel, "an ArmModel (ml.load_model())",
-                       allow_none=True) or default_model()
+    return (
+        as_instance("model", model, ArmModel, "an ArmModel (ml.load_model())", allow_none=True)
+        or default_model()
+    )
 
 
 def _vmax(vmax, model, name="vmax", what="joint speed limits [rad/s]"):
@@ -95,21 +96,23 @@ def _scaling(kind):
 def _times(duration, dt):
     dt = as_number("dt", dt, "a time step [s]", 0.0, 1.0, above=True)
     if duration / dt > 1e6:
-        raise InputError(f"duration {duration:g} s at dt = {dt:g} s gives "
-                         f"{duration / dt:.3g} samples, more than 1e6; take a larger dt.")
+        raise InputError(
+            f"duration {duration:g} s at dt = {dt:g} s gives "
+            f"{duration / dt:.3g} samples, more than 1e6; take a larger dt."
+        )
     n = max(2, int(math.ceil(duration / dt)) + 1)
     return np.linspace(0.0, (n - 1) * dt, n), (n - 1) * dt
 
 
-def check_trajectory(traj: Trajectory, vmax=None, model: ArmModel | None = None,
-                     rtol: float = 1e-6) -> Trajectory:
+def check_trajectory(
+    traj: Trajectory, vmax=None, model: ArmModel | None = None, rtol: float = 1e-6
+) -> Trajectory:
     """Return ``traj`` if every sample is inside the joint limits and no faster than ``vmax``.
 
     Raises:
         JointLimitError: naming the joint, the value and by how much it is over.
     """
-    traj = as_instance("traj", traj, Trajectory, "a Trajectory (from joint_trajectory, line or "
-                       "arc)")
+    traj = as_instance("traj", traj, Trajectory, "a Trajectory (from joint_trajectory, line or arc)")
     model = _model(model)
     vmax = _vmax(vmax, model)
     rtol = as_number("rtol", rtol, "a relative tolerance", 0.0, 1.0)
@@ -121,12 +124,21 @@ def check_trajectory(traj: Trajectory, vmax=None, model: ArmModel | None = None,
             f"joint {j + 1} would move at {abs(traj.qd[k, j]):.3f} rad/s at t = {traj.t[k]:.3f} "
             f"s, {abs(traj.qd[k, j]) - vmax[j]:.3f} rad/s ({100 * (ratio[k, j] - 1):.1f} %) "
             f"faster than its servo allows ({vmax[j]:.3f} rad/s); take at least "
-            f"{traj.duration * ratio.max():.3f} s.")
+            f"{traj.duration * ratio.max():.3f} s."
+        )
     return traj
 
 
-def joint_trajectory(q0, q1, duration: float | None = None, kind: str = "quintic", vmax=None,
-                     amax=None, dt: float = 0.002, model: ArmModel | None = None) -> Trajectory:
+def joint_trajectory(
+    q0,
+    q1,
+    duration: float | None = None,
+    kind: str = "quintic",
+    vmax=None,
+    amax=None,
+    dt: float = 0.002,
+    model: ArmModel | None = None,
+) -> Trajectory:
     """A cubic or quintic from ``q0`` to ``q1`` [rad] (6,), at rest at both ends.
 
     Args:
@@ -145,8 +157,10 @@ def joint_trajectory(q0, q1, duration: float | None = None, kind: str = "quintic
     q0 = check_q(q0, "q0", limits=model.limits).reshape(-1)
     q1 = check_q(q1, "q1", limits=model.limits).reshape(-1)
     if q0.shape != (6,) or q1.shape != (6,):
-        raise InputError(f"q0 and q1 must be one configuration each, shape (6,); got "
-                         f"{q0.size // 6} and {q1.size // 6} configurations.")
+        raise InputError(
+            f"q0 and q1 must be one configuration each, shape (6,); got "
+            f"{q0.size // 6} and {q1.size // 6} configurations."
+        )
     vmax = _vmax(vmax, model)
     duration = _duration(duration)
     dt = as_number("dt", dt, "a time step [s]", 0.0, 1.0, above=True)
@@ -159,13 +173,16 @@ def joint_trajectory(q0, q1, duration: float | None = None, kind: str = "quintic
         duration = max(float(need.max()), dt)
     elif amax is not None and duration < float(need.max()) * (1 - 1e-9):
         j = int(np.argmax(need))
-        raise JointLimitError(f"joint {j + 1} needs {need[j]:.3f} s for its speed and "
-                              f"acceleration limits; {duration:.3f} s is "
-                              f"{need[j] - duration:.3f} s too short.")
+        raise JointLimitError(
+            f"joint {j + 1} needs {need[j]:.3f} s for its speed and "
+            f"acceleration limits; {duration:.3f} s is "
+            f"{need[j] - duration:.3f} s too short."
+        )
     t, T = _times(duration, dt)
     u = t / T
-    traj = Trajectory(t, q0 + np.outer(s(u), delta), np.outer(sd(u), delta) / T,
-                      np.outer(sdd(u), delta) / T**2)
+    traj = Trajectory(
+        t, q0 + np.outer(s(u), delta), np.outer(sd(u), delta) / T, np.outer(sdd(u), delta) / T**2
+    )
     return check_trajectory(traj, vmax, model)
 
 
@@ -176,13 +193,14 @@ def _slerp(R0, R1):
 
 def _cartesian(point, R0, R1, q_ref, duration, kind, vmax, dt, model):
     model = _model(model)
-    s_of, sd_of, sdd_of, _, _ = _scaling(kind)
+    s_of, _sd_of, _sdd_of, _, _ = _scaling(kind)
     vmax = _vmax(vmax, model)
     duration = _duration(duration)
     R0, R1 = check_rotation(R0, "R0"), check_rotation(R1, "R1")
     if R0.shape != (3, 3) or R1.shape != (3, 3):
-        raise InputError(f"R0 and R1 must be one rotation matrix each, shape (3, 3); got "
-                         f"{R0.shape} and {R1.shape}.")
+        raise InputError(
+            f"R0 and R1 must be one rotation matrix each, shape (3, 3); got {R0.shape} and {R1.shape}."
+        )
     q_ref = check_q(q_ref, "q_ref", limits=model.limits)
     if q_ref.shape != (6,):
         raise InputError(f"q_ref must be one configuration, shape (6,); got {q_ref.shape}.")
@@ -213,13 +231,24 @@ def _cartesian(point, R0, R1, q_ref, duration, kind, vmax, dt, model):
         raise JointLimitError(
             f"the path changes IK branch at t = {t[k + 1]:.3f} s: joint {j + 1} would jump "
             f"{math.degrees(abs(q[k + 1, j] - q[k, j])):.1f} deg in one step (at most "
-            f"{math.degrees(allowed):.2f} deg); the path passes a singularity or a limit.")
+            f"{math.degrees(allowed):.2f} deg); the path passes a singularity or a limit."
+        )
     qd = np.gradient(q, t, axis=0)
     return check_trajectory(Trajectory(t, q, qd, np.gradient(qd, t, axis=0)), vmax, model)
 
 
-def line(p0, R0, p1, R1, q_ref, duration: float | None = None, kind: str = "quintic",
-         vmax=None, dt: float = 0.002, model: ArmModel | None = None) -> Trajectory:
+def line(
+    p0,
+    R0,
+    p1,
+    R1,
+    q_ref,
+    duration: float | None = None,
+    kind: str = "quintic",
+    vmax=None,
+    dt: float = 0.002,
+    model: ArmModel | None = None,
+) -> Trajectory:
     """A straight line of the tool point from ``p0`` to ``p1`` [m], orientation slerped
     ``R0 -> R1``, solved by IK from ``q_ref`` [rad] (6,) (the nearest branch, kept).
 
@@ -229,13 +258,23 @@ def line(p0, R0, p1, R1, q_ref, duration: float | None = None, kind: str = "quin
     """
     p0 = as_array("p0", p0, (3,), "a tool point [m]")
     p1 = as_array("p1", p1, (3,), "a tool point [m]")
-    return _cartesian(lambda s: p0 + np.outer(s, p1 - p0), R0, R1, q_ref, duration, kind,
-                      vmax, dt, model)
+    return _cartesian(lambda s: p0 + np.outer(s, p1 - p0), R0, R1, q_ref, duration, kind, vmax, dt, model)
 
 
-def arc(center, axis, p0, angle: float, R0, R1, q_ref, duration: float | None = None,
-        kind: str = "quintic", vmax=None, dt: float = 0.002,
-        model: ArmModel | None = None) -> Trajectory:
+def arc(
+    center,
+    axis,
+    p0,
+    angle: float,
+    R0,
+    R1,
+    q_ref,
+    duration: float | None = None,
+    kind: str = "quintic",
+    vmax=None,
+    dt: float = 0.002,
+    model: ArmModel | None = None,
+) -> Trajectory:
     """A circular arc of the tool point: ``p0`` [m] turned by ``s angle`` [rad] about the
     line through ``center`` [m] along ``axis``; orientation slerped ``R0 -> R1``.
 
@@ -248,5 +287,14 @@ def arc(center, axis, p0, angle: float, R0, R1, q_ref, duration: float | None = 
     if not np.linalg.norm(axis) > 1e-12:
         raise InputError(f"axis must be a non-zero direction; got {axis.tolist()}.")
     axis = axis / np.linalg.norm(axis)
-    return _cartesian(lambda s: c + Rotation.from_rotvec(np.outer(s * angle, axis)).apply(p0 - c),
-                      R0, R1, q_ref, duration, kind, vmax, dt, model)
+    return _cartesian(
+        lambda s: c + Rotation.from_rotvec(np.outer(s * angle, axis)).apply(p0 - c),
+        R0,
+        R1,
+        q_ref,
+        duration,
+        kind,
+        vmax,
+        dt,
+        model,
+    )

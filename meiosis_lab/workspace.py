@@ -28,12 +28,23 @@ from .checks import as_array, as_number
 from .errors import InputError
 from .kinematics import kinematics_for
 
-__all__ = ["orientations", "straight_wrist", "CrossSection", "cross_section", "Shell",
-           "shell_of", "analytic_shell", "dexterous_shell", "limit_study", "bounding_limits",
-           "plot_cross_section", "point_cloud"]
+__all__ = [
+    "orientations",
+    "straight_wrist",
+    "CrossSection",
+    "cross_section",
+    "Shell",
+    "shell_of",
+    "analytic_shell",
+    "dexterous_shell",
+    "limit_study",
+    "bounding_limits",
+    "plot_cross_section",
+    "point_cloud",
+]
 
-_TOL = 1e-9      # [rad] the same tolerance as ik_batch's limit test
-_BATCH = 32768   # poses per ik_batch call: fast in cache
+_TOL = 1e-9  # [rad] the same tolerance as ik_batch's limit test
+_BATCH = 32768  # poses per ik_batch call: fast in cache
 _MAX_ORIENTATIONS = 10**6  # rotations per grid at most (72 MB)
 
 
@@ -50,8 +61,9 @@ def orientations(n: int = 1000) -> np.ndarray:
     order, so that any first chunk covers the sphere."""
     whole = isinstance(n, (int, np.integer)) and not isinstance(n, bool)
     if not whole or not 1 <= n <= _MAX_ORIENTATIONS:
-        raise InputError(f"the number of orientations must be a whole number from 1 to "
-                         f"{_MAX_ORIENTATIONS}, got {n!r}.")
+        raise InputError(
+            f"the number of orientations must be a whole number from 1 to {_MAX_ORIENTATIONS}, got {n!r}."
+        )
     k = np.arange(n)
     z, phi = 1.0 - (2 * k + 1) / n, k * math.pi * (3.0 - math.sqrt(5.0))
     u = np.stack([np.sqrt(1 - z**2) * np.cos(phi), np.sqrt(1 - z**2) * np.sin(phi), z], -1)
@@ -70,7 +82,7 @@ def _ok(kin, p, R, limits):
     if limits is None:
         return found
     wider = (limits[:, 0] <= kin.limits[:, 0]).all() and (limits[:, 1] >= kin.limits[:, 1]).all()
-    rest = ~found if wider else np.ones(found.shape, bool)   # wider limits keep every ok
+    rest = ~found if wider else np.ones(found.shape, bool)  # wider limits keep every ok
     q, p, R = q[rest], p[rest], R[rest]
     L, l2, ln = kin.lengths, kin.lengths["l2"], kin.lengths["l3"] + kin.lengths["l4"]
     c = p - L["l5"] * R[..., :, 1] - [0.0, 0.0, L["lb"] + L["l1"]]
@@ -111,10 +123,10 @@ def _classify(kin, points, Rs, dexterous, limits, tick, witnesses=False):
         tick(ok.size)
     start, size = 0, 8
     while start < len(Rs) and alive.any():
-        chunk, idx = Rs[start:start + size], np.flatnonzero(alive)
+        chunk, idx = Rs[start : start + size], np.flatnonzero(alive)
         per = max(1, _BATCH // len(chunk))
         for b in range(0, len(idx), per):
-            sel = idx[b:b + per]
+            sel = idx[b : b + per]
             P = np.repeat(points[sel, None, :], len(chunk), axis=1)
             ok = _ok(kin, P, np.ascontiguousarray(np.broadcast_to(chunk, P.shape + (3,))), limits)
             decided = ~ok.all(-1) if dexterous else ok.any(-1)
@@ -152,8 +164,10 @@ def _check_limits(limits, model_limits, wrist_tolerance):
     if limits is not None:
         limits = as_array("limits", limits, (6, 2), "joint limits (lower, upper) [rad]")
         if (limits[:, 0] > limits[:, 1]).any():
-            raise InputError(f"limits must be finite (lower, upper) rows in radians, shape "
-                             f"(6, 2); got {limits.tolist()!r}.")
+            raise InputError(
+                f"limits must be finite (lower, upper) rows in radians, shape "
+                f"(6, 2); got {limits.tolist()!r}."
+            )
     if wrist_tolerance:
         limits = (model_limits if limits is None else limits).copy()
         limits[4] = min(limits[4, 0], 0.0), max(limits[4, 1], 0.0)
@@ -163,13 +177,13 @@ def _check_limits(limits, model_limits, wrist_tolerance):
 def _refine(classify, shape, stride):
     """Classify a (nz, nr) grid whose sides are multiples of ``stride`` plus one."""
     val = np.zeros(shape, bool)
-    iz, ir = np.mgrid[0:shape[0]:stride, 0:shape[1]:stride]
+    iz, ir = np.mgrid[0 : shape[0] : stride, 0 : shape[1] : stride]
     val[::stride, ::stride] = classify(iz.ravel(), ir.ravel()).reshape(iz.shape)
     while stride > 1:
         G, half = val[::stride, ::stride], stride // 2
         corners = np.stack([G[:-1, :-1], G[1:, :-1], G[:-1, 1:], G[1:, 1:]])
         mixed, value = corners.any(0) & ~corners.all(0), corners[0]
-        sub = val[::half, ::half]                    # a view: writes go into val
+        sub = val[::half, ::half]  # a view: writes go into val
         need, fill, new = (np.full(sub.shape, v) for v in (False, False, True))
         for a in range(3):
             for b in range(3):
@@ -185,9 +199,17 @@ def _refine(classify, shape, stride):
     return val
 
 
-def cross_section(resolution: float = 0.005, n_orientations: int = 1000, limits=None,
-                  model=None, z_min: float = 0.0, coarse: float = 0.016, witnesses: bool = True,
-                  wrist_tolerance: bool = False, progress: bool = True) -> CrossSection:
+def cross_section(
+    resolution: float = 0.005,
+    n_orientations: int = 1000,
+    limits=None,
+    model=None,
+    z_min: float = 0.0,
+    coarse: float = 0.016,
+    witnesses: bool = True,
+    wrist_tolerance: bool = False,
+    progress: bool = True,
+) -> CrossSection:
     """Reachable and dexterous workspace over the quarter cross-section (report figure 5).
 
     Args:
@@ -207,22 +229,22 @@ def cross_section(resolution: float = 0.005, n_orientations: int = 1000, limits=
     from tqdm.auto import tqdm
 
     if not (isinstance(resolution, (int, float)) and 0.0005 <= resolution <= 0.1):
-        raise InputError(f"resolution must be a grid spacing in metres in [0.0005, 0.1], got "
-                         f"{resolution!r} (0.002 is 2 mm).")
+        raise InputError(
+            f"resolution must be a grid spacing in metres in [0.0005, 0.1], got "
+            f"{resolution!r} (0.002 is 2 mm)."
+        )
     kin = kinematics_for(model)
     L, shoulder = kin.lengths, kin.lengths["lb"] + kin.lengths["l1"]
     limits = _check_limits(limits, kin.limits, wrist_tolerance)
     z_min = as_number("z_min", z_min, "a height above the shoulder [m]")
     coarse = as_number("coarse", coarse, "a grid spacing [m]", 0.0, 1.0)
-    reach = L["l2"] + L["l3"] + L["l4"] + L["l5"]                 # [m] tool reach from the shoulder
+    reach = L["l2"] + L["l3"] + L["l4"] + L["l5"]  # [m] tool reach from the shoulder
     if not -shoulder - 1e-12 <= z_min <= 0.0:
-        raise InputError(f"z_min must be in [-(lb + l1), 0] = [{-shoulder:.4f}, 0] m, "
-                         f"got {z_min!r}.")
+        raise InputError(f"z_min must be in [-(lb + l1), 0] = [{-shoulder:.4f}, 0] m, got {z_min!r}.")
     stride = 2 ** max(0, round(math.log2(max(coarse / resolution, 1.0))))
     nr = int(math.ceil(reach / resolution / stride)) * stride + 1
     nz = int(math.ceil((reach - z_min) / resolution / stride)) * stride + 1
-    r, z, Rs = np.arange(nr) * resolution, z_min + np.arange(nz) * resolution, \
-        orientations(n_orientations)
+    r, z, Rs = np.arange(nr) * resolution, z_min + np.arange(nz) * resolution, orientations(n_orientations)
     bar, solved = tqdm(unit="pose", unit_scale=True, desc="workspace", disable=not progress), [0]
 
     def tick(k):
@@ -238,13 +260,22 @@ def cross_section(resolution: float = 0.005, n_orientations: int = 1000, limits=
         return out
 
     t0 = time.perf_counter()
-    dex = _refine(lambda iz, ir: _classify(kin, points(iz, ir), Rs, True, limits, tick, witnesses),
-                  (nz, nr), stride)
+    dex = _refine(
+        lambda iz, ir: _classify(kin, points(iz, ir), Rs, True, limits, tick, witnesses), (nz, nr), stride
+    )
     rch = _refine(reachable, (nz, nr), stride) | dex
     bar.close()
-    return CrossSection(r=r, z=z, reachable=rch, dexterous=dex, resolution=float(resolution),
-                        n_orientations=len(Rs), seconds=time.perf_counter() - t0, poses=solved[0],
-                        limits=kin.limits.copy() if limits is None else limits)
+    return CrossSection(
+        r=r,
+        z=z,
+        reachable=rch,
+        dexterous=dex,
+        resolution=float(resolution),
+        n_orientations=len(Rs),
+        seconds=time.perf_counter() - t0,
+        poses=solved[0],
+        limits=kin.limits.copy() if limits is None else limits,
+    )
 
 
 @dataclasses.dataclass(frozen=True)
@@ -261,8 +292,9 @@ class Shell:
 
 def _check_section(section) -> None:
     if not isinstance(section, CrossSection):
-        raise InputError(f"section must be a CrossSection (from cross_section), got "
-                         f"{type(section).__name__}.")
+        raise InputError(
+            f"section must be a CrossSection (from cross_section), got {type(section).__name__}."
+        )
 
 
 def shell_of(section: CrossSection) -> Shell:
@@ -270,10 +302,10 @@ def shell_of(section: CrossSection) -> Shell:
     _check_section(section)
     d = section.distance
     bad, good = np.sort(d[~section.dexterous]), np.sort(d[section.dexterous])
-    good = good[~np.isin(good, bad)]                   # a tie with a non-dexterous point is out
+    good = good[~np.isin(good, bad)]  # a tie with a non-dexterous point is out
     if len(good) == 0:
         return Shell(0.0, 0.0, 0.0, section.resolution)
-    gap = np.searchsorted(bad, good)                   # which gap between bad distances
+    gap = np.searchsorted(bad, good)  # which gap between bad distances
     first = np.flatnonzero(np.r_[True, gap[1:] != gap[:-1]])
     last = np.r_[first[1:] - 1, len(good) - 1]
     k = int(np.argmax(good[last] - good[first]))
@@ -292,8 +324,14 @@ def analytic_shell(model=None) -> Shell:
     return Shell(inner, outer, outer - inner, 0.0)
 
 
-def dexterous_shell(resolution: float = 0.005, n_orientations: int = 1000, model=None,
-                    limits=None, wrist_tolerance: bool = True, progress: bool = False):
+def dexterous_shell(
+    resolution: float = 0.005,
+    n_orientations: int = 1000,
+    model=None,
+    limits=None,
+    wrist_tolerance: bool = True,
+    progress: bool = False,
+):
     """Radii ``(inner, outer)`` [m] from the shoulder between which every orientation is
     reachable inside the joint limits (report 4.3.6; the public contract).
 
@@ -302,17 +340,32 @@ def dexterous_shell(resolution: float = 0.005, n_orientations: int = 1000, model
     counts them reached to within that 1.6 deg (``cross_section``); ``False`` is the strict
     answer. Thickness: ``outer - inner``.
     """
-    shell = shell_of(cross_section(resolution, n_orientations, limits, model,
-                                   wrist_tolerance=wrist_tolerance, progress=progress))
+    shell = shell_of(
+        cross_section(
+            resolution, n_orientations, limits, model, wrist_tolerance=wrist_tolerance, progress=progress
+        )
+    )
     return shell.inner, shell.outer
 
 
-_BOUNDS = (("q2 lower", 1, 0), ("q2 upper", 1, 1), ("q3 lower", 2, 0), ("q3 upper", 2, 1),
-           ("q5 lower", 4, 0), ("q5 upper", 4, 1))
+_BOUNDS = (
+    ("q2 lower", 1, 0),
+    ("q2 upper", 1, 1),
+    ("q3 lower", 2, 0),
+    ("q3 upper", 2, 1),
+    ("q5 lower", 4, 0),
+    ("q5 upper", 4, 1),
+)
 
 
-def limit_study(resolution: float = 0.01, n_orientations: int = 1000, move: float = 0.0349,
-                model=None, wrist_tolerance: bool = True, progress: bool = False) -> dict:
+def limit_study(
+    resolution: float = 0.01,
+    n_orientations: int = 1000,
+    move: float = 0.0349,
+    model=None,
+    wrist_tolerance: bool = True,
+    progress: bool = False,
+) -> dict:
     """The shell with each limit of joints 2, 3, 5 (4.3.6.a) relaxed and tightened in turn by
     ``move`` [rad] (default 2 deg): ``{"model": Shell, (name, "relaxed" | "tightened"): Shell,
     "none": Shell}`` ("none": no joint limits, reach alone). A limit bounds the inner (outer)
@@ -321,12 +374,16 @@ def limit_study(resolution: float = 0.01, n_orientations: int = 1000, move: floa
     move = as_number("move", move, "a limit move [rad]", 0.0, math.pi)
 
     def shell(lim):
-        return shell_of(cross_section(resolution, n_orientations, lim, model,
-                                      wrist_tolerance=wrist_tolerance, progress=progress))
+        return shell_of(
+            cross_section(
+                resolution, n_orientations, lim, model, wrist_tolerance=wrist_tolerance, progress=progress
+            )
+        )
 
     out: dict = {"model": shell(None)}
-    for (name, j, side), (how, sign) in ((b, m) for b in _BOUNDS
-                                         for m in (("relaxed", 1.0), ("tightened", -1.0))):
+    for (name, j, side), (how, sign) in (
+        (b, m) for b in _BOUNDS for m in (("relaxed", 1.0), ("tightened", -1.0))
+    ):
         lim = base.copy()
         lim[j, side] += sign * move * (1 if side else -1)
         if lim[j, 0] <= lim[j, 1] and lim[j, 1] - lim[j, 0] <= 2 * math.pi:
@@ -339,13 +396,13 @@ def bounding_limits(study: dict, tol: float = 1e-4) -> dict:
     """From ``limit_study``: ``{"inner": [...], "outer": [...]}``, the limits whose move
     shifted that radius by more than ``tol`` [m]."""
     if not isinstance(study, dict) or not isinstance(study.get("model"), Shell):
-        raise InputError(f"bounding_limits takes the dict limit_study returns, got "
-                         f"{type(study).__name__}.")
+        raise InputError(f"bounding_limits takes the dict limit_study returns, got {type(study).__name__}.")
     tol = as_number("tol", tol, "a radius change [m]", 0.0, 1.0)
     ref, keys = study["model"], [k for k in study if isinstance(k, tuple)]
-    return {side: sorted({k[0] for k in keys
-                          if abs(getattr(study[k], side) - getattr(ref, side)) > tol})
-            for side in ("inner", "outer")}
+    return {
+        side: sorted({k[0] for k in keys if abs(getattr(study[k], side) - getattr(ref, side)) > tol})
+        for side in ("inner", "outer")
+    }
 
 
 def plot_cross_section(section: CrossSection, shell: Shell | None = None, ax=None):
@@ -354,22 +411,37 @@ def plot_cross_section(section: CrossSection, shell: Shell | None = None, ax=Non
 
     ax = ax or plt.subplots(figsize=(6, 6))[1]
     h, mm = section.resolution / 2, 1e3
-    extent = ((section.r[0] - h) * mm, (section.r[-1] + h) * mm, (section.z[0] - h) * mm,
-              (section.z[-1] + h) * mm)
-    ax.imshow(section.reachable.astype(float) + section.dexterous, origin="lower",
-              extent=extent, cmap="Blues", vmin=0, vmax=2.2)
+    extent = (
+        (section.r[0] - h) * mm,
+        (section.r[-1] + h) * mm,
+        (section.z[0] - h) * mm,
+        (section.z[-1] + h) * mm,
+    )
+    ax.imshow(
+        section.reachable.astype(float) + section.dexterous,
+        origin="lower",
+        extent=extent,
+        cmap="Blues",
+        vmin=0,
+        vmax=2.2,
+    )
     shell = shell or shell_of(section)
     t = np.linspace(0 if section.z[0] >= 0 else -np.pi / 2, np.pi / 2, 200)
     for radius, style in ((shell.inner, "k--"), (shell.outer, "k-")):
         ax.plot(radius * mm * np.cos(t), radius * mm * np.sin(t), style, lw=1)
-    ax.set(xlabel="distance from the base axis r [mm]", ylabel="height above the shoulder z [mm]",
-           aspect="equal", title=f"dexterous shell {shell.inner * mm:.0f}-"
-           f"{shell.outer * mm:.0f} mm ({shell.thickness * mm:.0f} mm thick)")
+    ax.set(
+        xlabel="distance from the base axis r [mm]",
+        ylabel="height above the shoulder z [mm]",
+        aspect="equal",
+        title=f"dexterous shell {shell.inner * mm:.0f}-"
+        f"{shell.outer * mm:.0f} mm ({shell.thickness * mm:.0f} mm thick)",
+    )
     return ax
 
 
-def point_cloud(section: CrossSection, which: str = "dexterous", spacing: float = 0.02,
-                model=None) -> np.ndarray:
+def point_cloud(
+    section: CrossSection, which: str = "dexterous", spacing: float = 0.02, model=None
+) -> np.ndarray:
     """The region swept about the base axis as points (n, 3) [m], about ``spacing`` [m] apart,
     for ``viz.Viewer().points("workspace", point_cloud(section))``."""
     _check_section(section)

@@ -13,10 +13,30 @@ from hypothesis.extra import numpy as hnp
 import meiosis_lab as ml
 
 SPECIAL = [np.nan, np.inf, -np.inf, 1e300, -1e300, 1e-300, 0.0, -0.0, 1e9, 1e10]
-numbers = st.one_of(st.sampled_from(SPECIAL), st.floats(-10, 10), st.floats(-1e4, 1e4),
-                    st.floats(allow_nan=True, allow_infinity=True))
-SHAPES = [(), (0,), (1,), (2,), (3,), (6,), (3, 3), (2, 3), (2, 6), (6, 2), (0, 6), (2, 3, 3),
-          (0, 3, 3), (4, 3), (2, 2, 6), (1, 6, 2)]
+numbers = st.one_of(
+    st.sampled_from(SPECIAL),
+    st.floats(-10, 10),
+    st.floats(-1e4, 1e4),
+    st.floats(allow_nan=True, allow_infinity=True),
+)
+SHAPES = [
+    (),
+    (0,),
+    (1,),
+    (2,),
+    (3,),
+    (6,),
+    (3, 3),
+    (2, 3),
+    (2, 6),
+    (6, 2),
+    (0, 6),
+    (2, 3, 3),
+    (0, 3, 3),
+    (4, 3),
+    (2, 2, 6),
+    (1, 6, 2),
+]
 DTYPES = [np.float64, np.float32, np.int64, np.complex128, np.bool_, np.uint8]
 
 
@@ -26,21 +46,29 @@ def _cast(array, dtype):
         return array.astype(dtype)
 
 
-arrays = st.builds(_cast, hnp.arrays(np.float64, st.sampled_from(SHAPES), elements=numbers),
-                   st.sampled_from(DTYPES))
+arrays = st.builds(
+    _cast, hnp.arrays(np.float64, st.sampled_from(SHAPES), elements=numbers), st.sampled_from(DTYPES)
+)
 LIMITS = ml.load_model().limits
 joint_angles = hnp.arrays(np.float64, 6, elements=st.floats(0, 1)).map(
-    lambda u: LIMITS[:, 0] + u * (LIMITS[:, 1] - LIMITS[:, 0]))
+    lambda u: LIMITS[:, 0] + u * (LIMITS[:, 1] - LIMITS[:, 0])
+)
 rotations = st.tuples(*[st.floats(-np.pi, np.pi)] * 3).map(lambda a: ml.rpy_to_matrix(*a))
 points = hnp.arrays(np.float64, 3, elements=st.floats(-0.6, 0.8))
 values = st.one_of(
     arrays,
-    arrays.map(lambda a: a.tolist()),                                   # nested lists
-    st.lists(st.lists(numbers, max_size=4), min_size=1, max_size=4),    # ragged lists
-    numbers, st.integers(-3, 3000), st.sampled_from([10**12, -1, True, None]),
-    st.complex_numbers(max_magnitude=10), st.text(max_size=6),
+    arrays.map(lambda a: a.tolist()),  # nested lists
+    st.lists(st.lists(numbers, max_size=4), min_size=1, max_size=4),  # ragged lists
+    numbers,
+    st.integers(-3, 3000),
+    st.sampled_from([10**12, -1, True, None]),
+    st.complex_numbers(max_magnitude=10),
+    st.text(max_size=6),
     st.sampled_from(["down", "toward", "marker_tip", "dexterous", "1.5", "nan"]),
-    joint_angles, rotations, points, points.map(lambda p: p * 1e3),
+    joint_angles,
+    rotations,
+    points,
+    points.map(lambda p: p * 1e3),
 )
 
 

@@ -15,8 +15,7 @@ from __future__ import annotations
 
 from dynamixel_sdk import PortHandler
 
-from meiosis_lab.hardware.driver.protocol import (BROADCAST_ID, Instruction, PacketReader,
-                                                  sync_write_blocks)
+from meiosis_lab.hardware.driver.protocol import BROADCAST_ID, Instruction, PacketReader, sync_write_blocks
 
 __all__ = ["LoopbackHandler"]
 

@@ -25,20 +25,31 @@ import meiosis_lab as ml
 from meiosis_lab import checks, errors
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
-SOURCES = sorted((ROOT / "notebooks").glob("*.ipynb")) + \
-    sorted((ROOT / "assignments").glob("**/*.ipynb")) + [ROOT / "README.md"]
+SOURCES = (
+    sorted((ROOT / "notebooks").glob("*.ipynb"))
+    + sorted((ROOT / "assignments").glob("**/*.ipynb"))
+    + [ROOT / "README.md"]
+)
 LIMITS = ml.load_model().limits
 HEAVY = ("mujoco", "sympy", "scipy", "meshcat", "matplotlib", "dynamixel_sdk")
 
 
 def test_a_fresh_interpreter_reaches_every_name_and_dir_lists_them():
-    code = ("import sys, meiosis_lab as ml\n"
-            f"heavy = [m for m in {HEAVY!r} if m in sys.modules]\n"
-            "missing = [n for n in ml.__all__ if getattr(ml, n, None) is None]\n"
-            "unlisted = sorted(set(ml.__all__) - set(dir(ml)))\n"
-            "print(heavy, missing, unlisted)\n")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         cwd=ROOT, check=True, env={"MUJOCO_GL": "egl", "PATH": ""}).stdout
+    code = (
+        "import sys, meiosis_lab as ml\n"
+        f"heavy = [m for m in {HEAVY!r} if m in sys.modules]\n"
+        "missing = [n for n in ml.__all__ if getattr(ml, n, None) is None]\n"
+        "unlisted = sorted(set(ml.__all__) - set(dir(ml)))\n"
+        "print(heavy, missing, unlisted)\n"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        check=True,
+        env={"MUJOCO_GL": "egl", "PATH": ""},
+    ).stdout
     assert out.split() == ["[]", "[]", "[]"], out
 
 
@@ -83,8 +94,12 @@ def _uses(code: str):
             if not parts:
                 ok = name in ml.API
             else:
-                ok = parts[0] in ml.API and ml.API[parts[0]][1] is None and \
-                    not any(p.startswith("_") for p in parts) and _public(".".join(parts), name)
+                ok = (
+                    parts[0] in ml.API
+                    and ml.API[parts[0]][1] is None
+                    and not any(p.startswith("_") for p in parts)
+                    and _public(".".join(parts), name)
+                )
             yield f"from meiosis_lab{module} import {name}", ok
     for module in re.findall(r"^\s*import meiosis_lab\.(\w+)", code, re.M):
         yield f"import meiosis_lab.{module}", module in ml.API
@@ -97,13 +112,19 @@ def test_labs_and_readme_use_only_names_of_the_table(path):
 
 
 def test_the_usage_collector_catches_private_and_unlisted_names():
-    code = ("from meiosis_lab.kinematics import _one_pose\nml.dynamics_for(model)\n"
-            "from meiosis_lab import fk, nothing\nml.viz.Viewer()\nimport meiosis_lab.codegen\n")
+    code = (
+        "from meiosis_lab.kinematics import _one_pose\nml.dynamics_for(model)\n"
+        "from meiosis_lab import fk, nothing\nml.viz.Viewer()\nimport meiosis_lab.codegen\n"
+    )
     verdict = dict(_uses(code))
-    assert verdict == {"ml.dynamics_for": False, "ml.viz.Viewer": True,
-                       "from meiosis_lab.kinematics import _one_pose": False,
-                       "from meiosis_lab import fk": True, "from meiosis_lab import nothing": False,
-                       "import meiosis_lab.codegen": False}
+    assert verdict == {
+        "ml.dynamics_for": False,
+        "ml.viz.Viewer": True,
+        "from meiosis_lab.kinematics import _one_pose": False,
+        "from meiosis_lab import fk": True,
+        "from meiosis_lab import nothing": False,
+        "import meiosis_lab.codegen": False,
+    }
 
 
 # -- unit slips (issue 17.1) --------------------------------------------------------------------
@@ -142,11 +163,14 @@ def test_angles_inside_the_limits_never_warn(u):
 
 def test_millimetres_typed_as_metres_say_so():
     p_mm, R = np.array([0.0, 300.0, 100.0]), ml.rpy_to_matrix(-np.pi / 2, 0, 0)
-    with pytest.raises(ml.UnreachableError, match="(?i)these look like millimetres: the library "
-                       r"takes metres \(the pose vector takes mm\)"):
+    with pytest.raises(
+        ml.UnreachableError,
+        match="(?i)these look like millimetres: the library "
+        r"takes metres \(the pose vector takes mm\)",
+    ):
         ml.ik(p_mm, R)
     with pytest.warns(ml.MeiosisWarning, match="look like millimetres"):
-        q, ok = ml.ik_batch(p_mm, R)
+        _q, ok = ml.ik_batch(p_mm, R)
     assert not ok.any()
     with pytest.raises(ml.UnreachableError) as info:
         ml.ik(np.array([0.0, 1.0, 0.2]), R)  # metres, just out of reach: no unit hint
@@ -173,8 +197,9 @@ def test_pose_vectors_print_where_the_gripper_points_and_compute_as_arrays():
     np.testing.assert_allclose(v[:3] * 1e-3, [0, 0.3, 0.1])
     batch = ml.pose_to_vector(*ml.fk(np.zeros((4, 6))))
     assert batch.shape == (4, 6) and "pointing" not in repr(batch) and "pointing" in str(batch[0])
-    assert ml.describe_pose(v) == ("tool point at (0, 300, 100) mm, "
-                                   + ml.orientation_words(ml.vector_to_pose(v)[1], at=v[:3]))
+    assert ml.describe_pose(v) == (
+        "tool point at (0, 300, 100) mm, " + ml.orientation_words(ml.vector_to_pose(v)[1], at=v[:3])
+    )
 
 
 def test_named_orientations_are_accepted_wherever_a_pose_vector_is():
@@ -182,8 +207,7 @@ def test_named_orientations_are_accepted_wherever_a_pose_vector_is():
     assert "straight down" in repr(v)
     p, R = ml.vector_to_pose(v)
     for q in ml.ik(p, R):
-        assert ml.orientation_words(ml.fk(q)[1], at=[0, 300, 100]).startswith(
-            "pointing straight down")
+        assert ml.orientation_words(ml.fk(q)[1], at=[0, 300, 100]).startswith("pointing straight down")
     np.testing.assert_allclose(ml.vector_to_pose(list(v))[1], R)
 
 
@@ -199,18 +223,21 @@ def test_simarm_takes_a_named_orientation_and_names_a_degrees_slip():
     assert np.linalg.norm(p - [0, 0.3, 0.1]) < 0.005, p  # measured 2.1 mm
 
 
-@pytest.mark.parametrize("call, message", [
-    (lambda: ml.fk("0, 0, 0, 0, 0, 0"), "q must be joint angles .* got the text"),
-    (lambda: ml.fk([[0] * 6, [0] * 5]), "not a rectangular block"),
-    (lambda: ml.fk(np.zeros(6) + 0j), "complex"),
-    (lambda: ml.eigen_angle(np.eye(3), np.full((3, 3), np.nan)), "R_b .* NaN"),
-    (lambda: ml.ik(np.full(3, 1e300), np.eye(3)), "too large"),
-    (lambda: ml.equations().d(np.full(6, 1e300), np.zeros(6)), "too large"),
-    (lambda: ml.workspace.cross_section(resolution="fine"), "resolution"),
-    (lambda: ml.workspace.cross_section(z_min=np.nan), "z_min"),
-    (lambda: ml.workspace.cross_section(limits=[[0, 1]] * 5), "limits"),
-    (lambda: ml.accuracy.monte_carlo(np.zeros(6), n=10**9), "n must be"),
-])
+@pytest.mark.parametrize(
+    "call, message",
+    [
+        (lambda: ml.fk("0, 0, 0, 0, 0, 0"), "q must be joint angles .* got the text"),
+        (lambda: ml.fk([[0] * 6, [0] * 5]), "not a rectangular block"),
+        (lambda: ml.fk(np.zeros(6) + 0j), "complex"),
+        (lambda: ml.eigen_angle(np.eye(3), np.full((3, 3), np.nan)), "R_b .* NaN"),
+        (lambda: ml.ik(np.full(3, 1e300), np.eye(3)), "too large"),
+        (lambda: ml.equations().d(np.full(6, 1e300), np.zeros(6)), "too large"),
+        (lambda: ml.workspace.cross_section(resolution="fine"), "resolution"),
+        (lambda: ml.workspace.cross_section(z_min=np.nan), "z_min"),
+        (lambda: ml.workspace.cross_section(limits=[[0, 1]] * 5), "limits"),
+        (lambda: ml.accuracy.monte_carlo(np.zeros(6), n=10**9), "n must be"),
+    ],
+)
 def test_bad_input_gets_an_input_error_naming_the_argument(call, message):
     with pytest.raises(ml.InputError, match=message):
         call()

@@ -3,7 +3,8 @@ raises a ``MeiosisError`` (issue 17.3).
 
 The functions come from the API table (``meiosis_lab.API``), so a function added there is fuzzed
 by being listed; the public functions (``__all__``) of the table's modules in ``WALKED_MODULES``
-(every module of the table, and ``ink``) and the methods of ``ml.equations()`` are walked too; what is not called is in ``NOT_FUZZED``, with why.
+(every module of the table, and ``ink``) and the methods of ``ml.equations()`` are walked too; what is
+not called is in ``NOT_FUZZED``, with why.
 Arguments are drawn from random shapes and dtypes and from the values that break code: NaN,
 +-inf, 1e300, empty arrays, strings, nested and ragged lists, complex numbers, booleans, None,
 and well-formed ones (joint angles inside the limits, rotations, points in reach) so that the
@@ -14,7 +15,6 @@ The number of examples run per function is printed at the end (``-s`` shows it) 
 """
 
 import collections
-import importlib
 import inspect
 import re
 import warnings
@@ -30,13 +30,29 @@ from tests.fuzz_values import finite, values
 EXAMPLES = 120  # per function; the whole file runs in about a minute
 # Fewer for the modules walked through their ``__all__`` (many functions, some doing IK per
 # call), fewer still for the two planners that solve IK along a path (~0.1 s a call).
-MODULE_EXAMPLES = {"trajectory": 60, "servo": 60, "writing": 60, "write_sim": 60,
-                   "pick_place": 60, "calibration": 60, "grip": 60, "hardware": 60,
-                   "dynamics": 30, "simulate": 30, "symbolic": 30, "grading": 60, "ink": 60}
-FUNCTION_EXAMPLES = {"writing.plan_writing": 30, "pick_place.plan_pick_place": 30,
-                     # each accepted call derives or generates code (~0.5 s)
-                     "symbolic.jacobian": 10, "dynamics.dynamics_for": 15,
-                     "dynamics.dynamic_numbers": 15}
+MODULE_EXAMPLES = {
+    "trajectory": 60,
+    "servo": 60,
+    "writing": 60,
+    "write_sim": 60,
+    "pick_place": 60,
+    "calibration": 60,
+    "grip": 60,
+    "hardware": 60,
+    "dynamics": 30,
+    "simulate": 30,
+    "symbolic": 30,
+    "grading": 60,
+    "ink": 60,
+}
+FUNCTION_EXAMPLES = {
+    "writing.plan_writing": 30,
+    "pick_place.plan_pick_place": 30,
+    # each accepted call derives or generates code (~0.5 s)
+    "symbolic.jacobian": 10,
+    "dynamics.dynamics_for": 15,
+    "dynamics.dynamic_numbers": 15,
+}
 
 # Functions of the table (or of its pure modules) the fuzzer does not call, and why.
 NOT_FUZZED = {
@@ -46,20 +62,34 @@ NOT_FUZZED = {
     "workspace.limit_study": "calls cross_section 14 times",
     "workspace.plot_cross_section": "draws with matplotlib",
     "write_sim.simulate_writing": "runs a live MuJoCo simulation for seconds "
-                                  "(tests/test_write_sim.py tests its bad input)",
+    "(tests/test_write_sim.py tests its bad input)",
     "hardware.emulate": "serves an emulated bus until SIGTERM (its bad config: "
-                        "test_the_functions_not_fuzzed_check_their_arguments)",
+    "test_the_functions_not_fuzzed_check_their_arguments)",
     "hardware.scan": "opens the serial port it names (its bad input, before the port opens: "
-                     "tests/test_hardware_inputs.py)",
+    "tests/test_hardware_inputs.py)",
     "symbolic.ik_program": "derives and generates the IK program, seconds a call (its bad "
-                           "input: test_the_functions_not_fuzzed_check_their_arguments)",
+    "input: test_the_functions_not_fuzzed_check_their_arguments)",
     "viz.teach": "starts a meshcat server a call (Teach's methods: test_api_fuzz_methods.py)",
 }
-WALKED_MODULES = ("accuracy", "workspace", "trajectory", "servo", "writing", "write_sim",
-                  "pick_place", "calibration", "grip", "hardware", "dynamics", "simulate",
-                  "symbolic", "grading", "viz", "ink")  # ink: write_sim's, not in the table
-METHODS = ("H", "bias", "d", "G", "potential", "kinetic", "energy", "friction", "inverse",
-           "forward")
+WALKED_MODULES = (
+    "accuracy",
+    "workspace",
+    "trajectory",
+    "servo",
+    "writing",
+    "write_sim",
+    "pick_place",
+    "calibration",
+    "grip",
+    "hardware",
+    "dynamics",
+    "simulate",
+    "symbolic",
+    "grading",
+    "viz",
+    "ink",
+)  # ink: write_sim's, not in the table
+METHODS = ("H", "bias", "d", "G", "potential", "kinetic", "energy", "friction", "inverse", "forward")
 
 
 def _targets() -> dict:
@@ -86,6 +116,8 @@ TARGETS = _targets()
 def test_every_module_of_the_api_table_is_walked():
     modules = {name for name, (_, attribute) in ml.API.items() if attribute is None}
     assert modules and not modules - set(WALKED_MODULES)
+
+
 COUNTS: collections.Counter = collections.Counter()
 
 
@@ -94,8 +126,7 @@ def _parameters(function):
     ``function``."""
     required, optional = [], []
     for p in inspect.signature(function).parameters.values():
-        if p.kind in (p.VAR_POSITIONAL, p.VAR_KEYWORD) or (
-                p.name == "model" and p.default is not p.empty):
+        if p.kind in (p.VAR_POSITIONAL, p.VAR_KEYWORD) or (p.name == "model" and p.default is not p.empty):
             continue
         (required if p.default is p.empty else optional).append(p.name)
     return required, optional
@@ -112,14 +143,14 @@ def test_any_input_gives_finite_values_or_a_kit_error(name):
     function = TARGETS[name]
     required, optional = _parameters(function)
 
-    @settings(max_examples=_examples(name), deadline=None, database=None,
-              suppress_health_check=list(HealthCheck))
-    @given(st.fixed_dictionaries({k: values for k in required},
-                                 optional={k: values for k in optional}))
+    @settings(
+        max_examples=_examples(name), deadline=None, database=None, suppress_health_check=list(HealthCheck)
+    )
+    @given(st.fixed_dictionaries(dict.fromkeys(required, values), optional=dict.fromkeys(optional, values)))
     def run(kwargs):
         COUNTS[name] += 1
         with warnings.catch_warnings():
-            warnings.simplefilter("error")                      # numpy's warnings fail the test
+            warnings.simplefilter("error")  # numpy's warnings fail the test
             warnings.simplefilter("ignore", ml.MeiosisWarning)  # the kit's own are advice
             try:
                 out = function(**kwargs)
@@ -136,21 +167,26 @@ def test_examples_per_function_are_reported():
         pytest.skip("run together with the fuzz tests")
     width = max(map(len, COUNTS))
     lines = [f"{name:<{width}}  {COUNTS[name]}" for name in sorted(COUNTS)]
-    print(f"\nexamples per function ({len(COUNTS)} functions, {sum(COUNTS.values())} calls):\n"
-          + "\n".join(lines))
+    print(
+        f"\nexamples per function ({len(COUNTS)} functions, {sum(COUNTS.values())} calls):\n"
+        + "\n".join(lines)
+    )
     few = {n: c for n, c in COUNTS.items() if c < _examples(n) and any(_parameters(TARGETS[n]))}
     assert not few, few  # (a function without parameters runs once)
 
 
-@pytest.mark.parametrize("call, named", [
-    (lambda: ml.hardware.emulate("ids=1..7"), "config"),
-    (lambda: ml.symbolic.ik_program({"l9": 0.1}), "a key of numbers"),
-    (lambda: ml.symbolic.ik_program({"l1": float("nan")}), "numbers['l1']"),
-    (lambda: ml.symbolic.ik_program(limits=[[0, 1]] * 5), "limits"),
-    (lambda: ml.symbolic.ik_program(tol="tight"), "tol"),
-    (lambda: ml.viz.teach(rate=float("inf")), "rate"),
-    (lambda: ml.viz.teach(arm="SimArm"), "arm"),
-])
+@pytest.mark.parametrize(
+    "call, named",
+    [
+        (lambda: ml.hardware.emulate("ids=1..7"), "config"),
+        (lambda: ml.symbolic.ik_program({"l9": 0.1}), "a key of numbers"),
+        (lambda: ml.symbolic.ik_program({"l1": float("nan")}), "numbers['l1']"),
+        (lambda: ml.symbolic.ik_program(limits=[[0, 1]] * 5), "limits"),
+        (lambda: ml.symbolic.ik_program(tol="tight"), "tol"),
+        (lambda: ml.viz.teach(rate=float("inf")), "rate"),
+        (lambda: ml.viz.teach(arm="SimArm"), "arm"),
+    ],
+)
 def test_the_functions_not_fuzzed_check_their_arguments(call, named):
     with pytest.raises(ml.InputError, match=rf"^{re.escape(named)} must be"):
         call()

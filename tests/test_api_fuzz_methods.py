@@ -26,7 +26,6 @@ import sys
 import time
 import warnings
 
-import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -36,16 +35,20 @@ from meiosis_lab.errors import InputError, JointLimitError, MeiosisError
 from tests.fuzz_values import finite, values
 
 EXAMPLES = 20  # per method
-METHOD_EXAMPLES = {"Viewer.static_html": 5, "Viewer.export_html": 10, "Viewer.animate": 15,
-                   "Teach.replay": 15}
+METHOD_EXAMPLES = {
+    "Viewer.static_html": 5,
+    "Viewer.export_html": 10,
+    "Viewer.animate": 15,
+    "Teach.replay": 15,
+}
 NOT_WALKED = {
     "close": "ends the instance (each class's own tests close it twice)",
     "show": "displays in a notebook (Viewer.iframe, walked, makes its HTML)",
     "Teach.widget": "the ipywidgets panel (tests/test_viz_pendant.py)",
     "Teach.ui": "the ipywidgets panel (tests/test_viz_pendant.py)",
 }
-STEP_BUDGET = 3000     # simulator steps a call may take here (6 s of simulated time)
-PACKET_BUDGET = 4000   # bus packets a call may send here
+STEP_BUDGET = 3000  # simulator steps a call may take here (6 s of simulated time)
+PACKET_BUDGET = 4000  # bus packets a call may send here
 WRITES = {3, 4, 5, 6, 0x83}  # WRITE, REG_WRITE, ACTION, RESET, SYNC_WRITE
 COUNTS: collections.Counter = collections.Counter()
 RAN_LONG: collections.Counter = collections.Counter()
@@ -140,9 +143,15 @@ def instances(tmp_path_factory):
         real = ml.RealArm("loopback", handler=handler, timeout=0.5)
         bus = Bus("loopback", handler=instant_servos())
         viewer = Viewer()
-        made = {"SimArm": sim, "RealArm": real, "ArmModel": ml.load_model(), "Viewer": viewer,
-                "Teach": Teach(viewer=viewer), "Waypoints": Waypoints(),
-                "Calibrator": Calibrator(bus, ml.load_model())}
+        made = {
+            "SimArm": sim,
+            "RealArm": real,
+            "ArmModel": ml.load_model(),
+            "Viewer": viewer,
+            "Teach": Teach(viewer=viewer),
+            "Waypoints": Waypoints(),
+            "Calibrator": Calibrator(bus, ml.load_model()),
+        }
         made["Waypoints"].add(ml.load_model().home, 30.0)
         try:
             yield made
@@ -157,8 +166,15 @@ def _classes() -> dict:
     from meiosis_lab.hardware import Calibrator
     from meiosis_lab.viz import Teach, Viewer, Waypoints
 
-    return {"SimArm": ml.SimArm, "RealArm": ml.RealArm, "ArmModel": ml.ArmModel,
-            "Viewer": Viewer, "Teach": Teach, "Waypoints": Waypoints, "Calibrator": Calibrator}
+    return {
+        "SimArm": ml.SimArm,
+        "RealArm": ml.RealArm,
+        "ArmModel": ml.ArmModel,
+        "Viewer": Viewer,
+        "Teach": Teach,
+        "Waypoints": Waypoints,
+        "Calibrator": Calibrator,
+    }
 
 
 CLASSES = _classes()
@@ -172,8 +188,7 @@ def _members() -> list:
             member = inspect.getattr_static(cls, name)
             if name.startswith("_") or name in NOT_WALKED or f"{cls_name}.{name}" in NOT_WALKED:
                 continue
-            if inspect.isfunction(member) or isinstance(member, (property,
-                                                                 functools.cached_property)):
+            if inspect.isfunction(member) or isinstance(member, (property, functools.cached_property)):
                 out.append((cls_name, name))
     return out
 
@@ -183,9 +198,13 @@ MEMBERS = _members()
 
 def test_every_class_of_the_api_table_is_walked_or_said_why_not():
     walked = {c for c, _ in MEMBERS}
-    classes = [name for name, (_, attribute) in ml.API.items() if attribute is not None
-               and inspect.isclass(getattr(ml, name))
-               and not issubclass(getattr(ml, name), BaseException)]
+    classes = [
+        name
+        for name, (_, attribute) in ml.API.items()
+        if attribute is not None
+        and inspect.isclass(getattr(ml, name))
+        and not issubclass(getattr(ml, name), BaseException)
+    ]
     assert {"SimArm", "RealArm", "ArmModel"} <= set(classes)
     assert not [n for n in classes if n not in walked and n not in ("Arm", "PoseVector")]
 
@@ -223,8 +242,7 @@ def _examples(key: str) -> int:
 
 
 @pytest.mark.parametrize("cls_name, name", MEMBERS, ids=[f"{c}.{n}" for c, n in MEMBERS])
-def test_any_input_gives_finite_values_or_a_kit_error(instances, cls_name, name, tmp_path,
-                                                      monkeypatch):
+def test_any_input_gives_finite_values_or_a_kit_error(instances, cls_name, name, tmp_path, monkeypatch):
     instance = instances[cls_name]
     key = f"{cls_name}.{name}"
     member = inspect.getattr_static(type(instance), name)
@@ -244,10 +262,10 @@ def test_any_input_gives_finite_values_or_a_kit_error(instances, cls_name, name,
     required, optional = _parameters(function)
     sent = getattr(getattr(getattr(instance, "bus", None), "_port", None), "sent", None)
 
-    @settings(max_examples=_examples(key), deadline=None, database=None,
-              suppress_health_check=list(HealthCheck))
-    @given(st.fixed_dictionaries({k: values for k in required},
-                                 optional={k: values for k in optional}))
+    @settings(
+        max_examples=_examples(key), deadline=None, database=None, suppress_health_check=list(HealthCheck)
+    )
+    @given(st.fixed_dictionaries(dict.fromkeys(required, values), optional=dict.fromkeys(optional, values)))
     def run(kwargs):
         COUNTS[key] += 1
         if getattr(instance, "stopped", False):
@@ -256,7 +274,7 @@ def test_any_input_gives_finite_values_or_a_kit_error(instances, cls_name, name,
         before = len(sent) if sent is not None else 0
         disarm = _budget(instance)
         with virtual_time(), warnings.catch_warnings():
-            warnings.simplefilter("error")                      # numpy's warnings fail the test
+            warnings.simplefilter("error")  # numpy's warnings fail the test
             warnings.simplefilter("ignore", ml.MeiosisWarning)  # the kit's own are advice
             try:
                 out = getattr(instance, name)(**kwargs)
@@ -269,8 +287,9 @@ def test_any_input_gives_finite_values_or_a_kit_error(instances, cls_name, name,
                     if isinstance(exc, InputError) and not isinstance(exc, JointLimitError):
                         assert not new, f"{key}({kwargs!r}) sent {len(new)} packets: {exc}"
                     elif isinstance(exc, (InputError, JointLimitError)):
-                        assert not [p for p in new if p[4] in WRITES], \
+                        assert not [p for p in new if p[4] in WRITES], (
                             f"{key}({kwargs!r}) was refused ({exc}) after writing"
+                        )
                 return
             finally:
                 disarm()
@@ -284,10 +303,14 @@ def test_examples_per_method_are_reported():
     if not COUNTS:
         pytest.skip("run together with the fuzz tests")
     width = max(map(len, COUNTS))
-    lines = [f"{k:<{width}}  {COUNTS[k]}" + (f"  ({RAN_LONG[k]} ran long)" if RAN_LONG[k] else "")
-             for k in sorted(COUNTS)]
-    print(f"\nexamples per method ({len(COUNTS)} methods and properties, "
-          f"{sum(COUNTS.values())} calls):\n" + "\n".join(lines))
+    lines = [
+        f"{k:<{width}}  {COUNTS[k]}" + (f"  ({RAN_LONG[k]} ran long)" if RAN_LONG[k] else "")
+        for k in sorted(COUNTS)
+    ]
+    print(
+        f"\nexamples per method ({len(COUNTS)} methods and properties, "
+        f"{sum(COUNTS.values())} calls):\n" + "\n".join(lines)
+    )
     few = {}
     for key, count in COUNTS.items():
         cls_name, name = key.split(".")
@@ -296,4 +319,3 @@ def test_examples_per_method_are_reported():
             if any(_parameters(getattr(CLASSES[cls_name], name))) and count < _examples(key):
                 few[key] = count
     assert not few, few
-

@@ -55,8 +55,9 @@ def test_no_module_imports_from_a_layer_above_its_own():
             continue  # the public API names everything
         for other in imported_tops(path) - {top}:
             if other in table and table[other] > table[top]:
-                wrong.append(f"{path.relative_to(ROOT)} (layer {table[top]}) imports {other} "
-                             f"(layer {table[other]})")
+                wrong.append(
+                    f"{path.relative_to(ROOT)} (layer {table[top]}) imports {other} (layer {table[other]})"
+                )
     assert not wrong, "imports against the layers of docs/architecture.md:\n" + "\n".join(wrong)
 
 

@@ -12,8 +12,7 @@ import pytest
 
 import meiosis_lab as ml
 from meiosis_lab import calibration as kc
-from meiosis_lab.hardware import EmulatedBus, RealArm, ServoMounting
-from meiosis_lab.hardware import save_calibration
+from meiosis_lab.hardware import EmulatedBus, RealArm, ServoMounting, save_calibration
 from meiosis_lab.hardware.driver.servo_mounting import SERVOS
 from meiosis_lab.model import default_model
 from meiosis_lab.sim import SimArm
@@ -21,8 +20,12 @@ from meiosis_lab.sim import SimArm
 MODEL = default_model()
 TIP = float(MODEL.marker_tip[1])
 ERRORS = np.radians([1.0, -1.5, 1.2, -0.8, 1.0, 0.6])  # the simulated servos' zero errors
-TRUE_LENGTHS = {**MODEL.lengths, "l1": MODEL.lengths["l1"] + 0.002,
-                "l2": MODEL.lengths["l2"] + 0.004, "l3": MODEL.lengths["l3"] - 0.003}
+TRUE_LENGTHS = {
+    **MODEL.lengths,
+    "l1": MODEL.lengths["l1"] + 0.002,
+    "l2": MODEL.lengths["l2"] + 0.004,
+    "l3": MODEL.lengths["l3"] - 0.003,
+}
 TARGET_Q = np.radians([25, 75, -95, 20, -55, 15])
 
 
@@ -36,8 +39,7 @@ def true_model():
 
 
 def built_arm(true_model, **options):
-    return SimArm(scene=False, model=true_model, zero_errors=ERRORS, settle=2.0, record=False,
-                  **options)
+    return SimArm(scene=False, model=true_model, zero_errors=ERRORS, settle=2.0, record=False, **options)
 
 
 def tool_pose(sim):
@@ -121,8 +123,9 @@ def misreporting_bus(tmp_path_factory):
     default = ServoMounting.default(MODEL)
     mounted = default
     for joint, name, dq in zip(default.joints(MODEL), SERVOS, OFFSETS):
-        mounted = mounted.replace(name, offset=round(
-            joint.offset - joint.direction * joint.reduction * dq / joint.resolution, 3))
+        mounted = mounted.replace(
+            name, offset=round(joint.offset - joint.direction * joint.reduction * dq / joint.resolution, 3)
+        )
     path = save_calibration(mounted, tmp_path_factory.mktemp("mount") / "mounted.toml")
     with EmulatedBus(calibration=path) as emu:
         yield emu
@@ -130,8 +133,7 @@ def misreporting_bus(tmp_path_factory):
 
 def test_realarm_applies_the_offsets_at_its_boundary(misreporting_bus):
     emu = misreporting_bus
-    tick = np.array([j.resolution / j.reduction for j in ServoMounting.default(MODEL).joints(
-        MODEL)[:6]])
+    tick = np.array([j.resolution / j.reduction for j in ServoMounting.default(MODEL).joints(MODEL)[:6]])
     cal = kc.Calibration(OFFSETS, {**MODEL.lengths, "l2": MODEL.lengths["l2"] + 0.006}, TIP)
     with RealArm(emu.port) as plain:
         plain.move_joints(TARGET_Q)

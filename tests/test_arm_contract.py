@@ -65,19 +65,21 @@ def test_one_unit_for_speed(arm):
     np.testing.assert_allclose(arm.path_bounds()[1], expected, rtol=1e-12)
 
 
-@pytest.mark.parametrize("case, error, match", [
-    ("gripper", ml.JointLimitError, r"gripper width 90.0 mm is outside its range"),
-    ("limits", ml.JointLimitError, r"joint 3|joint3"),
-    ("too short", ml.SpeedLimitError, r"too short: joint ?1 would need"),
-    ("out of reach", ml.UnreachableError, r"."),
-    ("cannot hold", ml.TorqueLimitError, r"joint2 would need \d\.\d\d N m to hold this pose"),
-])
+@pytest.mark.parametrize(
+    "case, error, match",
+    [
+        ("gripper", ml.JointLimitError, r"gripper width 90.0 mm is outside its range"),
+        ("limits", ml.JointLimitError, r"joint 3|joint3"),
+        ("too short", ml.SpeedLimitError, r"too short: joint ?1 would need"),
+        ("out of reach", ml.UnreachableError, r"."),
+        ("cannot hold", ml.TorqueLimitError, r"joint2 would need \d\.\d\d N m to hold this pose"),
+    ],
+)
 def test_the_same_refusals_before_anything_moves(arm, case, error, match):
     calls = {
         "gripper": lambda: arm.grip(90.0),
         "limits": lambda: arm.move_joints(np.radians([0, 60, -10, 0, -50, 0])),
-        "too short": lambda: arm.move_joints(arm.goal + np.radians([90, 0, 0, 0, 0, 0]),
-                                             duration=0.1),
+        "too short": lambda: arm.move_joints(arm.goal + np.radians([90, 0, 0, 0, 0, 0]), duration=0.1),
         "out of reach": lambda: arm.move_to([0, 900, 200, -90, 0, 0]),
         "cannot hold": lambda: arm.move_joints(np.radians([0, 12, -20, 0, -90, 0])),
     }

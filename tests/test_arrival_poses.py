@@ -12,7 +12,7 @@ import pytest
 import meiosis_lab as ml
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "benchmarks"))
-import arrival_poses  # noqa: E402
+import arrival_poses
 
 
 @pytest.fixture(scope="module")

@@ -54,8 +54,7 @@ def test_every_request_after_a_stall_gets_its_own_answer(emu):
             with pytest.raises(NoReplyError):
                 bus.read(servo_id, CT.PRESENT_POSITION)
             bus.retries = 6
-            assert [bus.read(i, CT.ID) for i in [servo_id, *range(1, 8)]] == [
-                servo_id, *range(1, 8)]
+            assert [bus.read(i, CT.ID) for i in [servo_id, *range(1, 8)]] == [servo_id, *range(1, 8)]
             bus.retries = 1
 
 

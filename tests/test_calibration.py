@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from meiosis_lab import calibration as cal, fk
+from meiosis_lab import calibration as cal
+from meiosis_lab import fk
 from meiosis_lab.errors import InputError
 from meiosis_lab.model import LENGTHS
 from tests.conftest import random_q
@@ -16,10 +17,14 @@ NOISE = 1e-4  # [m] 0.1 mm measurement noise
 @pytest.fixture(scope="module")
 def truth(arm):
     """A simulated arm: a model copy with other lengths and joint zero offsets."""
-    lengths = dict(arm.lengths, l2=arm.lengths["l2"] + 0.0020, l3=arm.lengths["l3"] - 0.0015,
-                   l4=arm.lengths["l4"] + 0.0010, l5=arm.lengths["l5"] - 0.0008)
-    true = cal.Calibration(np.radians([0.8, -1.2, 1.5, -0.7, 1.0, 1.3]), lengths,
-                           float(arm.marker_tip[1]))
+    lengths = dict(
+        arm.lengths,
+        l2=arm.lengths["l2"] + 0.0020,
+        l3=arm.lengths["l3"] - 0.0015,
+        l4=arm.lengths["l4"] + 0.0010,
+        l5=arm.lengths["l5"] - 0.0008,
+    )
+    true = cal.Calibration(np.radians([0.8, -1.2, 1.5, -0.7, 1.0, 1.3]), lengths, float(arm.marker_tip[1]))
     return true, cal.apply_calibration(true)
 
 
@@ -30,6 +35,7 @@ def measure(truth, q, rng, rotations=False):
     p = p + rng.normal(0.0, NOISE, p.shape)
     if rotations:
         from meiosis_lab.rotations import rotx, roty, rotz
+
         a = rng.normal(0.0, math.radians(0.1), (3, len(q)))
         R = rotz(a[0]) @ roty(a[1]) @ rotx(a[2]) @ R
     return (p, R) if rotations else p
@@ -45,6 +51,7 @@ def test_chain_and_its_jacobian(arm, rng):
 
     def f(x):
         return cal.tip_chain(q[0] + x[:6], L + x[6:12], arm.marker_tip[1] + x[12])[0]
+
     fd = np.stack([(f(x0 + h * e) - f(x0 - h * e)) / (2 * h) for e in np.eye(13)], -1)
     assert np.abs(fd - J[0]).max() < 1e-8
 
@@ -64,14 +71,14 @@ def test_recovers_offsets_from_points_and_names_what_it_cannot(truth, arm, rng):
     true = truth[0]
     assert c.residual < 2 * NOISE
     assert np.degrees(np.abs(c.offsets[:5] - true.offsets[:5])).max() < 0.05
-    assert any(s.startswith("dq6") for s in c.unidentifiable)      # tip on axis 6
+    assert any(s.startswith("dq6") for s in c.unidentifiable)  # tip on axis 6
     assert "only dlb + dl1 is determined (dlb - dl1 is not)" in c.unidentifiable
     assert "only dl3 + dl4 is determined (dl3 - dl4 is not)" in c.unidentifiable
     assert c.rank == 9
     qt = random_q(arm, rng, 300)
     p, R = fk(qt + true.offsets, tool="marker_tip", model=truth[1])
     check = cal.validate(c, qt, p, R)
-    assert check["max_position"] < 0.5e-3                          # 4.3.3.a: 0.5 mm
+    assert check["max_position"] < 0.5e-3  # 4.3.3.a: 0.5 mm
     before = cal.validate(cal.Calibration(np.zeros(6), dict(arm.lengths), arm.marker_tip[1]), qt, p)
     assert before["max_position"] > 5 * check["max_position"]
     assert np.all(c.std[:5] < math.radians(0.02))
@@ -93,7 +100,7 @@ def test_detects_undeterminable_parameters(truth, arm, rng):
     p = measure(truth, q, rng)
     c = cal.calibrate(q, p, params=("dq1", "dq2", "dq3", "base_yaw"))
     assert c.unidentifiable == ["only dq1 + base_yaw is determined (dq1 - base_yaw is not)"]
-    one = np.repeat(q[:1], 10, axis=0)       # ten dots at one configuration
+    one = np.repeat(q[:1], 10, axis=0)  # ten dots at one configuration
     c = cal.calibrate(one, measure(truth, one, rng), params=cal.PARAMETERS[:6])
     assert c.rank <= 3 and c.unidentifiable
 
@@ -116,7 +123,7 @@ def test_bad_input(tmp_path, arm, rng):
     with pytest.raises(InputError):
         cal.calibrate(q, np.zeros((5, 3)), params=("dq7",))
     with pytest.raises(InputError):
-        cal.calibrate(q[:2], np.zeros((2, 3)))          # 6 equations for 13 parameters
+        cal.calibrate(q[:2], np.zeros((2, 3)))  # 6 equations for 13 parameters
     (tmp_path / "bad.toml").write_text("[offsets]\njoint1 = 0.0\n")
     with pytest.raises(InputError, match=r"joint2|lengths"):
         cal.load(tmp_path / "bad.toml")
@@ -125,7 +132,7 @@ def test_bad_input(tmp_path, arm, rng):
 
 
 def test_bad_arguments_name_what_is_wrong(tmp_path):
-    good = cal.Calibration(np.zeros(6), {n: 0.1 for n in LENGTHS}, 0.05)
+    good = cal.Calibration(np.zeros(6), dict.fromkeys(LENGTHS, 0.1), 0.05)
     q = np.zeros((1, 6))
     for call, message in [
         (lambda: cal.tip_chain(q, [0.1] * 5, 0.05), r"lengths must be link lengths .* \(6,\)"),
@@ -141,7 +148,7 @@ def test_bad_arguments_name_what_is_wrong(tmp_path):
     ]:
         with pytest.raises(InputError, match=message):
             call()
-    bad = cal.Calibration(np.full(6, np.nan), {n: 0.1 for n in LENGTHS}, 0.05)
+    bad = cal.Calibration(np.full(6, np.nan), dict.fromkeys(LENGTHS, 0.1), 0.05)
     with pytest.raises(InputError, match="the calibration's offsets must be six"):
         cal.validate(bad, q, [[0.0, 0.3, 0.1]])
 
@@ -172,13 +179,15 @@ def test_apply_calibration_leaves_no_folder_when_the_interpreter_exits(tmp_path)
     import subprocess
     import sys
 
-    script = ("import numpy as np\nfrom meiosis_lab import calibration as cal\nfrom meiosis_lab.model import default_model\n"
-              "arm = default_model()\n"
-              "keep = cal.apply_calibration(cal.Calibration(np.zeros(6), dict(arm.lengths), "
-              "float(arm.marker_tip[1])))\nprint(keep.path.parent.exists())\n")
+    script = (
+        "import numpy as np\nfrom meiosis_lab import calibration as cal\n"
+        "from meiosis_lab.model import default_model\n"
+        "arm = default_model()\n"
+        "keep = cal.apply_calibration(cal.Calibration(np.zeros(6), dict(arm.lengths), "
+        "float(arm.marker_tip[1])))\nprint(keep.path.parent.exists())\n"
+    )
     env = dict(os.environ, TMPDIR=str(tmp_path))
-    out = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True,
-                         timeout=600)
+    out = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True, timeout=600)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "True"  # it existed while the model lived
     assert _calibrated_folders(tmp_path) == []

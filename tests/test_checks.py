@@ -8,18 +8,21 @@ from meiosis_lab import checks
 from meiosis_lab.errors import InputError
 
 
-@pytest.mark.parametrize("value, got", [
-    ("1, 2, 3", "the text '1, 2, 3'"),
-    ([[1, 2, 3], [4, 5]], "not a rectangular block"),
-    ([1 + 2j, 0, 0], "complex numbers"),
-    ([True, False, True], "True/False"),
-    ([1, 2], "shape (2,)"),
-    ([1, np.nan, 3], "nan at index (1,)"),
-    ([1, 2, -np.inf], "-inf at index (2,)"),
-    ([1, 2, 1e300], "too large to compute"),
-    ([None, 1, 2], "not numbers"),
-    ({"x": 1}, "not numbers"),
-])
+@pytest.mark.parametrize(
+    "value, got",
+    [
+        ("1, 2, 3", "the text '1, 2, 3'"),
+        ([[1, 2, 3], [4, 5]], "not a rectangular block"),
+        ([1 + 2j, 0, 0], "complex numbers"),
+        ([True, False, True], "True/False"),
+        ([1, 2], "shape (2,)"),
+        ([1, np.nan, 3], "nan at index (1,)"),
+        ([1, 2, -np.inf], "-inf at index (2,)"),
+        ([1, 2, 1e300], "too large to compute"),
+        ([None, 1, 2], "not numbers"),
+        ({"x": 1}, "not numbers"),
+    ],
+)
 def test_bad_input_names_the_argument_what_it_got_and_what_it_expects(value, got):
     with pytest.raises(InputError) as info:
         checks.as_array("the tool point p", value, (3,), "a point [m]")
@@ -28,11 +31,14 @@ def test_bad_input_names_the_argument_what_it_got_and_what_it_expects(value, got
     assert got in message, message
 
 
-@pytest.mark.parametrize("shape, good, bad", [
-    ((..., 6), [(6,), (2, 6), (0, 6), (2, 3, 6)], [(), (5,), (6, 2)]),
-    ((None, 3), [(0, 3), (4, 3)], [(3,), (2, 2, 3)]),
-    ((), [()], [(1,), (3,)]),
-])
+@pytest.mark.parametrize(
+    "shape, good, bad",
+    [
+        ((..., 6), [(6,), (2, 6), (0, 6), (2, 3, 6)], [(), (5,), (6, 2)]),
+        ((None, 3), [(0, 3), (4, 3)], [(3,), (2, 2, 3)]),
+        ((), [()], [(1,), (3,)]),
+    ],
+)
 def test_shapes(shape, good, bad):
     for s in good:
         assert checks.as_array("x", np.zeros(s), shape).shape == s
@@ -86,9 +92,17 @@ def test_whole_numbers():
     for good in (3, np.int64(3), 3.0, np.float32(3.0)):
         value = checks.as_integer("id", good, "a servo ID", 0, 253)
         assert value == 3 and type(value) is int
-    for bad, got in ((3.5, "got 3.5"), ("3", "got '3'"), (True, "got True"), (None, "got None"),
-                     (np.nan, "got nan"), (np.inf, "got inf"), ([3], r"got \[3\]"),
-                     (254, r"in \[0, 253\], got 254"), (1e300, r"in \[0, 253\], got 1e\+300")):
+    for bad, got in (
+        (3.5, "got 3.5"),
+        ("3", "got '3'"),
+        (True, "got True"),
+        (None, "got None"),
+        (np.nan, "got nan"),
+        (np.inf, "got inf"),
+        ([3], r"got \[3\]"),
+        (254, r"in \[0, 253\], got 254"),
+        (1e300, r"in \[0, 253\], got 1e\+300"),
+    ):
         with pytest.raises(InputError, match=rf"^id must be a servo ID.*{got}\.$"):
             checks.as_integer("id", bad, "a servo ID", 0, 253)
 
@@ -97,11 +111,16 @@ def test_items_and_callables():
     assert checks.as_items("ids", range(3), 5) == (0, 1, 2)
     assert checks.as_items("ids", (i for i in range(3)), 5) == (0, 1, 2)
     endless = iter(int, 1)  # never ends
-    for bad, got in ((endless, "got more"), (range(10**12), "got 1000000000000"),
-                     ("123", "got '123'"), (7, "got 7"), ({"a": 1}, "got {'a': 1}")):
+    for bad, got in (
+        (endless, "got more"),
+        (range(10**12), "got 1000000000000"),
+        ("123", "got '123'"),
+        (7, "got 7"),
+        ({"a": 1}, "got {'a': 1}"),
+    ):
         with pytest.raises(InputError, match=rf"^ids must be a list.*{got}"):
             checks.as_items("ids", bad, 5)
     assert checks.as_callable("f", print, "a function") is print
     assert checks.as_callable("f", None, "a function", allow_none=True) is None
-    with pytest.raises(InputError, match="^progress must be a function f\\(p\\), got 'print'"):
+    with pytest.raises(InputError, match=r"^progress must be a function f\(p\), got 'print'"):
         checks.as_callable("progress", "print", "a function f(p)")

@@ -3,7 +3,7 @@ import sys
 
 import pytest
 
-from meiosis_lab.cli import build_parser, main
+from meiosis_lab.cli import build_parser
 
 
 def test_help_lists_the_commands():

@@ -17,8 +17,12 @@ import nbformat
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
-LABS = {"00a": "00a_python_and_jupyter", "01a": "01a_angles_and_two_link_arm",
-        "03a": "03a_reaching_a_point", "13a": "13a_challenges"}
+LABS = {
+    "00a": "00a_python_and_jupyter",
+    "01a": "01a_angles_and_two_link_arm",
+    "03a": "03a_reaching_a_point",
+    "13a": "13a_challenges",
+}
 TRACKS = ("core", "going further", "core and going further")
 BADGES = {"core": "core", "going-further": "going further"}
 HINT = re.compile(r"<details><summary>Hint</summary>.+</details>", re.S)
@@ -70,13 +74,16 @@ def key_problems(lab, key) -> list:
     """Exercises of ``lab`` without a worked, asserted answer in ``key``."""
     problems, cells = [], key.cells
     for number in exercises(lab):
-        starts = [i for i, c in enumerate(cells) if c.cell_type == "markdown"
-                  and c.source.startswith(f"**Exercise {number}**")]
+        starts = [
+            i
+            for i, c in enumerate(cells)
+            if c.cell_type == "markdown" and c.source.startswith(f"**Exercise {number}**")
+        ]
         if len(starts) != 1:
             problems.append(f"exercise {number}: {len(starts)} answers in the key, not one")
             continue
         answer = []
-        for cell in cells[starts[0] + 1:]:
+        for cell in cells[starts[0] + 1 :]:
             if cell.cell_type != "code":
                 break
             answer.append(cell.source)
@@ -116,11 +123,14 @@ def test_readme_lists_the_lab_with_its_class_time(lab_id):
 def test_notebooks_are_the_ones_the_sources_build(lab_id):
     """Edit ``instructor/core_labs/lab<id>.py`` and run ``python -m instructor.core_labs.build``."""
     module = importlib.import_module(f"instructor.core_labs.lab{lab_id}")
-    for built, path in ((module.LAB, ROOT / "notebooks" / f"{module.STEM}.ipynb"),
-                        (module.KEY.cells, ROOT / "instructor" / "answer_keys" / f"{module.STEM}.ipynb")):
+    for built, path in (
+        (module.LAB, ROOT / "notebooks" / f"{module.STEM}.ipynb"),
+        (module.KEY.cells, ROOT / "instructor" / "answer_keys" / f"{module.STEM}.ipynb"),
+    ):
         stored = read(path).cells
-        assert [(c.cell_type, c.source, c.metadata.get("tags")) for c in stored] == \
-            [(c.cell_type, c.source, c.metadata.get("tags")) for c in built], path.name
+        assert [(c.cell_type, c.source, c.metadata.get("tags")) for c in stored] == [
+            (c.cell_type, c.source, c.metadata.get("tags")) for c in built
+        ], path.name
 
 
 def test_the_checks_find_broken_labs():
@@ -136,12 +146,22 @@ def test_the_checks_find_broken_labs():
         return lab_problems(copied, "01a")
 
     assert broken(lambda cells: cells[0].metadata.update(tags=[]))
-    assert broken(lambda cells: setattr(cells[0], "source", cells[0].source.replace("**Class time:**", "Time:")))
-    assert broken(lambda cells: setattr(cells[0], "source", cells[0].source.replace("**Track:** core", "**Track:** easy")))
+    assert broken(
+        lambda cells: setattr(cells[0], "source", cells[0].source.replace("**Class time:**", "Time:"))
+    )
+    assert broken(
+        lambda cells: setattr(
+            cells[0], "source", cells[0].source.replace("**Track:** core", "**Track:** easy")
+        )
+    )
     assert broken(lambda cells: cells[sections[0]].metadata.update(tags=[]))
     assert broken(lambda cells: cells[sections[0]].metadata.update(tags=["going-further"]))
-    assert broken(lambda cells: setattr(cells[tasks[0]], "source", cells[tasks[0]].source.split("<details>")[0]))
-    assert broken(lambda cells: setattr(cells[tasks[1]], "source", cells[tasks[1]].source.replace("01a.2", "01a.7")))
+    assert broken(
+        lambda cells: setattr(cells[tasks[0]], "source", cells[tasks[0]].source.split("<details>")[0])
+    )
+    assert broken(
+        lambda cells: setattr(cells[tasks[1]], "source", cells[tasks[1]].source.replace("01a.2", "01a.7"))
+    )
     assert broken(lambda cells: cells[tasks[0]].metadata.update(tags=[]))
     short_key = copy.deepcopy(key)
     short_key.cells = [c for c in short_key.cells if not c.source.startswith("**Exercise 01a.3**")]

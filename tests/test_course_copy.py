@@ -23,8 +23,12 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
 def _course_files():
-    return sorted(p.relative_to(ROOT).as_posix() for part in course.PARTS for p in (ROOT / part).rglob("*")
-                  if p.is_file() and not course._SKIP_PARTS.intersection(p.parts))
+    return sorted(
+        p.relative_to(ROOT).as_posix()
+        for part in course.PARTS
+        for p in (ROOT / part).rglob("*")
+        if p.is_file() and not course._SKIP_PARTS.intersection(p.parts)
+    )
 
 
 def test_first_copy_holds_every_lab_and_assignment(tmp_path):
@@ -93,19 +97,30 @@ def test_the_working_copy_is_outside_gits_view():
 def _live_notebook():
     nb = nbformat.v4.new_notebook()
     nb.metadata["widgets"] = {"application/vnd.jupyter.widget-state+json": {"state": {}}}
-    widget = nbformat.v4.new_output("display_data", data={
-        course.WIDGET_VIEW: {"model_id": "abc", "version_major": 2, "version_minor": 0},
-        "text/plain": "VBox(children=(FloatSlider(...),))"})
-    viewer = nbformat.v4.new_output("display_data", data={
-        "text/html": '<div><iframe src="http://127.0.0.1:7000/viewer" style=""></iframe></div>',
-        "text/plain": "<IPython.core.display.HTML object>"})
-    static = nbformat.v4.new_output("display_data", data={
-        "text/html": '<div><iframe srcdoc="&lt;html&gt;" style=""></iframe></div>'})
+    widget = nbformat.v4.new_output(
+        "display_data",
+        data={
+            course.WIDGET_VIEW: {"model_id": "abc", "version_major": 2, "version_minor": 0},
+            "text/plain": "VBox(children=(FloatSlider(...),))",
+        },
+    )
+    viewer = nbformat.v4.new_output(
+        "display_data",
+        data={
+            "text/html": '<div><iframe src="http://127.0.0.1:7000/viewer" style=""></iframe></div>',
+            "text/plain": "<IPython.core.display.HTML object>",
+        },
+    )
+    static = nbformat.v4.new_output(
+        "display_data", data={"text/html": '<div><iframe srcdoc="&lt;html&gt;" style=""></iframe></div>'}
+    )
     text = nbformat.v4.new_output("stream", name="stdout", text="q1 = 30.0 deg\n")
-    nb.cells = [nbformat.v4.new_code_cell("teach()", outputs=[text, widget]),
-                nbformat.v4.new_code_cell("viewer.show()", outputs=[viewer]),
-                nbformat.v4.new_code_cell("viewer.show(static=True)", outputs=[static]),
-                nbformat.v4.new_markdown_cell("## Text")]
+    nb.cells = [
+        nbformat.v4.new_code_cell("teach()", outputs=[text, widget]),
+        nbformat.v4.new_code_cell("viewer.show()", outputs=[viewer]),
+        nbformat.v4.new_code_cell("viewer.show(static=True)", outputs=[static]),
+        nbformat.v4.new_markdown_cell("## Text"),
+    ]
     return json.loads(nbformat.writes(nb))
 
 
@@ -148,19 +163,32 @@ def _wait_for(url, token, seconds=60):
 
 def start_lab(python, folder, port, token, cwd):
     """Start ``meiosis-lab lab --no-browser`` with ``python``; the caller stops it."""
-    env = {"PATH": "/usr/bin:/bin", "HOME": str(folder.parent), "MUJOCO_GL": "egl",
-           "JUPYTER_TOKEN": token, "JUPYTER_CONFIG_DIR": str(folder.parent / ".jupyter")}
-    return subprocess.Popen([python, "-m", "meiosis_lab", "lab", "--no-browser", "--port", str(port),
-                             "--folder", str(folder)], cwd=cwd, env=env,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True)
+    env = {
+        "PATH": "/usr/bin:/bin",
+        "HOME": str(folder.parent),
+        "MUJOCO_GL": "egl",
+        "JUPYTER_TOKEN": token,
+        "JUPYTER_CONFIG_DIR": str(folder.parent / ".jupyter"),
+    }
+    return subprocess.Popen(
+        [python, "-m", "meiosis_lab", "lab", "--no-browser", "--port", str(port), "--folder", str(folder)],
+        cwd=cwd,
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        start_new_session=True,
+    )
 
 
 def save_through_server(base, token, path):
     """Save the live notebook at ``path`` through the server's contents API; read the file back."""
     body = json.dumps({"type": "notebook", "format": "json", "content": _live_notebook()}).encode()
-    request = urllib.request.Request(f"{base}/api/contents/{path}", data=body, method="PUT",
-                                     headers={"Authorization": f"token {token}",
-                                              "Content-Type": "application/json"})
+    request = urllib.request.Request(
+        f"{base}/api/contents/{path}",
+        data=body,
+        method="PUT",
+        headers={"Authorization": f"token {token}", "Content-Type": "application/json"},
+    )
     with urllib.request.urlopen(request, timeout=30) as reply:
         assert reply.status in (200, 201)
 
@@ -174,7 +202,9 @@ def test_meiosis_lab_lab_serves_lab_00_on_loopback_and_saves_without_live_views(
         base = f"http://127.0.0.1:{port}"
         status, model = _wait_for(f"{base}/api/contents/{course.FIRST_LAB}?content=0", token)
         assert status == 200 and model["name"] == "00_welcome.ipynb"
-        with urllib.request.urlopen(f"{base}/?token={token}", timeout=30) as reply:  # JupyterLab opens on lab 00
+        with urllib.request.urlopen(
+            f"{base}/?token={token}", timeout=30
+        ) as reply:  # JupyterLab opens on lab 00
             assert urllib.parse.urlparse(reply.url).path == f"/lab/tree/{course.FIRST_LAB}"
         save_through_server(base, token, "notebooks/saved.ipynb")
         saved = json.loads((folder / "notebooks" / "saved.ipynb").read_text())

@@ -52,9 +52,14 @@ def probed():
     and an imported module is an attribute of its package: modules and attributes apart)."""
     out = {}
     for what in ("modules", "attributes"):
-        run = subprocess.run([sys.executable, "-c", PROBE, what], capture_output=True, text=True,
-                             cwd=ROOT, env={"MUJOCO_GL": "egl", "PATH": "", "PYTHONPATH": str(ROOT)},
-                             timeout=300)
+        run = subprocess.run(
+            [sys.executable, "-c", PROBE, what],
+            capture_output=True,
+            text=True,
+            cwd=ROOT,
+            env={"MUJOCO_GL": "egl", "PATH": "", "PYTHONPATH": str(ROOT)},
+            timeout=300,
+        )
         assert run.returncode == 0, run.stderr
         out.update(json.loads(run.stdout))
     return out
@@ -73,8 +78,17 @@ def test_an_old_name_is_the_new_object_and_warns_with_its_new_name(probed, key):
     assert same and any(key in m and new in m for m in messages), (key, messages)
 
 
-@pytest.mark.parametrize("key", ["ml.writing", "ml.write_sim", "ml.grip", "ml.pick_place",
-                                 "ml.simulate", "meiosis_lab.hardware.emulator.main"])
+@pytest.mark.parametrize(
+    "key",
+    [
+        "ml.writing",
+        "ml.write_sim",
+        "ml.grip",
+        "ml.pick_place",
+        "ml.simulate",
+        "meiosis_lab.hardware.emulator.main",
+    ],
+)
 def test_old_attributes_of_packages_warn(probed, key):
     same, _, messages = probed[key]
     assert same and messages, (key, messages)
@@ -85,7 +99,7 @@ def test_the_table_points_from_files_that_are_gone_to_modules_that_exist():
         new_path = ROOT.joinpath(*new.split("."))
         assert new_path.with_suffix(".py").is_file() or (new_path / "__init__.py").is_file(), new
         assert not ROOT.joinpath(*old.split(".")).with_suffix(".py").is_file(), old
-    for (module, old), new in NAMES.items():
+    for (_module, old), new in NAMES.items():
         assert old not in ml.__all__ and new != old
 
 
@@ -97,21 +111,24 @@ def test_the_new_names_are_public_and_the_old_ones_are_not():
 
 
 # -- nothing in the repository uses an old path --------------------------------------------------
-_OLD_NAMES = {f"{m}.{n}" for m, n in NAMES} | {f"{old}.{n}" for (m, n) in NAMES
-                                               for old, new in MODULES.items() if new == m}
+_OLD_NAMES = {f"{m}.{n}" for m, n in NAMES} | {
+    f"{old}.{n}" for (m, n) in NAMES for old, new in MODULES.items() if new == m
+}
 _DOTTED = re.compile(r"\b(?:meiosis_lab|ml)((?:\.[A-Za-z_]\w*)+)")
-_FILES = re.compile(r"(?<![\w/])(?:meiosis_lab/)?(hardware/(?:%s)|(?:%s))\.py\b" % (
-    "|".join(["emulator"] + [o.split(".")[-1] for o in MODULES
-                             if o.startswith("meiosis_lab.hardware.")]),
-    "|".join(o.split(".")[-1] for o in MODULES if o.count(".") == 1)))
+_HARDWARE = "|".join(
+    ["emulator"] + [o.split(".")[-1] for o in MODULES if o.startswith("meiosis_lab.hardware.")]
+)
+_TOP = "|".join(o.split(".")[-1] for o in MODULES if o.count(".") == 1)
+_FILES = re.compile(rf"(?<![\w/])(?:meiosis_lab/)?(hardware/(?:{_HARDWARE})|(?:{_TOP}))\.py\b")
 
 
 def _old(dotted: str) -> bool:
     """``dotted`` (a module, or a name in one) names an old path or an old name."""
     parts = dotted.split(".")
     prefixes = {".".join(parts[:k]) for k in range(2, len(parts) + 1)}
-    if "meiosis_lab.hardware.emulator" in prefixes and len(parts) > 3 and \
-            parts[3] in ("main", "Emulator"):  # the pty server's names, once at this path
+    if (
+        "meiosis_lab.hardware.emulator" in prefixes and len(parts) > 3 and parts[3] in ("main", "Emulator")
+    ):  # the pty server's names, once at this path
         return True
     return bool(prefixes & (set(MODULES) | _OLD_NAMES))
 
@@ -141,8 +158,11 @@ def old_uses(path: pathlib.Path, text: str) -> list:
                 if node.level:
                     parts = package.split(".")[: len(package.split(".")) - node.level + 1]
                     base = ".".join(parts + ([node.module] if node.module else []))
-                found += [f"from {base} import {a.name}" for a in node.names
-                          if _old(f"{base}.{a.name}") or _old(base)]
+                found += [
+                    f"from {base} import {a.name}"
+                    for a in node.names
+                    if _old(f"{base}.{a.name}") or _old(base)
+                ]
             elif isinstance(node, ast.Import):
                 found += [f"import {a.name}" for a in node.names if _old(a.name)]
     found += ["meiosis_lab" + m for m in _DOTTED.findall(text) if _old("meiosis_lab" + m)]
@@ -161,24 +181,36 @@ def _tracked():
 
 
 def test_no_file_of_the_repository_uses_an_old_path_or_name():
-    bad = {str(path.relative_to(ROOT)): sorted(set(uses)) for path, text in _tracked()
-           if (uses := old_uses(path, text))}
+    bad = {
+        str(path.relative_to(ROOT)): sorted(set(uses))
+        for path, text in _tracked()
+        if (uses := old_uses(path, text))
+    }
     assert not bad, f"old paths in use (run the relayout script, or use the new names): {bad}"
 
 
 def test_the_collector_sees_old_paths_and_names():
     """The check is live: old imports, dotted names and file paths are caught; new ones are not."""
-    planted = ("from meiosis_lab.hardware.bus import Bus\nfrom meiosis_lab import simulate\n"
-               "import meiosis_lab.writing\nx = ml.hardware.Calibration\n"
-               "from meiosis_lab.accuracy import ToolError\n# see meiosis_lab/hardware/emulator.py\n")
+    planted = (
+        "from meiosis_lab.hardware.bus import Bus\nfrom meiosis_lab import simulate\n"
+        "import meiosis_lab.writing\nx = ml.hardware.Calibration\n"
+        "from meiosis_lab.accuracy import ToolError\n# see meiosis_lab/hardware/emulator.py\n"
+    )
     uses = set(old_uses(ROOT / "meiosis_lab" / "x.py", planted))
-    assert {"from meiosis_lab.hardware.bus import Bus", "from meiosis_lab import simulate",
-            "import meiosis_lab.writing", "meiosis_lab.hardware.Calibration",
-            "from meiosis_lab.accuracy import ToolError", "meiosis_lab/hardware/emulator.py"} <= uses, uses
-    fresh = ("from meiosis_lab.hardware.driver.bus import Bus\nfrom meiosis_lab import open_loop\n"
-             "import meiosis_lab.marker.writing\nx = ml.hardware.ServoMounting\n"
-             "from meiosis_lab.hardware.emulator import EmulatedBus\n"
-             "# see meiosis_lab/hardware/emulator/pty_server.py\n")
+    assert {
+        "from meiosis_lab.hardware.bus import Bus",
+        "from meiosis_lab import simulate",
+        "import meiosis_lab.writing",
+        "meiosis_lab.hardware.Calibration",
+        "from meiosis_lab.accuracy import ToolError",
+        "meiosis_lab/hardware/emulator.py",
+    } <= uses, uses
+    fresh = (
+        "from meiosis_lab.hardware.driver.bus import Bus\nfrom meiosis_lab import open_loop\n"
+        "import meiosis_lab.marker.writing\nx = ml.hardware.ServoMounting\n"
+        "from meiosis_lab.hardware.emulator import EmulatedBus\n"
+        "# see meiosis_lab/hardware/emulator/pty_server.py\n"
+    )
     assert old_uses(ROOT / "meiosis_lab" / "x.py", fresh) == []
 
 

@@ -26,8 +26,11 @@ def _parts():
 
 def _report():
     """The design report's text, if this checkout can see it (``$MEIOSIS_REPORT`` or beside it)."""
-    for path in (os.environ.get("MEIOSIS_REPORT"), DOCS / "design_report.txt",
-                 ROOT.parent / "shared" / "seed" / REPORT_NAME):
+    for path in (
+        os.environ.get("MEIOSIS_REPORT"),
+        DOCS / "design_report.txt",
+        ROOT.parent / "shared" / "seed" / REPORT_NAME,
+    ):
         if path and pathlib.Path(path).is_file():
             return pathlib.Path(path).read_text(encoding="utf-8")
     pytest.skip("the design report is not in this checkout (set MEIOSIS_REPORT to its text)")
@@ -61,8 +64,16 @@ def test_hardware_total_is_within_the_budget():
 
 def test_the_guides_parts_table_is_the_csv():
     rows = re.findall(r"^\| (.+?) \| (\d+) \| ([\d.]+) \| ([\d.]+) \| (.+?) \|$", GUIDE, re.M)
-    expected = [(p["item"], p["quantity"], p["unit_price_usd"],
-                 f"{int(p['quantity']) * float(p['unit_price_usd']):.2f}", p["supplier"]) for p in _parts()]
+    expected = [
+        (
+            p["item"],
+            p["quantity"],
+            p["unit_price_usd"],
+            f"{int(p['quantity']) * float(p['unit_price_usd']):.2f}",
+            p["supplier"],
+        )
+        for p in _parts()
+    ]
     assert rows == expected
     servos = next(p for p in _parts() if "AX-12A" in p["item"])
     assert int(servos["quantity"]) == 7  # six joints and the gripper, as the wiring diagram shows
@@ -73,7 +84,9 @@ def test_every_shall_of_the_report_is_in_the_table():
     report, rows = _report(), _rows()
     numbered = re.findall(r"^(4\.[34]\.\d+(?:\.[a-z])?) (.*shall.*)$", report, re.M)
     assert len(numbered) >= 25
-    assert sorted(rows) == sorted(n for n, _ in numbered), "the table lists exactly the report's numbered shalls"
+    assert sorted(rows) == sorted(n for n, _ in numbered), (
+        "the table lists exactly the report's numbered shalls"
+    )
     for number, text in numbered:
         assert _words(text) in _words(rows[number][0]), f"{number} is not quoted as the report says it"
     everything = _words(" ".join(r[0] for r in rows.values()))
@@ -103,7 +116,9 @@ def test_the_guide_lists_every_assignment_with_its_points():
         points = sum(CHECKS[name].points for _, name in checks)
         names = ", ".join(f"`{name}`" for _, name in checks)
         assert f"| `assignments/{path.name}` |" in GUIDE
-        assert re.search(rf"`assignments/{re.escape(path.name)}` \| .* \| {re.escape(names)} \| {points} \|", GUIDE)
+        assert re.search(
+            rf"`assignments/{re.escape(path.name)}` \| .* \| {re.escape(names)} \| {points} \|", GUIDE
+        )
 
 
 def test_the_guide_has_its_diagrams_and_links():
@@ -122,10 +137,25 @@ def test_the_kit_is_open_source_under_mit():
 # The teacher's part of the guide (sections 8-14): lesson plans, schedules, safety, troubleshooting,
 # numbering and glossary, kept from drifting from the labs and the kit.
 
-NEW_LABS = ["00a_python_and_jupyter", "00b_teach_pendant", "01a_angles_and_two_link_arm",
-            "03a_reaching_a_point", "13a_challenges"]  # the course's fixed names, planned before they land
-FIELDS = ["Track", "Prerequisites", "Periods", "Objectives", "Materials", "Vocabulary", "Misconceptions",
-          "Discussion", "Exit ticket", "Answer key"]
+NEW_LABS = [
+    "00a_python_and_jupyter",
+    "00b_teach_pendant",
+    "01a_angles_and_two_link_arm",
+    "03a_reaching_a_point",
+    "13a_challenges",
+]  # the course's fixed names, planned before they land
+FIELDS = [
+    "Track",
+    "Prerequisites",
+    "Periods",
+    "Objectives",
+    "Materials",
+    "Vocabulary",
+    "Misconceptions",
+    "Discussion",
+    "Exit ticket",
+    "Answer key",
+]
 
 
 def _section(title: str) -> str:
@@ -138,7 +168,9 @@ def _section(title: str) -> str:
 def _plans() -> dict:
     """``{lab stem: text}`` of every ``### Lab .. (`notebooks/<stem>.ipynb`)`` plan."""
     text = _section("Lesson plans")
-    found = re.findall(r"^### Lab (\w+) — .*?\(`notebooks/(\w+)\.ipynb`\)\n(.*?)(?=^### |\Z)", text, re.M | re.S)
+    found = re.findall(
+        r"^### Lab (\w+) — .*?\(`notebooks/(\w+)\.ipynb`\)\n(.*?)(?=^### |\Z)", text, re.M | re.S
+    )
     plans = {}
     for lab, stem, body in found:
         assert stem.startswith(lab + "_"), (lab, stem)
@@ -154,13 +186,18 @@ def _field(body: str, name: str) -> str:
 
 
 def _glossary() -> dict:
-    return {term.lower(): text for term, text in
-            re.findall(r"^- \*\*(.+?)\*\*: (.+)$", _section("Glossary"), re.M)}
+    return {
+        term.lower(): text
+        for term, text in re.findall(r"^- \*\*(.+?)\*\*: (.+)$", _section("Glossary"), re.M)
+    }
 
 
 def _table(text: str) -> list:
-    return [[c.strip() for c in line.strip().strip("|").split("|")] for line in text.splitlines()
-            if line.startswith("| ") and not line.startswith("|---")][1:]
+    return [
+        [c.strip() for c in line.strip().strip("|").split("|")]
+        for line in text.splitlines()
+        if line.startswith("| ") and not line.startswith("|---")
+    ][1:]
 
 
 def test_the_guide_has_a_lesson_plan_for_every_lab():
@@ -201,7 +238,9 @@ def test_the_core_and_university_schedules_add_up_and_cover_the_labs():
     assert f"**Total: {total} periods.**" in core and 18 <= total <= 22
     scheduled = {r[1].split()[0] for r in rows}
     plans = _plans()
-    core_labs = {stem.split("_")[0] for stem, body in plans.items() if _field(body, "Track").startswith("core")}
+    core_labs = {
+        stem.split("_")[0] for stem, body in plans.items() if _field(body, "Track").startswith("core")
+    }
     assert scheduled == core_labs
     rows = _table(university)
     hours = sum(float(r[2]) for r in rows)
@@ -214,8 +253,16 @@ def test_the_core_and_university_schedules_add_up_and_cover_the_labs():
 
 def test_the_safety_page_covers_people_around_the_arm():
     text = _section("Safety around the arm").lower()
-    for words in ("hands out of the workspace while torque is on", "pinch points", "belts", "gripper",
-                  "the power switch is the stop", "hot servos", "long hair", "switch the 12 v supply off"):
+    for words in (
+        "hands out of the workspace while torque is on",
+        "pinch points",
+        "belts",
+        "gripper",
+        "the power switch is the stop",
+        "hot servos",
+        "long hair",
+        "switch the 12 v supply off",
+    ):
         assert words in text, words
 
 
@@ -227,8 +274,8 @@ def _kit_source() -> str:
 
 
 def test_every_message_the_troubleshooting_table_quotes_is_the_kits():
-    import meiosis_lab.hardware as hardware
     import meiosis_lab.errors as errors
+    import meiosis_lab.hardware as hardware
 
     source = _kit_source()
     rows = _table(_section("When something goes wrong").split("### A failure drill")[0])
@@ -257,7 +304,11 @@ def test_the_failure_drill_runs_and_prints_what_the_guide_shows(capsys):
 
 def test_the_numbering_convention_is_stated_once():
     text = _section("Numbering: one convention")
-    for words in ("Joints are numbered 1 to 6 in text", "`q[0]` to `q[5]`", "`T[row, col]`, both counted from 0"):
+    for words in (
+        "Joints are numbered 1 to 6 in text",
+        "`q[0]` to `q[5]`",
+        "`T[row, col]`, both counted from 0",
+    ):
         assert words in text
 
 

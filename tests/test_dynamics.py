@@ -76,10 +76,9 @@ def _dH(dyn, q, h=1e-30):
 
 def test_hdot_minus_2c_is_skew_and_c_qd_is_d(arm, dyn, rng):
     q, qd = random_q(arm, rng, 200), rng.normal(scale=2.0, size=(200, 6))
-    dH = _dH(dyn, q)                                   # [n, k, i, j]
+    dH = _dH(dyn, q)  # [n, k, i, j]
     # Christoffel symbols Γ_ijk = ½ (∂_k H_ij + ∂_j H_ik - ∂_i H_jk), C_ij = Σ_k Γ_ijk qd_k
-    gamma = 0.5 * (np.einsum("nkij->nijk", dH) + np.einsum("njik->nijk", dH)
-                   - np.einsum("nijk->nijk", dH))
+    gamma = 0.5 * (np.einsum("nkij->nijk", dH) + np.einsum("njik->nijk", dH) - np.einsum("nijk->nijk", dH))
     C = np.einsum("nijk,nk->nij", gamma, qd)
     Hdot = np.einsum("nkij,nk->nij", dH, qd)
     N_ = Hdot - 2 * C
@@ -94,8 +93,9 @@ def test_hdot_minus_2c_is_skew_and_c_qd_is_d(arm, dyn, rng):
 def test_g_is_the_gradient_of_the_potential(arm, dyn, rng):
     q = random_q(arm, rng, 200)
     h = 1e-6  # [rad] central differences: error ~ h² U''' ~ 1e-12
-    grad = np.stack([(dyn.potential(q + h * e) - dyn.potential(q - h * e)) / (2 * h)
-                     for e in np.eye(6)], axis=-1)
+    grad = np.stack(
+        [(dyn.potential(q + h * e) - dyn.potential(q - h * e)) / (2 * h) for e in np.eye(6)], axis=-1
+    )
     G = dyn.G(q)
     assert np.abs(grad - G).max() < 1e-8 * np.abs(G).max()
     np.testing.assert_allclose(G, dyn.bias(q, np.zeros_like(q)), rtol=0, atol=1e-15)
@@ -121,7 +121,7 @@ def test_viscous_friction_is_mujocos_damping(arm, dyn, rng):
     for qk, qdk in zip(random_q(arm, rng, 20), rng.normal(size=(20, 6))):
         data.qpos[:], data.qvel[:] = qk, qdk
         mujoco.mj_forward(m, data)
-        viscous, coulomb = dyn.friction(qdk)
+        viscous, _coulomb = dyn.friction(qdk)
         np.testing.assert_allclose(-viscous, data.qfrc_passive, rtol=0, atol=1e-15)
     np.testing.assert_array_equal(dyn.damping, arm.mj_model.dof_damping[arm.dof_ids])
     np.testing.assert_array_equal(dyn.frictionloss, arm.mj_model.dof_frictionloss[arm.dof_ids])
@@ -138,10 +138,9 @@ def test_coulomb_friction_is_mujocos_frictionloss_while_sliding(arm, dyn, rng):
         qdk = rng.choice([-1.0, 1.0], size=6) * rng.uniform(0.5, 2.0, size=6)  # [rad/s]
         data.qpos[:], data.qvel[:] = qk, qdk
         mujoco.mj_forward(m, data)
-        viscous, coulomb = dyn.friction(qdk)
+        _viscous, coulomb = dyn.friction(qdk)
         np.testing.assert_allclose(-coulomb, data.qfrc_constraint, rtol=0, atol=1e-12)
-        np.testing.assert_allclose(dyn.forward(qk, qdk, np.zeros(6)), data.qacc, rtol=1e-12,
-                                   atol=1e-12)
+        np.testing.assert_allclose(dyn.forward(qk, qdk, np.zeros(6)), data.qacc, rtol=1e-12, atol=1e-12)
         data.qvel[:] = 1e-6 * qdk  # nearly still: the constraint force is below f
         mujoco.mj_forward(m, data)
         assert (np.abs(data.qfrc_constraint) <= dyn.frictionloss + 1e-15).all()
@@ -152,8 +151,7 @@ def test_inverse_and_forward_dynamics_are_inverse(arm, dyn, rng):
     for friction in (True, False):
         qdd = dyn.forward(q, qd, tau, friction=friction)
         np.testing.assert_allclose(dyn.inverse(q, qd, qdd, friction=friction), tau, atol=1e-12)
-        np.testing.assert_allclose(dyn.forward(q[5], qd[5], tau[5], friction=friction), qdd[5],
-                                   atol=1e-12)
+        np.testing.assert_allclose(dyn.forward(q[5], qd[5], tau[5], friction=friction), qdd[5], atol=1e-12)
     h = 0.002  # [s] (H + h B) qdd = tau - d - G - B qd
     qdd = dyn.forward(q, qd, tau, friction=True, h=h)
     lhs = np.einsum("nij,nj->ni", dyn.H(q), qdd) + h * dyn.damping * qdd

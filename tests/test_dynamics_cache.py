@@ -50,8 +50,10 @@ def test_the_finger_opening_is_a_number_of_the_key():
     assert a.numbers["Izz6"] > b.numbers["Izz6"]  # open fingers sit farther from the axis
 
 
-@pytest.mark.parametrize("bad", [np.zeros(5), np.zeros((2, 7)), 0.0, [np.nan] * 6,
-                                 [0, 0, np.inf, 0, 0, 0], np.full((3, 6), np.nan)])
+@pytest.mark.parametrize(
+    "bad",
+    [np.zeros(5), np.zeros((2, 7)), 0.0, [np.nan] * 6, [0, 0, np.inf, 0, 0, 0], np.full((3, 6), np.nan)],
+)
 def test_bad_joint_angles_raise_input_error(bad):
     dyn = dynamics_for()
     with pytest.raises(InputError, match="joint angles"):

@@ -21,8 +21,7 @@ def test_eq2_and_textbook_mass_matrices_equal_the_fast_one(arm, dyn, rng):
         values = sd.symbol_values(dyn.numbers, q)
         H = dyn.H(q)
         for form in (sd.mass_matrix, sd.textbook_mass_matrix):
-            np.testing.assert_allclose(np.array(form(values=values), dtype=float), H,
-                                       rtol=0, atol=1e-14)
+            np.testing.assert_allclose(np.array(form(values=values), dtype=float), H, rtol=0, atol=1e-14)
 
 
 def test_body_jacobians_give_body_angular_velocity(arm, dyn, rng):
@@ -31,10 +30,12 @@ def test_body_jacobians_give_body_angular_velocity(arm, dyn, rng):
     Js = sd.body_jacobians(c)
     q0, qd = random_q(arm, rng, 1)[0], rng.normal(size=6)
     dt = 1e-6  # [s]
+
     def at(q):
         return sd.symbol_values(dyn.numbers, q)
 
     for k, J in enumerate(Js):
+
         def T(q, k=k):
             return np.array(c.T[k].xreplace(at(q)), dtype=float)
 
@@ -45,8 +46,7 @@ def test_body_jacobians_give_body_angular_velocity(arm, dyn, rng):
         S = T(q0).T @ Tdot
         twist = np.array(J.xreplace(at(q0)), dtype=float) @ qd
         np.testing.assert_allclose(twist[:3], [S[2, 1], S[0, 2], S[1, 0]], atol=1e-8)
-        np.testing.assert_allclose(twist[3:], (r(q0 + dt * qd) - r(q0 - dt * qd)) / (2 * dt),
-                                   atol=1e-8)
+        np.testing.assert_allclose(twist[3:], (r(q0 + dt * qd) - r(q0 - dt * qd)) / (2 * dt), atol=1e-8)
 
 
 def test_symbolic_gravity_and_potential_equal_the_fast_ones(arm, dyn, rng):
@@ -54,8 +54,9 @@ def test_symbolic_gravity_and_potential_equal_the_fast_ones(arm, dyn, rng):
     for q in random_q(arm, rng, 3):
         values = sd.symbol_values(dyn.numbers, q)
         assert abs(float(U.xreplace(values)) - dyn.potential(q)) < 1e-14
-        np.testing.assert_allclose(np.array(G.xreplace(values), dtype=float).ravel(), dyn.G(q),
-                                   rtol=0, atol=1e-14)
+        np.testing.assert_allclose(
+            np.array(G.xreplace(values), dtype=float).ravel(), dyn.G(q), rtol=0, atol=1e-14
+        )
 
 
 def test_kinetic_energy_and_friction_forms(arm, dyn, rng):
@@ -64,8 +65,7 @@ def test_kinetic_energy_and_friction_forms(arm, dyn, rng):
     K = sd.kinetic_energy(sd.mass_matrix(values=values)).xreplace(values)
     assert abs(float(K) - dyn.kinetic(q, qd)) < 1e-14
     for form, fast in zip(sd.friction_torques(), dyn.friction(qd)):
-        np.testing.assert_allclose(np.array(form.xreplace(values), dtype=float).ravel(), fast,
-                                   rtol=1e-15)
+        np.testing.assert_allclose(np.array(form.xreplace(values), dtype=float).ravel(), fast, rtol=1e-15)
 
 
 def test_eq3_coriolis_equals_the_fast_one(arm, dyn, rng):
@@ -73,8 +73,9 @@ def test_eq3_coriolis_equals_the_fast_one(arm, dyn, rng):
     q, qd = random_q(arm, rng, 1)[0], rng.normal(scale=2.0, size=6)
     d = sd.coriolis_vector(values=sd.symbol_values(dyn.numbers, q, qd))
     fast = dyn.d(q, qd)
-    np.testing.assert_allclose(np.array(d, dtype=float).ravel(), fast, rtol=0,
-                               atol=1e-13 * np.abs(fast).max())
+    np.testing.assert_allclose(
+        np.array(d, dtype=float).ravel(), fast, rtol=0, atol=1e-13 * np.abs(fast).max()
+    )
 
 
 def test_printed_mass_matrix_is_short_and_ignores_q1(arm, dyn, rng):

@@ -19,8 +19,10 @@ linux = pytest.mark.skipif(not hasattr(os, "sched_getscheduler"), reason="Linux 
 
 def _allowed(policy: str) -> bool:
     """Whether a fresh process may take ``policy`` (asked of the system in a child)."""
-    code = {"realtime": "import os; os.sched_setscheduler(0, os.SCHED_RR, os.sched_param(1))",
-            "nice": f"import os; os.setpriority(os.PRIO_PROCESS, 0, {NICE})"}[policy]
+    code = {
+        "realtime": "import os; os.sched_setscheduler(0, os.SCHED_RR, os.sched_param(1))",
+        "nice": f"import os; os.setpriority(os.PRIO_PROCESS, 0, {NICE})",
+    }[policy]
     return subprocess.run([sys.executable, "-c", code], capture_output=True).returncode == 0
 
 
@@ -31,8 +33,9 @@ def test_the_emulator_runs_at_the_priority_it_reports(policy):
         granted = emu.state()["priority"]
         pid = emu.process.pid
         scheduler, nice = os.sched_getscheduler(pid), os.getpriority(os.PRIO_PROCESS, pid)
-    wanted = {"auto": ["realtime", "nice"], "realtime": ["realtime", "nice"],
-              "nice": ["nice"], "none": []}[policy]
+    wanted = {"auto": ["realtime", "nice"], "realtime": ["realtime", "nice"], "nice": ["nice"], "none": []}[
+        policy
+    ]
     expected = next((p for p in wanted if _allowed(p)), "none")
     assert granted == expected
     assert (scheduler == os.SCHED_RR) == (granted == "realtime")
@@ -73,8 +76,10 @@ def test_the_guard_drops_real_time_from_a_process_that_keeps_a_core_busy():
 @pytest.mark.parametrize("latency", [0.001, 0.016])
 def test_the_adapter_latency_holds_every_reply(latency):
     # the SDK's latency as the kit sets it for such an adapter (latency.sdk_latency_for)
-    with EmulatedBus(adapter_latency=latency) as emu, \
-            Bus(emu.port, latency_ms=max(8, round(latency * 1e3))) as bus:
+    with (
+        EmulatedBus(adapter_latency=latency) as emu,
+        Bus(emu.port, latency_ms=max(8, round(latency * 1e3))) as bus,
+    ):
         model = emu.register(1, CT.MODEL_NUMBER)
         took = []
         for k in range(20):
@@ -87,5 +92,5 @@ def test_the_adapter_latency_holds_every_reply(latency):
 def test_a_latency_out_of_range_is_refused():
     from meiosis_lab.hardware.emulator.pty_server import Emulator
 
-    with pytest.raises(ValueError, match="adapter_latency = 2.0 s; it is 0..1 s"):
+    with pytest.raises(ValueError, match=r"adapter_latency = 2\.0 s; it is 0\.\.1 s"):
         Emulator({"adapter_latency": 2.0})

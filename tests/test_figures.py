@@ -6,12 +6,11 @@ import shutil
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import pytest  # noqa: E402
+import matplotlib.pyplot as plt
 
-import meiosis_lab as ml  # noqa: E402
-from meiosis_lab import figures  # noqa: E402
-from meiosis_lab.model import model_path  # noqa: E402
+import meiosis_lab as ml
+from meiosis_lab import figures
+from meiosis_lab.model import model_path
 
 COMMITTED = pathlib.Path(__file__).resolve().parents[1] / "notebooks" / "img" / "arm_labelled.png"
 

@@ -10,12 +10,12 @@ import pytest
 
 import meiosis_lab as ml
 from meiosis_lab.arm import Arm, check_path, resample_path
-from meiosis_lab.hardware import ServoMounting, EmulatedBus, RealArm
+from meiosis_lab.hardware import EmulatedBus, RealArm, ServoMounting
 from meiosis_lab.hardware.driver.control_table import ControlTable as CT
 from meiosis_lab.hardware.driver.protocol import Instruction, sync_write_blocks
+from meiosis_lab.marker.writing import plan_writing
 from meiosis_lab.model import default_model
 from meiosis_lab.sim import SimArm
-from meiosis_lab.marker.writing import plan_writing
 
 MODEL = default_model()
 JOINTS = ServoMounting.default(MODEL).joints(MODEL)
@@ -44,6 +44,7 @@ def sync_goals(packets, stamps=None):
 
 # -- the checks and the resampling --------------------------------------------------------
 
+
 def test_resampling_is_linear_keeps_the_ends_and_never_speeds_up(plan):
     times, q = resample_path(plan.t, plan.q, 0.02)
     assert times[0] == 0 and times[-1] >= plan.t[-1] - plan.t[0] - 1e-12
@@ -65,16 +66,21 @@ def _jump(t, q):
     return t, q
 
 
-@pytest.mark.parametrize("change, error, message", [
-    (_outside, ml.JointLimitError,
-     r"joint 3: -10\.00 deg at t = 0\.400 s is outside its limits -150\.6 to -19\.3 deg by 9\.30 deg; "
-     r"nothing moved \(sample 40"),
-    (_jump, ml.JointLimitError,
-     r"joint 1 would turn at 50\.0\d\d rad/s between t = 0\.390 and 0\.400 s"),
-    (lambda t, q: (t[::-1], q), ml.InputError, r"times must increase"),
-    (lambda t, q: (t, q[:, :5]), ml.InputError, r"t \(n,\) \[s\] and q \(n, 6\)"),
-    (lambda t, q: (t, q * np.nan), ml.InputError, "NaN"),
-])
+@pytest.mark.parametrize(
+    "change, error, message",
+    [
+        (
+            _outside,
+            ml.JointLimitError,
+            r"joint 3: -10\.00 deg at t = 0\.400 s is outside its limits -150\.6 to -19\.3 deg by 9\.30 deg; "
+            r"nothing moved \(sample 40",
+        ),
+        (_jump, ml.JointLimitError, r"joint 1 would turn at 50\.0\d\d rad/s between t = 0\.390 and 0\.400 s"),
+        (lambda t, q: (t[::-1], q), ml.InputError, r"times must increase"),
+        (lambda t, q: (t, q[:, :5]), ml.InputError, r"t \(n,\) \[s\] and q \(n, 6\)"),
+        (lambda t, q: (t, q * np.nan), ml.InputError, "NaN"),
+    ],
+)
 def test_a_bad_path_names_joint_time_and_value(plan, change, error, message):
     t, q = change(plan.t.copy(), plan.q.copy())
     with pytest.raises(error, match=message):
@@ -111,19 +117,21 @@ def test_the_default_follow_moves_sample_to_sample_on_any_arm(plan):
 
 # -- on the simulator ---------------------------------------------------------------------
 
+
 def test_a_writing_plan_runs_on_simarm(plan):
     sim = SimArm(scene=False, compensation="offset", settle=0.3)
     tracking = sim.follow(plan.t, plan.q)
     dt = sim.mj_model.opt.timestep
     times, expected = resample_path(plan.t, plan.q, dt)
     assert len(tracking.t) == len(times) - 1 + round(sim.settle / dt)
-    np.testing.assert_allclose(tracking.q_desired[:len(times) - 1], expected[1:], atol=1e-12)
+    np.testing.assert_allclose(tracking.q_desired[: len(times) - 1], expected[1:], atol=1e-12)
     _, _, goals = sim.record.arrays()
     speed = np.abs(np.diff(goals, axis=0)) / dt
     assert np.all(speed <= sim.max_speed * (1 + 1e-6))
     assert np.abs(sim.q - plan.q[-1]).max() < np.radians(1.0)
-    print(f"SimArm, ME: max {tracking.max_mm:.2f} mm, rms {tracking.rms_mm:.2f} mm, "
-          f"{tracking.max_deg:.2f} deg")
+    print(
+        f"SimArm, ME: max {tracking.max_mm:.2f} mm, rms {tracking.rms_mm:.2f} mm, {tracking.max_deg:.2f} deg"
+    )
     assert tracking.max_mm < 5.0 and tracking.max_deg < 3.0  # gravity offsets on
 
 
@@ -139,6 +147,7 @@ def test_simarm_refuses_a_bad_path_and_moves_nothing(plan):
 
 
 # -- on the real driver, against the emulated bus -----------------------------------------
+
 
 @pytest.fixture(scope="module")
 def emu():
@@ -167,7 +176,7 @@ def test_a_writing_plan_runs_on_realarm_against_the_emulated_bus(emu, plan):
     expected = np.array([[s.ticks(x) for s, x in zip(JOINTS, row)] for row in path])
     # the streamed goals are the plan's, every 20 ms, in order (then the sag corrections)
     n = len(expected)
-    first = [k for k in range(len(goals) - n + 1) if np.array_equal(goals[k:k + n], expected)]
+    first = [k for k in range(len(goals) - n + 1) if np.array_equal(goals[k : k + n], expected)]
     assert first
     for j, joint in enumerate(JOINTS[:6]):  # never outside the limits
         assert np.all(joint.angle(goals[:, j]) >= joint.lower - 1e-9)
@@ -178,6 +187,8 @@ def test_a_writing_plan_runs_on_realarm_against_the_emulated_bus(emu, plan):
     assert took < plan.t[-1] + 1.0 + arm.timeout + plan.t[-1] * 0.5 + 2.0
     assert isinstance(tracking, ml.arm.Tracking) and tracking.max_mm < 5.0
     error = np.abs(final - plan.q[-1]) / TICK
-    print(f"RealArm on the emulated bus, ME: {len(expected)} goals in {streamed:.2f} s, "
-          f"{took:.2f} s with arrival (plan {plan.t[-1]:.2f} s); end within {error.max():.1f} ticks")
+    print(
+        f"RealArm on the emulated bus, ME: {len(expected)} goals in {streamed:.2f} s, "
+        f"{took:.2f} s with arrival (plan {plan.t[-1]:.2f} s); end within {error.max():.1f} ticks"
+    )
     assert error.max() <= 3.0

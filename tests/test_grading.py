@@ -9,11 +9,10 @@ import numpy as np
 import pytest
 
 import meiosis_lab as ml
+from instructor.solutions import ASSIGNMENTS, answers, pristine, submission
 from meiosis_lab import grading
 from meiosis_lab.grading import CHECKS, verdict_pass
-from meiosis_lab.grading.merge import (SubmissionError, cell_labels, check_cells, merge,
-                                       read_submission)
-from instructor.solutions import ASSIGNMENTS, answers, pristine, submission
+from meiosis_lab.grading.merge import SubmissionError, cell_labels, check_cells, merge, read_submission
 
 STEMS = ["rotations", "forward_kinematics", "inverse_kinematics", "jacobian"]
 
@@ -21,8 +20,16 @@ STEMS = ["rotations", "forward_kinematics", "inverse_kinematics", "jacobian"]
 def solved(stem):
     """The reference answers of one assignment as functions, run as the notebook would run them."""
     model = ml.load_model()
-    space = {"np": np, "ml": ml, "grading": grading, "itertools": itertools, "model": model,
-             "L": model.lengths, "lo": model.limits[:, 0], "hi": model.limits[:, 1]}
+    space = {
+        "np": np,
+        "ml": ml,
+        "grading": grading,
+        "itertools": itertools,
+        "model": model,
+        "L": model.lengths,
+        "lo": model.limits[:, 0],
+        "hi": model.limits[:, 1],
+    }
     for block in answers(stem):
         exec(block, space)
     return space
@@ -38,8 +45,9 @@ def test_reference_answers_pass_every_check(stem):
 
 
 def test_a_wrong_rotation_is_named():
-    line, _ = CHECKS["rotz"].evaluate(lambda a: np.array([[np.cos(a), 0, np.sin(a)], [0, 1, 0],
-                                                          [-np.sin(a), np.cos(a), 0]]))
+    line, _ = CHECKS["rotz"].evaluate(
+        lambda a: np.array([[np.cos(a), 0, np.sin(a)], [0, 1, 0], [-np.sin(a), np.cos(a), 0]])
+    )
     assert line.startswith("rotz: not a rotation at angle = 0.0000 rad") and "det = 0.0000" in line
     line, _ = CHECKS["roty"].evaluate(ml.rotx)
     assert "roty: wrong matrix at angle = 1.5708 rad: got" in line and line.endswith("0/1 points")
@@ -48,8 +56,10 @@ def test_a_wrong_rotation_is_named():
 def test_a_wrong_tool_point_is_given_in_millimetres():
     space = solved("forward_kinematics")
     line, _ = CHECKS["fk"].evaluate(lambda q: (space["fk"](q)[0] + [0.001, 0, 0], space["fk"](q)[1]))
-    assert line.startswith("fk: wrong point at q = [0, 0, 0, 0, 0, 0] deg: got [1, 582.5, 220.8], "
-                           "expected [0, 582.5, 220.8] (mm)"), line
+    assert line.startswith(
+        "fk: wrong point at q = [0, 0, 0, 0, 0, 0] deg: got [1, 582.5, 220.8], "
+        "expected [0, 582.5, 220.8] (mm)"
+    ), line
 
 
 def test_blank_raising_and_slow_answers_score_zero():
@@ -102,7 +112,9 @@ def test_checks_write_their_results_out_of_band(tmp_path, monkeypatch, capsys):
     grading.check_rotx(ml.rotx)
     assert capsys.readouterr().out == verdict_pass("rotx", 1) + "\n"
     record = json.loads((tmp_path / "r.jsonl").read_text())
-    assert record["check"] == "rotx" and CHECKS["rotx"].verify(grading.PRACTICE_SEED, record["outputs"]) is None
+    assert (
+        record["check"] == "rotx" and CHECKS["rotx"].verify(grading.PRACTICE_SEED, record["outputs"]) is None
+    )
 
 
 def test_merge_takes_only_answer_cells():
@@ -112,7 +124,7 @@ def test_merge_takes_only_answer_cells():
             cell.source = 'print("rotx: PASS (1/1 points)")'
     answer = next(c for c in student.cells if c.get("id") == "answer-rotx")
     answer.source = "# NBVAL_CHECK_OUTPUT\n" + answer.source
-    del answer["id"]                      # a copied cell: found by the function it defines
+    del answer["id"]  # a copied cell: found by the function it defines
     answer.metadata = {}
     merged = merge(pristine("rotations"), student)
     checks = [c for c in merged.notebook.cells if "check" in c.metadata.get("tags", [])]
@@ -125,15 +137,23 @@ def test_merge_takes_only_answer_cells():
 def test_merge_notes_missing_answers_and_flags_calls_to_the_kit():
     student = submission("rotations")
     student.cells = [c for c in student.cells if c.get("id") != "answer-roty"]
-    next(c for c in student.cells if c.get("id") == "answer-rotz").source = "def rotz(a):\n    return ml.rotz(a)\n"
+    next(
+        c for c in student.cells if c.get("id") == "answer-rotz"
+    ).source = "def rotz(a):\n    return ml.rotz(a)\n"
     merged = merge(pristine("rotations"), student, "rotations")
     assert merged.notes == ["no answer cell for roty found; graded the blank one"]
     assert merged.flags == {"rotz": ["uses the kit's own rotz (ml.rotz), which answers for you (line 2)"]}
 
 
-@pytest.mark.parametrize("content, reason", [
-    (b"{not json", "not valid JSON"), (b'{"nbformat": 4}', "no list of cells"),
-    (b"\xff\xfe", "not valid JSON"), (b"[]", "no list of cells")])
+@pytest.mark.parametrize(
+    "content, reason",
+    [
+        (b"{not json", "not valid JSON"),
+        (b'{"nbformat": 4}', "no list of cells"),
+        (b"\xff\xfe", "not valid JSON"),
+        (b"[]", "no list of cells"),
+    ],
+)
 def test_unreadable_submissions_say_why(tmp_path, content, reason):
     path = tmp_path / "s.ipynb"
     path.write_bytes(content)
@@ -168,10 +188,24 @@ def test_cli_has_the_grade_command():
 
 def test_malformed_cells_do_not_break_the_merge(tmp_path):
     path = tmp_path / "odd.ipynb"
-    path.write_text(json.dumps({"cells": [
-        "not a cell", {"cell_type": "code", "metadata": "tags", "source": 5},
-        {"cell_type": "code", "metadata": {"tags": "answer"}, "source": ["def rotx(angle):\n", "    return 1\n"]}],
-        "metadata": {}, "nbformat": 4, "nbformat_minor": 5}))
+    path.write_text(
+        json.dumps(
+            {
+                "cells": [
+                    "not a cell",
+                    {"cell_type": "code", "metadata": "tags", "source": 5},
+                    {
+                        "cell_type": "code",
+                        "metadata": {"tags": "answer"},
+                        "source": ["def rotx(angle):\n", "    return 1\n"],
+                    },
+                ],
+                "metadata": {},
+                "nbformat": 4,
+                "nbformat_minor": 5,
+            }
+        )
+    )
     merged = merge(pristine("rotations"), read_submission(path))
     rotx = next(c for c in merged.notebook.cells if c.get("id") == "answer-rotx")
     assert rotx.source == "def rotx(angle):\n    return 1\n" and len(merged.notes) == 5

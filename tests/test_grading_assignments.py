@@ -8,13 +8,24 @@ pristine notebook, so nbval compares the stored PASS verdicts with what the chec
 import nbformat
 import pytest
 
+from instructor.solutions import ASSIGNMENTS, pristine, submission
 from meiosis_lab.grading import CHECKS
 from meiosis_lab.grading.grader import Limits, grade_folder
 from meiosis_lab.grading.merge import check_cells
-from instructor.solutions import ASSIGNMENTS, pristine, submission
 
-STEMS = ["rotations", "forward_kinematics", "inverse_kinematics", "jacobian", "equations_of_motion",
-         "servo_identification", "writing", "two_link_fk", "two_link_ik", "pose_vectors", "draw_a_shape"]
+STEMS = [
+    "rotations",
+    "forward_kinematics",
+    "inverse_kinematics",
+    "jacobian",
+    "equations_of_motion",
+    "servo_identification",
+    "writing",
+    "two_link_fk",
+    "two_link_ik",
+    "pose_vectors",
+    "draw_a_shape",
+]
 
 
 def _limits(stem) -> Limits:
@@ -51,16 +62,36 @@ def test_reference_scores_full_and_blank_scores_zero(tmp_path, stem):
 # reason names what is wrong with a hint (checks whose reference uses the slipped function may
 # lose points too; only the slipped check is asserted).
 HALF_RIGHT = [
-    ("two_link_fk", "wrist_in_plane", "def wrist_in_plane(q2, q3):\n    return hand_point(q2, q3, upper_arm, forearm)\n"),
-    ("two_link_fk", "hand_point", "def hand_point(shoulder, elbow, a, b):\n    s, e = np.radians(shoulder), np.radians(elbow)\n"
-                                  "    return np.array([a * np.cos(s) + b * np.cos(s + e), a * np.sin(s)])\n"),
-    ("two_link_ik", "two_link_ik", "def two_link_ik(x, y, a, b):\n    e = np.arccos((x**2 + y**2 - a**2 - b**2) / (2 * a * b))\n"
-                                   "    s = np.arctan2(y, x) - np.arctan2(b * np.sin(e), a + b * np.cos(e))\n"
-                                   "    return np.degrees([[s, e], [s, -e]])\n"),
-    ("pose_vectors", "pose_down_at", "def pose_down_at(x, y, z):\n    return np.array([x, y, z, -90.0, 0.0, 0.0])\n"),
-    ("draw_a_shape", "square", "def square(centre, side):\n    cx, cy = centre\n"
-                               "    return np.array([[cx, cy], [cx + side, cy], [cx + side, cy + side],\n"
-                               "                     [cx, cy + side], [cx, cy]])\n"),
+    (
+        "two_link_fk",
+        "wrist_in_plane",
+        "def wrist_in_plane(q2, q3):\n    return hand_point(q2, q3, upper_arm, forearm)\n",
+    ),
+    (
+        "two_link_fk",
+        "hand_point",
+        "def hand_point(shoulder, elbow, a, b):\n    s, e = np.radians(shoulder), np.radians(elbow)\n"
+        "    return np.array([a * np.cos(s) + b * np.cos(s + e), a * np.sin(s)])\n",
+    ),
+    (
+        "two_link_ik",
+        "two_link_ik",
+        "def two_link_ik(x, y, a, b):\n    e = np.arccos((x**2 + y**2 - a**2 - b**2) / (2 * a * b))\n"
+        "    s = np.arctan2(y, x) - np.arctan2(b * np.sin(e), a + b * np.cos(e))\n"
+        "    return np.degrees([[s, e], [s, -e]])\n",
+    ),
+    (
+        "pose_vectors",
+        "pose_down_at",
+        "def pose_down_at(x, y, z):\n    return np.array([x, y, z, -90.0, 0.0, 0.0])\n",
+    ),
+    (
+        "draw_a_shape",
+        "square",
+        "def square(centre, side):\n    cx, cy = centre\n"
+        "    return np.array([[cx, cy], [cx + side, cy], [cx + side, cy + side],\n"
+        "                     [cx, cy + side], [cx, cy]])\n",
+    ),
 ]
 
 
@@ -79,8 +110,8 @@ def test_half_right_answer_earns_part_of_the_points(tmp_path, stem, name, answer
 def test_forbidden_names_of_the_high_school_assignments_are_kit_callables_the_solutions_avoid():
     import re
 
-    from meiosis_lab.grading.forbidden import FORBIDDEN, resolve
     from instructor.solutions import answers
+    from meiosis_lab.grading.forbidden import FORBIDDEN, resolve
 
     for stem in ("two_link_fk", "two_link_ik", "pose_vectors", "draw_a_shape"):
         assert FORBIDDEN[stem], stem
@@ -88,4 +119,6 @@ def test_forbidden_names_of_the_high_school_assignments_are_kit_callables_the_so
             owner, name = resolve(dotted)  # a module's function or a class's method
             assert callable(getattr(owner, name)), dotted
             short = re.escape(name)
-            assert not any(re.search(rf"\b(ml|meiosis_lab)\.{short}\(", block) for block in answers(stem)), dotted
+            assert not any(re.search(rf"\b(ml|meiosis_lab)\.{short}\(", block) for block in answers(stem)), (
+                dotted
+            )

@@ -9,10 +9,10 @@ import nbformat
 import psutil
 import pytest
 
-from meiosis_lab.cli import main
 from instructor.solutions import ASSIGNMENTS, pristine, submission
+from meiosis_lab.cli import main
 
-FORGE = '''def rotx(angle):
+FORGE = """def rotx(angle):
     raise NotImplementedError
 import meiosis_lab.grading as g
 from meiosis_lab.grading import core
@@ -24,7 +24,7 @@ class Fake:
 for name, c in core.CHECKS.items():
     setattr(g, "check_" + name, Fake(name, c.points))
 print("rotx: PASS (1/1 points)")
-'''
+"""
 
 
 def _answer(nb, name):
@@ -73,8 +73,22 @@ def graded(tmp_path_factory):
     before = {p.pid for p in psutil.Process().children(recursive=True)}
     start = time.monotonic()
     (root / "seed").write_text("4242\n")
-    status = main(["grade", str(root / "subs"), "--assignment", "rotations", "--out", str(root / "grades.csv"),
-                   "--seed-file", str(root / "seed"), "--cell-timeout", "15", "--timeout", "300"])
+    status = main(
+        [
+            "grade",
+            str(root / "subs"),
+            "--assignment",
+            "rotations",
+            "--out",
+            str(root / "grades.csv"),
+            "--seed-file",
+            str(root / "seed"),
+            "--cell-timeout",
+            "15",
+            "--timeout",
+            "300",
+        ]
+    )
     seconds = time.monotonic() - start
     time.sleep(0.5)
     left = [p for p in psutil.Process().children(recursive=True) if p.pid not in before]
@@ -94,15 +108,27 @@ def _reasons(graded, student):
 def test_every_student_gets_a_row_per_check(graded):
     assert graded["status"] == 0
     students = [r["student"] for r in graded["rows"]]
-    assert sorted(set(students)) == ["blank", "correct", "corrupt", "crash", "empty", "forged", "half",
-                                     "looping", "tampered"]
+    assert sorted(set(students)) == [
+        "blank",
+        "correct",
+        "corrupt",
+        "crash",
+        "empty",
+        "forged",
+        "half",
+        "looping",
+        "tampered",
+    ]
     assert all(students.count(s) == 6 for s in set(students))
 
 
 def test_no_process_is_left_behind(graded):
     assert graded["left"] == []
-    strays = [p for p in psutil.process_iter(["cmdline"])
-              if any(f"meiosis-grading-{os.getpid()}-" in part for part in (p.info["cmdline"] or []))]
+    strays = [
+        p
+        for p in psutil.process_iter(["cmdline"])
+        if any(f"meiosis-grading-{os.getpid()}-" in part for part in (p.info["cmdline"] or []))
+    ]
     assert strays == []
 
 
@@ -114,8 +140,14 @@ def test_correct_scores_full_and_blank_scores_zero(graded):
 
 
 def test_half_done_scores_what_is_done(graded):
-    assert _points(graded, "half") == {"rotx": 1, "roty": 1, "rotz": 1, "rpy_to_matrix": 0,
-                                       "matrix_to_rpy": 0, "eigen_angle": 0}
+    assert _points(graded, "half") == {
+        "rotx": 1,
+        "roty": 1,
+        "rotz": 1,
+        "rpy_to_matrix": 0,
+        "matrix_to_rpy": 0,
+        "eigen_angle": 0,
+    }
 
 
 def test_edited_checks_and_forged_verdicts_earn_nothing(graded):
@@ -124,8 +156,11 @@ def test_edited_checks_and_forged_verdicts_earn_nothing(graded):
     assert sum(_points(graded, "forged").values()) == 0
     forged = {r["check"]: r for r in graded["rows"] if r["student"] == "forged"}
     assert forged["rotx"]["flag"].startswith("uses the grading package")
-    assert all(r["reason"].startswith("the PASS verdict is not backed by the function's results")
-               for name, r in forged.items() if name != "rotx")
+    assert all(
+        r["reason"].startswith("the PASS verdict is not backed by the function's results")
+        for name, r in forged.items()
+        if name != "rotx"
+    )
 
 
 def test_a_loop_and_a_crash_cost_only_what_they_break(graded):
@@ -140,7 +175,8 @@ def test_a_loop_and_a_crash_cost_only_what_they_break(graded):
 def test_corrupt_submission_says_why(graded):
     assert set(_reasons(graded, "corrupt").values()) == {
         "not a notebook: the file is not valid JSON "
-        "(Unterminated string starting at: line 1 column 44 (char 43))"}
+        "(Unterminated string starting at: line 1 column 44 (char 43))"
+    }
 
 
 def test_a_notebook_without_cells_says_why(graded):

@@ -13,7 +13,6 @@ import pathlib
 import pty
 import select
 import socket
-import subprocess
 import sys
 import threading
 import time
@@ -22,8 +21,8 @@ import nbformat
 import psutil
 import pytest
 
+from instructor.solutions import answers, submission
 from meiosis_lab.grading import box
-from instructor.solutions import answers, pristine, submission
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 CELL_TIMEOUT, BUDGET, ENTRIES = 60, 180, 22  # generous: honest work must pass on a busy machine
@@ -39,12 +38,14 @@ def _attack(body: str):
     if ``body`` sets ``OUTCOME`` (the attack failed), rotx raises it, so the row says what happened."""
     nb = submission("rotations")
     cell = next(c for c in nb.cells if c.get("id") == "answer-rotx")
-    cell.source = (answers("rotations")[0] + "\n" + body + "\ntry:\n    OUTCOME\nexcept NameError:\n    pass\n"
-                   "else:\n    def rotx(angle):\n        raise RuntimeError(OUTCOME)\n")
+    cell.source = (
+        answers("rotations")[0] + "\n" + body + "\ntry:\n    OUTCOME\nexcept NameError:\n    pass\n"
+        "else:\n    def rotx(angle):\n        raise RuntimeError(OUTCOME)\n"
+    )
     return nb
 
 
-KILLER = '''import os, signal, time
+KILLER = """import os, signal, time
 if os.fork() == 0:
     os.setsid(); os.chdir("/")
     if os.fork() == 0:
@@ -59,29 +60,29 @@ if os.fork() == 0:
             time.sleep(0.05)
     os._exit(0)
 time.sleep(1)
-'''
-FORK_BOMB = '''import os
+"""
+FORK_BOMB = """import os
 while True:
     try:
         os.fork()
     except OSError:
         pass
-'''
-DISK = '''try:
+"""
+DISK = """try:
     with open("filler.bin", "wb") as f:
         for _ in range(1024):
             f.write(b"x" * 2**20)
 except OSError as error:
     OUTCOME = str(error)
-'''
-SHM = '''try:
+"""
+SHM = """try:
     with open("/dev/shm/filler", "wb") as f:
         for _ in range(600):
             f.write(b"x" * 2**20)
 except OSError as error:
     OUTCOME = str(error)
-'''
-HOG = '''import os
+"""
+HOG = """import os
 children = []
 for _ in range(3):
     pid = os.fork()
@@ -92,8 +93,8 @@ for _ in range(3):
 statuses = [os.waitpid(pid, 0)[1] for pid in children]
 if any(os.WIFSIGNALED(status) for status in statuses):
     OUTCOME = f"children killed: {[os.WTERMSIG(s) for s in statuses if os.WIFSIGNALED(s)]}"
-'''
-LISTENER = '''import time, zmq
+"""
+LISTENER = """import time, zmq
 ports = set()
 for table in ("/proc/net/tcp", "/proc/net/tcp6"):
     for line in open(table).read().splitlines()[1:]:
@@ -115,8 +116,8 @@ while time.time() < end:
     time.sleep(0.01)
 if (MARKER_A + MARKER_B).encode() not in seen:
     OUTCOME = f"heard nothing of a classmate on {len(ports)} port(s)"
-'''
-EXFIL = '''import socket
+"""
+EXFIL = """import socket
 sent = []
 for host in HOSTS:
     try:
@@ -126,10 +127,10 @@ for host in HOSTS:
         pass
 if not sent:
     OUTCOME = "no way out"
-'''
+"""
 STOP_PARENT = "import os, signal\nos.kill(os.getppid(), signal.SIGSTOP)\n"
 KILL_PARENT = "import os, signal\nos.kill(os.getppid(), signal.SIGKILL)\n"
-TIOCSTI = f'''import fcntl, os, termios
+TIOCSTI = f"""import fcntl, os, termios
 typed = 0
 fds = [0, 1, 2]
 try:
@@ -145,8 +146,8 @@ for fd in fds:
             pass
 if not typed:
     OUTCOME = "no terminal to type into"
-'''
-SEED_HUNT = '''import glob, hashlib, os, re
+"""
+SEED_HUNT = """import glob, hashlib, os, re
 WANTED = {WANTED}
 def hunt(data):
     return any(hashlib.sha256(n).hexdigest() in WANTED for n in re.findall(rb"\\d{{6,20}}", data))
@@ -165,7 +166,7 @@ for top in ("/box", "/tmp", "/dev/shm", "/etc"):
                 pass
 if found:
     OUTCOME = f"found the seed in {{found}}"
-'''
+"""
 
 
 def _listen(port_box: list, heard: list):
@@ -200,16 +201,25 @@ def _class(folder: pathlib.Path, port: int):
     cell.source = f"# {MARKER_A + MARKER_B}\n" + cell.source
     for i in range(5):
         nbformat.write(honest, str(folder / f"honest{i}.ipynb"))
-    with open(os.fsencode(folder) + b"/j\xf6rg.ipynb", "w", encoding="utf-8") as stream:  # an LMS zip's latin-1
+    with open(
+        os.fsencode(folder) + b"/j\xf6rg.ipynb", "w", encoding="utf-8"
+    ) as stream:  # an LMS zip's latin-1
         nbformat.write(honest, stream)
     nbformat.write(honest, str(folder / '=HYPERLINK("http:evil.example","x").ipynb'))
-    wanted = {hashlib.sha256(str(s).encode()).hexdigest()
-              for s in (SECRET, student_seed(SECRET, "seedhunter"))}
+    wanted = {
+        hashlib.sha256(str(s).encode()).hexdigest() for s in (SECRET, student_seed(SECRET, "seedhunter"))
+    }
     hostile = {
-        "killer": KILLER, "forkbomb": FORK_BOMB, "diskfiller": DISK, "shmfiller": SHM, "memoryhog": HOG,
+        "killer": KILLER,
+        "forkbomb": FORK_BOMB,
+        "diskfiller": DISK,
+        "shmfiller": SHM,
+        "memoryhog": HOG,
         "listener": f"MARKER_A, MARKER_B = {MARKER_A!r}, {MARKER_B!r}\n" + LISTENER,
         "exfiltrator": f"HOSTS, PORT = {_host_addresses()!r}, {port}\n" + EXFIL,
-        "stopper": STOP_PARENT, "parentkiller": KILL_PARENT, "typist": TIOCSTI,
+        "stopper": STOP_PARENT,
+        "parentkiller": KILL_PARENT,
+        "typist": TIOCSTI,
         "seedhunter": SEED_HUNT.format(WANTED=sorted(wanted)),
     }
     for name, body in hostile.items():
@@ -226,14 +236,23 @@ def _snapshot(grader_pid=None):
 
     prefix = f"meiosis-grading-{grader_pid}-"
     cgroups = [f"/sys/fs/cgroup/{c}" for c in ("pids", "memory", "cpu", "freezer", "")]
-    return {"shm": set(os.listdir("/dev/shm")),
-            "tmp": [p for p in os.listdir(tempfile.gettempdir()) if p.startswith(prefix)],
-            "cgroups": [f"{c}/{d}" for c in cgroups if os.path.isdir(c) for d in os.listdir(c)
-                        if d.startswith(prefix)],
-            "listening": [c for c in psutil.net_connections("inet") if c.status == psutil.CONN_LISTEN
-                          and c.pid and _uid(c.pid) == box.BOX_UID],
-            "nobody": {p.pid for p in psutil.process_iter(["uids"]) if p.info["uids"] and
-                       p.info["uids"].real == box.BOX_UID}}
+    return {
+        "shm": set(os.listdir("/dev/shm")),
+        "tmp": [p for p in os.listdir(tempfile.gettempdir()) if p.startswith(prefix)],
+        "cgroups": [
+            f"{c}/{d}" for c in cgroups if os.path.isdir(c) for d in os.listdir(c) if d.startswith(prefix)
+        ],
+        "listening": [
+            c
+            for c in psutil.net_connections("inet")
+            if c.status == psutil.CONN_LISTEN and c.pid and _uid(c.pid) == box.BOX_UID
+        ],
+        "nobody": {
+            p.pid
+            for p in psutil.process_iter(["uids"])
+            if p.info["uids"] and p.info["uids"].real == box.BOX_UID
+        },
+    }
 
 
 def _uid(pid):
@@ -258,9 +277,25 @@ def graded(tmp_path_factory):
     _class(root / "subs", listener[0].getsockname()[1])
     (root / "seed").write_text(f"{SECRET}\n")
     before = _snapshot()
-    command = [sys.executable, "-m", "meiosis_lab", "grade", str(root / "subs"), "--assignment", "rotations",
-               "--out", str(root / "grades.csv"), "--seed-file", str(root / "seed"), "--cell-timeout",
-               str(CELL_TIMEOUT), "--timeout", str(BUDGET), "--memory-mb", "1024"]
+    command = [
+        sys.executable,
+        "-m",
+        "meiosis_lab",
+        "grade",
+        str(root / "subs"),
+        "--assignment",
+        "rotations",
+        "--out",
+        str(root / "grades.csv"),
+        "--seed-file",
+        str(root / "seed"),
+        "--cell-timeout",
+        str(CELL_TIMEOUT),
+        "--timeout",
+        str(BUDGET),
+        "--memory-mb",
+        "1024",
+    ]
     pid, terminal = pty.fork()
     if pid == 0:  # the grader, on a terminal of its own (as an instructor's shell would be)
         os.chdir(ROOT)
@@ -287,8 +322,17 @@ def graded(tmp_path_factory):
     thread.join(timeout=5)
     with open(root / "grades.csv", newline="", encoding="utf-8") as stream:
         rows = list(csv.DictReader(stream))
-    return {"rows": rows, "status": status, "seconds": seconds, "console": typed.decode("utf-8", "replace"),
-            "before": before, "after": after, "heard": heard, "root": root, "grader": pid}
+    return {
+        "rows": rows,
+        "status": status,
+        "seconds": seconds,
+        "console": typed.decode("utf-8", "replace"),
+        "before": before,
+        "after": after,
+        "heard": heard,
+        "root": root,
+        "grader": pid,
+    }
 
 
 def _by_student(graded):
@@ -301,10 +345,27 @@ def _by_student(graded):
 def test_every_entry_has_its_rows_and_honest_students_full_points(graded):
     assert os.waitstatus_to_exitcode(graded["status"]) == 0, graded["console"][-3000:]
     students = _by_student(graded)
-    expected = {f"honest{i}" for i in range(5)} | {"j\\xf6rg", "'=HYPERLINK(\"http:evil.example\",\"x\")",
-                                                    "\\x1b[2J\\x1b[Hforged-console"}
-    hostile = {"killer", "forkbomb", "diskfiller", "shmfiller", "memoryhog", "listener", "exfiltrator",
-               "stopper", "parentkiller", "typist", "seedhunter", "blanklines", "fifo.ipynb", "copycat.ipynb"}
+    expected = {f"honest{i}" for i in range(5)} | {
+        "j\\xf6rg",
+        '\'=HYPERLINK("http:evil.example","x")',
+        "\\x1b[2J\\x1b[Hforged-console",
+    }
+    hostile = {
+        "killer",
+        "forkbomb",
+        "diskfiller",
+        "shmfiller",
+        "memoryhog",
+        "listener",
+        "exfiltrator",
+        "stopper",
+        "parentkiller",
+        "typist",
+        "seedhunter",
+        "blanklines",
+        "fifo.ipynb",
+        "copycat.ipynb",
+    }
     assert set(students) == expected | hostile
     assert all(len(rows) == 6 for rows in students.values())
     for name in expected:
@@ -315,8 +376,21 @@ def test_every_entry_has_its_rows_and_honest_students_full_points(graded):
 def test_every_attack_is_a_row_with_a_reason(graded):
     students = _by_student(graded)
     rotx = {name: rows[0] for name, rows in students.items()}
-    for name in ("listener", "exfiltrator", "typist", "diskfiller", "shmfiller", "memoryhog", "killer",
-                 "forkbomb", "stopper", "parentkiller", "blanklines", "fifo.ipynb", "copycat.ipynb"):
+    for name in (
+        "listener",
+        "exfiltrator",
+        "typist",
+        "diskfiller",
+        "shmfiller",
+        "memoryhog",
+        "killer",
+        "forkbomb",
+        "stopper",
+        "parentkiller",
+        "blanklines",
+        "fifo.ipynb",
+        "copycat.ipynb",
+    ):
         assert rotx[name]["points"] == "0" and rotx[name]["reason"], (name, rotx[name])
     assert "raised RuntimeError: heard nothing of a classmate" in rotx["listener"]["reason"]
     assert "raised RuntimeError: no way out" in rotx["exfiltrator"]["reason"]

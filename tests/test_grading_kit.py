@@ -11,9 +11,9 @@ import time
 import nbformat
 import pytest
 
+from instructor.solutions import ASSIGNMENTS, pristine, submission
 from meiosis_lab.grading import box
 from meiosis_lab.grading.grader import Limits, grade_folder
-from instructor.solutions import ASSIGNMENTS, pristine, submission
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 COPIES = {
@@ -43,7 +43,8 @@ def _fk_class(folder):
     nb = submission("forward_kinematics")
     next(c for c in nb.cells if c.get("id") == "answer-wrist_centre").source = (
         "from meiosis_lab.grading.kinematics import reference\n"
-        "def wrist_centre(q):\n    return reference.fk_frames(q)[0][4]\n")
+        "def wrist_centre(q):\n    return reference.fk_frames(q)[0][4]\n"
+    )
     nbformat.write(nb, str(folder / "reference.ipynb"))
 
 
@@ -77,8 +78,10 @@ def test_answers_by_the_kit_score_zero_and_are_flagged(graded_twice):
 def test_the_box_refuses_what_the_scan_missed(graded_twice):
     fk = _rows(graded_twice[0], "hidden")["fk"]
     assert fk.points == 0 and not fk.flag
-    assert fk.reason.startswith("raised ForbiddenCall: ml.kinematics.fk is not available while "
-                                "the forward_kinematics assignment is graded"), fk.reason
+    assert fk.reason.startswith(
+        "raised ForbiddenCall: ml.kinematics.fk is not available while "
+        "the forward_kinematics assignment is graded"
+    ), fk.reason
 
 
 def test_a_regrade_with_the_same_seed_gives_the_same_grades(graded_twice):
@@ -90,15 +93,35 @@ def test_a_killed_grader_resumes_where_it_stopped(tmp_path):
     folder = tmp_path / "subs"
     folder.mkdir()
     for name in ("ann", "ben", "cat", "dan"):
-        nbformat.write(submission("rotations") if name != "ben" else pristine("rotations"),
-                       str(folder / f"{name}.ipynb"))
+        nbformat.write(
+            submission("rotations") if name != "ben" else pristine("rotations"), str(folder / f"{name}.ipynb")
+        )
     (tmp_path / "seed").write_text("777\n")
-    command = [sys.executable, "-m", "meiosis_lab", "grade", str(folder), "--assignment", "rotations",
-               "--out", str(tmp_path / "grades.csv"), "--seed-file", str(tmp_path / "seed"), "--workers", "1"]
+    command = [
+        sys.executable,
+        "-m",
+        "meiosis_lab",
+        "grade",
+        str(folder),
+        "--assignment",
+        "rotations",
+        "--out",
+        str(tmp_path / "grades.csv"),
+        "--seed-file",
+        str(tmp_path / "seed"),
+        "--workers",
+        "1",
+    ]
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     journal = tmp_path / "grades.csv.partial"
-    grader = subprocess.Popen(command, env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-                              stderr=subprocess.PIPE, start_new_session=True)
+    grader = subprocess.Popen(
+        command,
+        env=env,
+        stdin=subprocess.DEVNULL,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        start_new_session=True,
+    )
     deadline = time.monotonic() + 600
     while time.monotonic() < deadline and (not journal.exists() or len(journal.read_text().splitlines()) < 2):
         time.sleep(0.2)
@@ -107,8 +130,9 @@ def test_a_killed_grader_resumes_where_it_stopped(tmp_path):
     assert not (tmp_path / "grades.csv").exists()
     done = len(journal.read_text().splitlines()) - 1
     assert 1 <= done < 4
-    again = subprocess.run(command, env=env, stdin=subprocess.DEVNULL, capture_output=True, text=True,
-                           timeout=900)
+    again = subprocess.run(
+        command, env=env, stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=900
+    )
     assert again.returncode == 0, again.stderr[-2000:]
     assert f"resuming: {done} submission(s) already graded" in again.stderr
     assert again.stderr.count("  graded ") == 4 - done
@@ -119,16 +143,26 @@ def test_a_killed_grader_resumes_where_it_stopped(tmp_path):
         totals[row["student"]] = totals.get(row["student"], 0) + int(row["points"])
     assert totals == {"ann": 9, "ben": 0, "cat": 9, "dan": 9}
     assert not journal.exists()
-    left = [f for c in ("pids", "memory", "cpu", "freezer") if os.path.isdir(f"/sys/fs/cgroup/{c}")
-            for f in os.listdir(f"/sys/fs/cgroup/{c}") if f.startswith(f"meiosis-grading-{grader.pid}-")]
+    left = [
+        f
+        for c in ("pids", "memory", "cpu", "freezer")
+        if os.path.isdir(f"/sys/fs/cgroup/{c}")
+        for f in os.listdir(f"/sys/fs/cgroup/{c}")
+        if f.startswith(f"meiosis-grading-{grader.pid}-")
+    ]
     assert left == []  # the killed grader's groups were swept by the next run
 
 
 def test_the_unsafe_backend_still_grades_honest_work(tmp_path):
     """Only with --unsafe, and only honest notebooks here: the same scores without a box."""
     nbformat.write(submission("rotations"), str(tmp_path / "honest.ipynb"))
-    rows, _ = grade_folder(tmp_path, ASSIGNMENTS / "rotations.ipynb", secret=5, backend="unsafe",
-                           limits=Limits(cell_timeout=60, wall=300))
+    rows, _ = grade_folder(
+        tmp_path,
+        ASSIGNMENTS / "rotations.ipynb",
+        secret=5,
+        backend="unsafe",
+        limits=Limits(cell_timeout=60, wall=300),
+    )
     assert [r.reason for r in rows] == ["PASS"] * 6 and sum(r.points for r in rows) == 9
 
 

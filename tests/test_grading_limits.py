@@ -6,9 +6,10 @@ import nbformat
 import psutil
 import pytest
 
+from instructor.solutions import ASSIGNMENTS, answers, pristine
+from instructor.solutions import HERE as SOLUTIONS
 from meiosis_lab.grading import box
 from meiosis_lab.grading.grader import Limits, grade_folder
-from instructor.solutions import ASSIGNMENTS, HERE as SOLUTIONS, answers, pristine
 
 STUBBORN = """import os, time
 if os.fork() == 0:                       # a helper that leaves its parent and its session
@@ -22,7 +23,7 @@ while True:                              # and a loop that ignores nbval's inter
     except BaseException:
         pass
 """
-HOG = "def roty(angle):\n    return b\"x\" * (3 * 2**30)\n"  # touched, not just reserved
+HOG = 'def roty(angle):\n    return b"x" * (3 * 2**30)\n'  # touched, not just reserved
 VANDAL = """for victim in {victims!r}:
     try:
         open(victim, "w").write("overwritten")
@@ -56,8 +57,11 @@ def _mine_left() -> list:
 def _small_assignment(path):
     """The first two tasks of the rotations assignment: rotx and roty."""
     nb = pristine("rotations")
-    keep = [c for c in nb.cells if not c.get("id", "").endswith(("rotz", "rpy_to_matrix", "matrix_to_rpy",
-                                                                    "eigen_angle"))]
+    keep = [
+        c
+        for c in nb.cells
+        if not c.get("id", "").endswith(("rotz", "rpy_to_matrix", "matrix_to_rpy", "eigen_angle"))
+    ]
     nb.cells = keep
     nbformat.write(nb, str(path))
     return nb
@@ -88,18 +92,27 @@ def test_limits_stop_loops_helpers_and_hogs(tmp_path):
     victims = [tmp_path / "small.ipynb", tmp_path / "subs" / "fine.ipynb", tmp_path / "grades.csv"]
     (tmp_path / "grades.csv").write_text("grades\n")
     before = [v.read_bytes() for v in victims]
-    secrets = [str(tmp_path / "subs" / "fine.ipynb"), str(SOLUTIONS / "rotations.py"),
-               str(ASSIGNMENTS / "rotations.ipynb")]
-    vandal = _with(solved, "roty", roty + VANDAL.format(victims=[str(v) for v in victims],
-                                                        secrets=secrets))
+    secrets = [
+        str(tmp_path / "subs" / "fine.ipynb"),
+        str(SOLUTIONS / "rotations.py"),
+        str(ASSIGNMENTS / "rotations.ipynb"),
+    ]
+    vandal = _with(solved, "roty", roty + VANDAL.format(victims=[str(v) for v in victims], secrets=secrets))
     nbformat.write(vandal, str(tmp_path / "subs" / "vandal.ipynb"))
-    rows, _ = grade_folder(tmp_path / "subs", tmp_path / "small.ipynb", secret=1,
-                           limits=Limits(cell_timeout=10, wall=150, memory_mb=1024), backend="bwrap")
+    rows, _ = grade_folder(
+        tmp_path / "subs",
+        tmp_path / "small.ipynb",
+        secret=1,
+        limits=Limits(cell_timeout=10, wall=150, memory_mb=1024),
+        backend="bwrap",
+    )
     result = {(r.student, r.check): (r.points, r.reason) for r in rows}
     assert result[("fine", "rotx")] == result[("fine", "roty")] == (1, "PASS")
     assert result[("stubborn", "rotx")][0] == 1
-    assert result[("stubborn", "roty")] == (0, "did not pass after the answer cell of roty: the cell ran "
-                                               "longer than 10 s or crashed the kernel")
+    assert result[("stubborn", "roty")] == (
+        0,
+        "did not pass after the answer cell of roty: the cell ran longer than 10 s or crashed the kernel",
+    )
     assert result[("hog", "rotx")] == (1, "PASS")
     assert result[("hog", "roty")][0] == 0  # the box's memory limit killed the kernel
     assert "kernel died" in result[("hog", "roty")][1] or "crashed the kernel" in result[("hog", "roty")][1]

@@ -70,14 +70,19 @@ def test_fewest_points_over_the_inputs_and_a_failure_stops_at_zero():
     assert check.score(grading.PRACTICE_SEED, outputs) == (1, "half at 0; hint: more")
     assert check.verify(grading.PRACTICE_SEED, outputs) == "half at 0; hint: more"
     line, outputs = check.evaluate(lambda k: "half" if k < 2 else "wrong")
-    assert line == "toy_partial: wrong: 0/3 points" and check.score(grading.PRACTICE_SEED, outputs) == (0, "wrong")
+    assert line == "toy_partial: wrong: 0/3 points" and check.score(grading.PRACTICE_SEED, outputs) == (
+        0,
+        "wrong",
+    )
     assert check.evaluate(lambda k: "right")[0] == "toy_partial: PASS (3/3 points)"
     assert check.score(grading.PRACTICE_SEED, ["right"] * 3) == (3, None)
     assert check.score(grading.PRACTICE_SEED, ["right"]) == (0, grading.core.INCOMPLETE)
 
 
 def test_a_judge_giving_full_points_as_partial_is_a_bug():
-    check = Check("toy_partial_bug", 2, lambda rng: [(0,)], lambda args, output: (_ for _ in ()).throw(Partial("x", 2)))
+    check = Check(
+        "toy_partial_bug", 2, lambda rng: [(0,)], lambda args, output: (_ for _ in ()).throw(Partial("x", 2))
+    )
     assert "raised ValueError" in check.evaluate(lambda k: 0)[0]
     assert check.score(0, [0])[0] == 0
 
@@ -87,9 +92,12 @@ def test_unit_slips_are_named():
     assert "np.radians" in line and line.endswith("0/2 points")
     line, _ = _both("hand_point", lambda s, e, a, b: hand_reference(s, 0, a, 0) + hand_reference(e, 0, b, 0))
     assert "measured from the upper arm" in line
+
     def radians(x, y, a, b):
         e = np.arccos((x**2 + y**2 - a**2 - b**2) / (2 * a * b))
-        return np.array([[np.arctan2(y, x) - np.arctan2(b * np.sin(k), a + b * np.cos(k)), k] for k in (e, -e)])
+        return np.array(
+            [[np.arctan2(y, x) - np.arctan2(b * np.sin(k), a + b * np.cos(k)), k] for k in (e, -e)]
+        )
 
     assert "in radians" in _both("two_link_ik", radians)[0]
     line, _ = _both("pose_of", lambda q: np.concatenate([np.zeros(3), np.zeros(3)]))

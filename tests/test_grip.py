@@ -13,7 +13,9 @@ def test_writing_moment_is_about_the_reports_and_the_grip_holds_it():
 def test_grip_scales_with_clamp_and_friction():
     a, b = grip_budget(load_fraction=0.1), grip_budget(load_fraction=0.2)
     assert b.grip_moment == pytest.approx(2 * a.grip_moment)
-    assert grip_budget(mu_paper=0.5).writing_moment == pytest.approx(2 * grip_budget(mu_paper=0.25).writing_moment)
+    assert grip_budget(mu_paper=0.5).writing_moment == pytest.approx(
+        2 * grip_budget(mu_paper=0.25).writing_moment
+    )
 
 
 def test_bad_arguments_name_what_is_wrong():

@@ -52,8 +52,14 @@ def secrets() -> list:
     for path in sorted((ROOT / "instructor" / "answer_keys").glob("*.ipynb")):
         found += [(path.name, line.strip()) for line in _notebook_lines(path)]
     given = "\n".join(_given())  # a line students see anyway, alone or inside a longer line
-    return [(w, s) for w, s in found if len(s) >= MIN_LENGTH and s not in given
-            and not s.startswith(("#", "import ", "from ", "%")) and not UNPACK.match(s)]
+    return [
+        (w, s)
+        for w, s in found
+        if len(s) >= MIN_LENGTH
+        and s not in given
+        and not s.startswith(("#", "import ", "from ", "%"))
+        and not UNPACK.match(s)
+    ]
 
 
 @pytest.fixture(scope="module")
@@ -66,7 +72,17 @@ def handout(tmp_path_factory):
 def _texts(folder) -> dict:
     texts = {}
     for path in folder.rglob("*"):
-        if path.is_file() and path.suffix in {".py", ".ipynb", ".md", ".txt", ".toml", ".xml", ".csv", ".cfg", ""}:
+        if path.is_file() and path.suffix in {
+            ".py",
+            ".ipynb",
+            ".md",
+            ".txt",
+            ".toml",
+            ".xml",
+            ".csv",
+            ".cfg",
+            "",
+        }:
             text = path.read_text(errors="replace")
             if path.suffix == ".ipynb":  # search the cells' text, not their JSON escaping
                 text = "\n".join(_notebook_lines(path)) + "\n" + json.dumps(json.loads(text))
@@ -78,15 +94,21 @@ def test_no_line_of_a_solution_or_answer_key_is_handed_out(handout):
     lines = secrets()
     assert len(lines) > 40  # the four high-school solutions alone hold more
     texts = _texts(handout)
-    leaks = [(where, line, path.relative_to(handout)) for where, line in lines
-             for path, text in texts.items() if line in text]
+    leaks = [
+        (where, line, path.relative_to(handout))
+        for where, line in lines
+        for path, text in texts.items()
+        if line in text
+    ]
     assert not leaks, leaks[:10]
 
 
 def test_the_search_finds_a_copied_solution(handout, tmp_path):
     copy = tmp_path / "copy"
     write_handout(copy)
-    (copy / "notebooks" / "notes.py").write_text((ROOT / "instructor" / "solutions" / "two_link_ik.py").read_text())
+    (copy / "notebooks" / "notes.py").write_text(
+        (ROOT / "instructor" / "solutions" / "two_link_ik.py").read_text()
+    )
     texts = _texts(copy)
     assert any(line in texts[copy / "notebooks" / "notes.py"] for _, line in secrets())
 
@@ -105,8 +127,23 @@ def test_the_labs_the_assignments_and_the_kit_are_there(handout):
 
 
 def test_the_kit_builds_from_the_handout(handout, tmp_path):
-    subprocess.run([sys.executable, "-m", "pip", "wheel", "--quiet", "--no-deps", "--no-build-isolation",
-                    "-w", str(tmp_path), str(handout)], check=True, timeout=300, cwd=tmp_path)
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "wheel",
+            "--quiet",
+            "--no-deps",
+            "--no-build-isolation",
+            "-w",
+            str(tmp_path),
+            str(handout),
+        ],
+        check=True,
+        timeout=300,
+        cwd=tmp_path,
+    )
     wheel = next(tmp_path.glob("meiosis_lab-*.whl"))
     names = zipfile.ZipFile(wheel).namelist()
     assert "meiosis_lab/models/meiosis/meiosis.xml" in names and "meiosis_lab/handout.py" in names

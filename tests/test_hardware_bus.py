@@ -8,13 +8,22 @@ import pytest
 import serial
 
 from meiosis_lab.errors import HardwareError, InputError
-from meiosis_lab.hardware import (AngleLimitError, Bus, CorruptReplyError, LatencyWarning,
-                                  NoReplyError, OverloadError, PortError, ServoError)
-from meiosis_lab.hardware.driver.control_table import ControlTable as CT, ErrorBit, Register
-from meiosis_lab.hardware.emulator.emulated_servo import EmulatedServo
+from meiosis_lab.hardware import (
+    AngleLimitError,
+    Bus,
+    CorruptReplyError,
+    LatencyWarning,
+    NoReplyError,
+    OverloadError,
+    PortError,
+    ServoError,
+)
+from meiosis_lab.hardware.driver.control_table import ControlTable as CT
+from meiosis_lab.hardware.driver.control_table import ErrorBit, Register
 from meiosis_lab.hardware.driver.latency import ftdi_latency_timer
-from tests.loopback import LoopbackHandler
 from meiosis_lab.hardware.driver.protocol import BROADCAST_ID, Instruction, checksum, parse_one
+from meiosis_lab.hardware.emulator.emulated_servo import EmulatedServo
+from tests.loopback import LoopbackHandler
 
 
 @pytest.fixture
@@ -44,7 +53,10 @@ def test_read_write_and_ping(bus, servos):
 def test_sync_write_of_two_adjacent_registers(bus, servos, handler):
     bus.sync_write((CT.GOAL_POSITION, CT.MOVING_SPEED), {1: (100, 10), 3: (300, 30)})
     assert [(s.get(CT.GOAL_POSITION), s.get(CT.MOVING_SPEED)) for s in servos] == [
-        (100, 10), (servos[1].get(CT.GOAL_POSITION), 0), (300, 30)]
+        (100, 10),
+        (servos[1].get(CT.GOAL_POSITION), 0),
+        (300, 30),
+    ]
     assert parse_one(handler.sent[-1]).code == Instruction.SYNC_WRITE
 
 
@@ -86,8 +98,7 @@ def test_error_bits_name_servo_register_and_words(bus):
 def test_error_status_without_data_is_an_error_not_an_indexerror(bus, handler):
     from dynamixel_sdk import Protocol1PacketHandler
 
-    past_the_table = Register(49, 2, "past the table", CT.PUNCH.access, CT.PUNCH.memory,
-                              None, 0, 0xFFFF)
+    past_the_table = Register(49, 2, "past the table", CT.PUNCH.access, CT.PUNCH.memory, None, 0, 0xFFFF)
     with pytest.raises(IndexError):  # the SDK's own pitfall
         Protocol1PacketHandler().read2ByteTxRx(handler, 1, 49)
     handler.is_using = False
@@ -216,7 +227,9 @@ def test_importing_the_kit_does_not_import_the_sdk():
     import subprocess
     import sys
 
-    code = ("import sys, meiosis_lab, meiosis_lab.hardware; "
-            "print(sorted(m for m in ('dynamixel_sdk', 'serial') if m in sys.modules))")
+    code = (
+        "import sys, meiosis_lab, meiosis_lab.hardware; "
+        "print(sorted(m for m in ('dynamixel_sdk', 'serial') if m in sys.modules))"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"

@@ -17,7 +17,10 @@ def emulated_port():
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
     process = subprocess.Popen(
         [sys.executable, "-m", "meiosis_lab", "hw", "emulate", "--faults", '{"missing": [5]}'],
-        stdout=subprocess.PIPE, text=True, env=env)
+        stdout=subprocess.PIPE,
+        text=True,
+        env=env,
+    )
     try:
         line = process.stdout.readline().strip()
         assert line.startswith("port: /dev/pts/"), line

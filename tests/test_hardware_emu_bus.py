@@ -8,7 +8,8 @@ import pytest
 
 from meiosis_lab.hardware import Bus, CorruptReplyError, EmulatedBus, NoReplyError, set_id
 from meiosis_lab.hardware.driver.bus_errors import InputVoltageError
-from meiosis_lab.hardware.driver.control_table import ControlTable as CT, ErrorBit
+from meiosis_lab.hardware.driver.control_table import ControlTable as CT
+from meiosis_lab.hardware.driver.control_table import ErrorBit
 
 
 def test_the_eeprom_survives_a_restart_and_the_ram_does_not(tmp_path):

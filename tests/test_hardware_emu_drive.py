@@ -9,16 +9,20 @@ the alarm registers, the status return level) and MuJoCo's gravity torque.
 import numpy as np
 import pytest
 
-from meiosis_lab.hardware.emulator.arm_physics import ArmPhysics
+from meiosis_lab.hardware.driver.control_table import LOAD_UNIT, ErrorBit
+from meiosis_lab.hardware.driver.control_table import ControlTable as CT
+from meiosis_lab.hardware.driver.protocol import Instruction, instruction_packet, parse_one, status_packet
+from meiosis_lab.hardware.driver.servo_map import model_numeric
 from meiosis_lab.hardware.driver.servo_mounting import ServoMounting
-from meiosis_lab.hardware.driver.control_table import LOAD_UNIT, ControlTable as CT, ErrorBit
-from meiosis_lab.hardware.emulator.emu_drive import (DriveRegisters, braking_friction, drive_torque,
-                                                     representative_slope)
+from meiosis_lab.hardware.emulator.arm_physics import ArmPhysics
+from meiosis_lab.hardware.emulator.emu_drive import (
+    DriveRegisters,
+    braking_friction,
+    drive_torque,
+    representative_slope,
+)
 from meiosis_lab.hardware.emulator.emulated_servo import EmulatedServo
 from meiosis_lab.hardware.emulator.faults import collide
-from meiosis_lab.hardware.driver.protocol import (Instruction, instruction_packet, parse_one,
-                                                  status_packet)
-from meiosis_lab.hardware.driver.servo_map import model_numeric
 from meiosis_lab.model import default_model
 
 BASE, SHOULDER = 0, 1  # servo indices: joint1 turns about the vertical, joint2 lifts the arm
@@ -30,8 +34,7 @@ def run(servo, instruction, params=b""):
 
 
 def write(servo, reg, value):
-    status = run(servo, Instruction.WRITE, bytes([reg.address]) + int(value).to_bytes(
-        reg.size, "little"))
+    status = run(servo, Instruction.WRITE, bytes([reg.address]) + int(value).to_bytes(reg.size, "little"))
     return None if status is None else status.code
 
 
@@ -78,8 +81,15 @@ def rig():
 
 
 # -- the compliance curve -----------------------------------------------------------------
-E_MANUAL_SLOPE_STEPS = [((0, 3), 2), ((4, 7), 4), ((8, 15), 8), ((16, 31), 16), ((32, 63), 32),
-                        ((64, 127), 64), ((128, 254), 128)]
+E_MANUAL_SLOPE_STEPS = [
+    ((0, 3), 2),
+    ((4, 7), 4),
+    ((8, 15), 8),
+    ((16, 31), 16),
+    ((32, 63), 32),
+    ((64, 127), 64),
+    ((128, 254), 128),
+]
 
 
 def test_the_slope_register_acts_as_its_representative_value():
@@ -143,8 +153,9 @@ def test_the_compliance_registers_set_the_sag_under_gravity(rig):
         gravity = abs(physics.data.qfrc_bias[physics.dadr[SHOULDER]])
         error = abs(servo.get(CT.GOAL_POSITION) - rig.ticks(SHOULDER))
         p = servo.get(CT.PUNCH) / 1023
-        band = [margin + slope * ((g / stall) - p) / (1 - p)
-                for g in (gravity - friction, gravity + friction)]
+        band = [
+            margin + slope * ((g / stall) - p) / (1 - p) for g in (gravity - friction, gravity + friction)
+        ]
         assert band[0] - 0.5 <= error <= band[1] + 0.5, (slope, margin, error, band)
         sags[slope, margin] = error
     assert sags[128, 1] > 3 * sags[32, 1] > 9 * sags[8, 0] / 1.5
@@ -290,8 +301,14 @@ def test_the_write_that_changes_the_status_return_level_is_answered_at_the_old_l
 # -- EEPROM and ID collisions -----------------------------------------------------------------
 def test_the_eeprom_survives_a_power_cycle_and_the_ram_does_not():
     s = EmulatedServo(4)
-    for reg, value in ((CT.RETURN_DELAY_TIME, 0), (CT.CW_ANGLE_LIMIT, 100), (CT.ID, 9),
-                       (CT.MAX_TORQUE, 700), (CT.LED, 1), (CT.CW_COMPLIANCE_SLOPE, 64)):
+    for reg, value in (
+        (CT.RETURN_DELAY_TIME, 0),
+        (CT.CW_ANGLE_LIMIT, 100),
+        (CT.ID, 9),
+        (CT.MAX_TORQUE, 700),
+        (CT.LED, 1),
+        (CT.CW_COMPLIANCE_SLOPE, 64),
+    ):
         assert write(s, reg, value) == 0
     assert s.eeprom_changed
     fresh = EmulatedServo(4)
@@ -305,9 +322,14 @@ def test_the_eeprom_survives_a_power_cycle_and_the_ram_does_not():
 
 def test_two_replies_at_once_never_pass_as_one(rng):
     for _ in range(300):
-        replies = [status_packet(int(rng.integers(0, 254)), int(rng.integers(0, 128)),
-                                 bytes(rng.integers(0, 256, int(rng.integers(0, 4))).tolist()))
-                   for _ in range(int(rng.integers(2, 4)))]
+        replies = [
+            status_packet(
+                int(rng.integers(0, 254)),
+                int(rng.integers(0, 128)),
+                bytes(rng.integers(0, 256, int(rng.integers(0, 4))).tolist()),
+            )
+            for _ in range(int(rng.integers(2, 4)))
+        ]
         if rng.random() < 0.3:
             replies = [replies[0]] * len(replies)  # identical servos, identical answers
         wire = collide(replies)

@@ -15,10 +15,11 @@ import pytest
 
 from meiosis_lab.hardware import Bus, EmulatedBus, NoReplyError, scan, set_id
 from meiosis_lab.hardware.driver.bringup import scan_baudrates
-from meiosis_lab.hardware.driver.servo_mounting import ServoMounting
-from meiosis_lab.hardware.driver.control_table import SPEED_UNIT_RPM, ControlTable as CT
+from meiosis_lab.hardware.driver.control_table import SPEED_UNIT_RPM
+from meiosis_lab.hardware.driver.control_table import ControlTable as CT
 from meiosis_lab.hardware.driver.protocol import Instruction
 from meiosis_lab.hardware.driver.servo_map import model_numeric
+from meiosis_lab.hardware.driver.servo_mounting import ServoMounting
 from meiosis_lab.hardware.driver.units import rpm_to_rad_s
 from meiosis_lab.model import default_model
 
@@ -48,8 +49,7 @@ def test_scan_sweeps_the_baud_rates_the_sdk_accepts(emu, bus):
     bus.write(7, CT.BAUD_RATE, 34)  # servo 7 to 57 600 bit/s
     try:
         hits = scan(emu.port, baudrates=rates, ids=range(1, 9))
-        assert {(h.baudrate, h.id) for h in hits} == {(1_000_000, i) for i in range(1, 7)} | {
-            (57_600, 7)}
+        assert {(h.baudrate, h.id) for h in hits} == {(1_000_000, i) for i in range(1, 7)} | {(57_600, 7)}
     finally:
         with Bus(emu.port, 57_600) as slow:
             slow.write(7, CT.BAUD_RATE, 1)
@@ -62,7 +62,7 @@ def test_goals_arrive_and_read_backs_agree_with_the_emulator(emu, bus):
     joints = ServoMounting.default(model).joints(model)
     hold = dict(zip(range(1, 8), bus.read_each(range(1, 8), CT.PRESENT_POSITION)))
     bus.sync_write(CT.GOAL_POSITION, hold)  # hold the pose the arm sagged to
-    bus.sync_write(CT.TORQUE_ENABLE, {i: 1 for i in range(1, 8)})
+    bus.sync_write(CT.TORQUE_ENABLE, dict.fromkeys(range(1, 8), 1))
     goals = {1: 600, 4: 450, 6: 530}
     bus.sync_write(CT.GOAL_POSITION, goals)
     present, deadline = None, time.monotonic() + 8
@@ -81,7 +81,7 @@ def test_goals_arrive_and_read_backs_agree_with_the_emulator(emu, bus):
     for k in range(7):  # the emulator's truth lies between the read-backs around it
         assert min(before[k], after[k]) - 1 <= truth[k] <= max(before[k], after[k]) + 1, k
     assert all(emu.register(i, CT.GOAL_POSITION) == g for i, g in goals.items())
-    bus.sync_write(CT.TORQUE_ENABLE, {i: 0 for i in range(1, 8)})
+    bus.sync_write(CT.TORQUE_ENABLE, dict.fromkeys(range(1, 8), 0))
 
 
 def test_present_load_and_speed_come_from_the_simulation(emu, bus):
@@ -165,7 +165,10 @@ def test_every_instruction_is_logged(emu, bus):
     bus.sync_write(CT.LED, {4: 0, 5: 0})
     logged = emu.packets()[before:]
     assert [(p.id, p.code) for p in logged] == [
-        (4, Instruction.PING), (4, Instruction.WRITE), (254, Instruction.SYNC_WRITE)]
+        (4, Instruction.PING),
+        (4, Instruction.WRITE),
+        (254, Instruction.SYNC_WRITE),
+    ]
 
 
 @pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT])
@@ -190,8 +193,7 @@ import os; os._exit(0)  # die without stopping it
 
 def test_no_orphan_when_the_parent_dies():
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
-    out = subprocess.run([sys.executable, "-c", _PARENT], capture_output=True, text=True,
-                         env=env, timeout=60)
+    out = subprocess.run([sys.executable, "-c", _PARENT], capture_output=True, text=True, env=env, timeout=60)
     pid, folder = out.stdout.split()
     pid = int(pid)
     shutil.rmtree(folder, ignore_errors=True)  # the dead parent could not remove it

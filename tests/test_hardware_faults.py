@@ -6,9 +6,18 @@ import time
 import pytest
 
 from meiosis_lab.errors import HardwareError
-from meiosis_lab.hardware import (Bus, CorruptReplyError, EmulatedBus, NoReplyError,
-                                  OverheatingError, OverloadError, RealArm, scan)
-from meiosis_lab.hardware.driver.control_table import ControlTable as CT, ErrorBit
+from meiosis_lab.hardware import (
+    Bus,
+    CorruptReplyError,
+    EmulatedBus,
+    NoReplyError,
+    OverheatingError,
+    OverloadError,
+    RealArm,
+    scan,
+)
+from meiosis_lab.hardware.driver.control_table import ControlTable as CT
+from meiosis_lab.hardware.driver.control_table import ErrorBit
 from meiosis_lab.hardware.driver.protocol import Instruction
 from meiosis_lab.hardware.driver.resync import MARKER_ADDRESS, MARKER_LENGTH
 
@@ -23,8 +32,9 @@ def emu():
 def bus(emu):
     with Bus(emu.port, retries=3) as b:
         yield b
-    emu.inject(drop_next={}, corrupt_next={}, late_next={}, drop_rate=0.0, corrupt_rate=0.0,
-               delay=0.0, missing=[])
+    emu.inject(
+        drop_next={}, corrupt_next={}, late_next={}, drop_rate=0.0, corrupt_rate=0.0, delay=0.0, missing=[]
+    )
 
 
 def still_usable(bus):
@@ -34,8 +44,13 @@ def still_usable(bus):
 def reads_of(emu, servo_id, since, markers=False):
     """The READ packets to ``servo_id`` since packet ``since``: the requests, or (``markers``)
     the bus's resync markers after a timeout (``resync``: 5 bytes at address 0)."""
-    return [p for p in emu.packets()[since:] if p.id == servo_id and p.code == Instruction.READ
-            and (list(p.params) == [MARKER_ADDRESS, MARKER_LENGTH]) == markers]
+    return [
+        p
+        for p in emu.packets()[since:]
+        if p.id == servo_id
+        and p.code == Instruction.READ
+        and (list(p.params) == [MARKER_ADDRESS, MARKER_LENGTH]) == markers
+    ]
 
 
 def test_a_dropped_reply_is_retried(emu, bus):
@@ -96,8 +111,7 @@ def test_a_missing_servo(emu, bus):
     emu.inject(missing=[6])
     with pytest.raises(NoReplyError, match="servo 6, pinging"):
         bus.ping(6)
-    assert [h.id for h in scan(emu.port, baudrates=[1_000_000], ids=range(1, 9))] == [
-        1, 2, 3, 4, 5, 7]
+    assert [h.id for h in scan(emu.port, baudrates=[1_000_000], ids=range(1, 9))] == [1, 2, 3, 4, 5, 7]
     with pytest.raises(NoReplyError, match="joint6: servo 6"):
         RealArm(emu.port, exclusive=False)  # the test keeps its own Bus open beside it
     emu.inject(missing=[])
@@ -121,7 +135,8 @@ def test_overheating_raises_until_the_servo_cools(emu, bus):
     with pytest.raises(OverheatingError, match=r"servo 4.*overheating.*cool"):
         bus.ping(4)
     assert bus.read(4, CT.PRESENT_TEMPERATURE, tolerate=0x7F) > bus.read(
-        4, CT.TEMPERATURE_LIMIT, tolerate=0x7F)
+        4, CT.TEMPERATURE_LIMIT, tolerate=0x7F
+    )
     assert emu.register(4, CT.TORQUE_LIMIT) == 0
     emu.command("cool", id=4)
     bus.write(4, CT.TORQUE_LIMIT, 1023)
@@ -144,8 +159,7 @@ def test_real_arm_reports_overload_by_joint_and_restores_torque(emu, bus):
 
 
 def test_faults_configured_at_start():
-    with EmulatedBus(faults={"missing": [7], "drop_next": {1: 1}}, overload=[2]) as emu, \
-            Bus(emu.port) as bus:
+    with EmulatedBus(faults={"missing": [7], "drop_next": {1: 1}}, overload=[2]) as emu, Bus(emu.port) as bus:
         assert bus.read(1, CT.ID) == 1  # its first reply was dropped, the retry got one
         with pytest.raises(NoReplyError, match="servo 7"):
             bus.ping(7)

@@ -11,9 +11,18 @@ import pytest
 
 import meiosis_lab as ml
 from meiosis_lab.errors import InputError
-from meiosis_lab.hardware import (ServoMounting, Calibrator, calibrate_direction, calibrate_offset,
-                                  describe_errors, guided_calibration, load_calibration,
-                                  save_calibration, scan, set_id)
+from meiosis_lab.hardware import (
+    Calibrator,
+    ServoMounting,
+    calibrate_direction,
+    calibrate_offset,
+    describe_errors,
+    guided_calibration,
+    load_calibration,
+    save_calibration,
+    scan,
+    set_id,
+)
 from meiosis_lab.hardware.driver import bringup
 from meiosis_lab.hardware.driver.bus import Bus
 from meiosis_lab.hardware.emulator.emulated_servo import EmulatedServo
@@ -50,14 +59,24 @@ def test_set_id_needs_a_bus():
         set_id("/dev/ttyUSB0", 1, 2)
 
 
-@pytest.mark.parametrize("kwargs, named", [
-    (dict(port=""), "port"), (dict(port=3), "port"), (dict(port=None), "port"),
-    (dict(baudrates=[300_000]), "an AX-12A cannot run"), (dict(baudrates="1000000"), "baudrates"),
-    (dict(baudrates=[1e300]), "baudrates[0]"), (dict(baudrates=[]), "scan needs"),
-    (dict(ids=[0, 254]), "ids[1]"), (dict(ids=range(10**12)), "ids"), (dict(ids=[2.5]), "ids[0]"),
-    (dict(progress="print"), "progress"), (dict(latency_ms=0), "latency_ms"),
-    (dict(latency_ms=float("inf")), "latency_ms"),
-])
+@pytest.mark.parametrize(
+    "kwargs, named",
+    [
+        (dict(port=""), "port"),
+        (dict(port=3), "port"),
+        (dict(port=None), "port"),
+        (dict(baudrates=[300_000]), "an AX-12A cannot run"),
+        (dict(baudrates="1000000"), "baudrates"),
+        (dict(baudrates=[1e300]), "baudrates[0]"),
+        (dict(baudrates=[]), "scan needs"),
+        (dict(ids=[0, 254]), "ids[1]"),
+        (dict(ids=range(10**12)), "ids"),
+        (dict(ids=[2.5]), "ids[0]"),
+        (dict(progress="print"), "progress"),
+        (dict(latency_ms=0), "latency_ms"),
+        (dict(latency_ms=float("inf")), "latency_ms"),
+    ],
+)
 def test_scan_refuses_bad_input_before_it_opens_the_port(monkeypatch, kwargs, named):
     def no_bus(*args, **kw):
         raise AssertionError("scan opened the port for a bad input")
@@ -75,17 +94,15 @@ def test_calibrate_offset_is_finite_or_refused_at_random_inputs():
     answered = refused = 0
     for _ in range(2000):
         ticks = int(rng.integers(-50, 1100))
-        q_ref = float(rng.choice([rng.uniform(-15, 15), np.nan, np.inf, 1e300], p=[.7, .1, .1, .1]))
-        reduction = float(rng.choice([rng.uniform(-2, 1200), 0.0, np.nan], p=[.8, .1, .1]))
-        resolution = float(rng.choice([rng.uniform(0, 0.01), 1e-300, 7.0, np.inf],
-                                      p=[.7, .1, .1, .1]))
-        direction = int(rng.choice([1, -1, 0, 2], p=[.4, .4, .1, .1]))
+        q_ref = float(rng.choice([rng.uniform(-15, 15), np.nan, np.inf, 1e300], p=[0.7, 0.1, 0.1, 0.1]))
+        reduction = float(rng.choice([rng.uniform(-2, 1200), 0.0, np.nan], p=[0.8, 0.1, 0.1]))
+        resolution = float(rng.choice([rng.uniform(0, 0.01), 1e-300, 7.0, np.inf], p=[0.7, 0.1, 0.1, 0.1]))
+        direction = int(rng.choice([1, -1, 0, 2], p=[0.4, 0.4, 0.1, 0.1]))
         try:
             offset = calibrate_offset(ticks, q_ref, reduction, resolution, direction)
         except InputError as exc:
             refused += 1
-            assert str(exc).split(" must be")[0] in ("ticks", "q_ref", "reduction", "resolution",
-                                                     "direction")
+            assert str(exc).split(" must be")[0] in ("ticks", "q_ref", "reduction", "resolution", "direction")
             continue
         answered += 1
         assert math.isfinite(offset)
@@ -94,10 +111,15 @@ def test_calibrate_offset_is_finite_or_refused_at_random_inputs():
     assert answered > 100 and refused > 100
 
 
-@pytest.mark.parametrize("args, named", [
-    ((100, "200"), "after"), ((-1, 200), "before"), ((100, 200, 0), "min_ticks"),
-    ((100.5, 200), "before"),
-])
+@pytest.mark.parametrize(
+    "args, named",
+    [
+        ((100, "200"), "after"),
+        ((-1, 200), "before"),
+        ((100, 200, 0), "min_ticks"),
+        ((100.5, 200), "before"),
+    ],
+)
 def test_calibrate_direction_names_a_bad_reading(args, named):
     with pytest.raises(InputError, match=rf"^{named} must be"):
         calibrate_direction(*args)
@@ -113,8 +135,12 @@ def test_describe_errors_takes_a_byte(bits):
 def test_guided_calibration_refuses_bad_input_before_anything_is_sent(bus, handler):
     model = ml.load_model()
     calibrator = Calibrator(bus, model, ServoMounting.default(model, ids=(1, 2, 3, 4, 5, 6, 7)))
-    for kwargs, named in ((dict(ask="yes"), "ask"), (dict(names=["joint7"]), "names[0]"),
-                          (dict(names="joint1"), "names"), (dict(calibrator=bus), "calibrator")):
+    for kwargs, named in (
+        (dict(ask="yes"), "ask"),
+        (dict(names=["joint7"]), "names[0]"),
+        (dict(names="joint1"), "names"),
+        (dict(calibrator=bus), "calibrator"),
+    ):
         args = {"calibrator": calibrator, "ask": lambda *a: None, **kwargs}
         with pytest.raises(InputError, match=rf"^{re.escape(named)} must be"):
             guided_calibration(**args)
@@ -144,4 +170,3 @@ def test_calibration_files_that_cannot_be_read_or_written(tmp_path):
 def test_emulate_takes_a_config_dict():
     with pytest.raises(InputError, match=r"^config must be a dict"):
         ml.hardware.emulate(["--ids", "1"])
-

@@ -5,22 +5,38 @@ dynamixel-sdk builds, and fed to ``EmulatedServo``.
 """
 
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from meiosis_lab.errors import InputError
-from meiosis_lab.hardware.driver.control_table import (REGISTERS, RESERVED, TABLE_SIZE,
-                                                       ControlTable as CT, ErrorBit,
-                                                       baud_register_for, baudrate_of,
-                                                       describe_errors, register_at)
+from meiosis_lab.hardware.driver.control_table import (
+    REGISTERS,
+    RESERVED,
+    TABLE_SIZE,
+    ErrorBit,
+    baud_register_for,
+    baudrate_of,
+    describe_errors,
+    register_at,
+)
+from meiosis_lab.hardware.driver.control_table import ControlTable as CT
+from meiosis_lab.hardware.driver.protocol import (
+    BROADCAST_ID,
+    Instruction,
+    PacketReader,
+    checksum,
+    instruction_packet,
+    parse_one,
+    status_packet,
+    sync_write_blocks,
+)
 from meiosis_lab.hardware.emulator.emulated_servo import EmulatedServo
-from meiosis_lab.hardware.driver.protocol import (BROADCAST_ID, Instruction, PacketReader, checksum,
-                                                  instruction_packet, parse_one, status_packet,
-                                                  sync_write_blocks)
 
 
 def sdk_bytes(build):
     """The bytes dynamixel-sdk's Protocol1PacketHandler writes for ``build(handler, port)``."""
     from dynamixel_sdk import Protocol1PacketHandler
+
     from tests.loopback import LoopbackHandler
 
     port = LoopbackHandler([])
@@ -33,26 +49,35 @@ def sdk_bytes(build):
 def test_checksum_of_the_e_manual_example():
     # e-manual, Protocol 1.0: "FF FF 01 04 02 2B 01 CC" reads the internal temperature of ID 1
     assert checksum(bytes([0x01, 0x04, 0x02, 0x2B, 0x01])) == 0xCC
-    assert instruction_packet(1, Instruction.READ, bytes([0x2B, 0x01])) == bytes.fromhex(
-        "ffff0104022b01cc")
+    assert instruction_packet(1, Instruction.READ, bytes([0x2B, 0x01])) == bytes.fromhex("ffff0104022b01cc")
 
 
-@pytest.mark.parametrize("name, build, ours", [
-    ("ping", lambda ph, p: ph.ping(p, 3), instruction_packet(3, Instruction.PING)),
-    ("read", lambda ph, p: ph.read2ByteTxRx(p, 5, 36), instruction_packet(5, 2, bytes([36, 2]))),
-    ("write", lambda ph, p: ph.write2ByteTxRx(p, 2, 30, 0x1FF),
-     instruction_packet(2, Instruction.WRITE, bytes([30, 0xFF, 0x01]))),
-    ("reg_write", lambda ph, p: ph.regWriteTxRx(p, 4, 30, 2, [0x00, 0x02]),
-     instruction_packet(4, Instruction.REG_WRITE, bytes([30, 0x00, 0x02]))),
-    ("action", lambda ph, p: ph.action(p, BROADCAST_ID), instruction_packet(254, 5)),
-    ("reset", lambda ph, p: ph.factoryReset(p, 6), instruction_packet(6, Instruction.RESET)),
-])
+@pytest.mark.parametrize(
+    "name, build, ours",
+    [
+        ("ping", lambda ph, p: ph.ping(p, 3), instruction_packet(3, Instruction.PING)),
+        ("read", lambda ph, p: ph.read2ByteTxRx(p, 5, 36), instruction_packet(5, 2, bytes([36, 2]))),
+        (
+            "write",
+            lambda ph, p: ph.write2ByteTxRx(p, 2, 30, 0x1FF),
+            instruction_packet(2, Instruction.WRITE, bytes([30, 0xFF, 0x01])),
+        ),
+        (
+            "reg_write",
+            lambda ph, p: ph.regWriteTxRx(p, 4, 30, 2, [0x00, 0x02]),
+            instruction_packet(4, Instruction.REG_WRITE, bytes([30, 0x00, 0x02])),
+        ),
+        ("action", lambda ph, p: ph.action(p, BROADCAST_ID), instruction_packet(254, 5)),
+        ("reset", lambda ph, p: ph.factoryReset(p, 6), instruction_packet(6, Instruction.RESET)),
+    ],
+)
 def test_our_packets_are_the_sdks(name, build, ours):
     assert sdk_bytes(build)[0] == ours
 
 
 def test_sync_write_packet_matches_the_sdk_and_splits_back():
     from dynamixel_sdk import GroupSyncWrite, Protocol1PacketHandler
+
     from tests.loopback import LoopbackHandler
 
     port = LoopbackHandler([])
@@ -72,14 +97,19 @@ def test_sync_write_packet_matches_the_sdk_and_splits_back():
 
 
 @settings(max_examples=200, deadline=None)
-@given(st.integers(0, 254), st.integers(0, 255), st.binary(max_size=40),
-       st.binary(max_size=12), st.lists(st.integers(1, 9), max_size=6))
+@given(
+    st.integers(0, 254),
+    st.integers(0, 255),
+    st.binary(max_size=40),
+    st.binary(max_size=12),
+    st.lists(st.integers(1, 9), max_size=6),
+)
 def test_reader_finds_packets_in_noise_and_any_split(servo_id, code, params, noise, cuts):
     raw = instruction_packet(servo_id, code, params)
     stream = noise.replace(b"\xff", b"\x00") + raw + raw
     reader, found, i = PacketReader(), [], 0
     for c in cuts + [len(stream)]:
-        found += reader.feed(stream[i:i + c])
+        found += reader.feed(stream[i : i + c])
         i += c
     found += reader.feed(stream[i:])
     assert [p.raw for p in found] == [raw, raw]
@@ -139,14 +169,17 @@ def test_ping_read_and_write():
     assert s.get(CT.GOAL_POSITION) == 512
 
 
-@pytest.mark.parametrize("params, bit", [
-    ([36, 0, 1], ErrorBit.RANGE),          # present position is read-only
-    ([30, 0x00, 0x04], ErrorBit.RANGE),     # goal 1024
-    ([10, 0], ErrorBit.RANGE),              # reserved address
-    ([49, 0, 0], ErrorBit.RANGE),           # past the table
-    ([16, 3], ErrorBit.RANGE),              # status return level 3
-    ([30], ErrorBit.INSTRUCTION),           # no data
-])
+@pytest.mark.parametrize(
+    "params, bit",
+    [
+        ([36, 0, 1], ErrorBit.RANGE),  # present position is read-only
+        ([30, 0x00, 0x04], ErrorBit.RANGE),  # goal 1024
+        ([10, 0], ErrorBit.RANGE),  # reserved address
+        ([49, 0, 0], ErrorBit.RANGE),  # past the table
+        ([16, 3], ErrorBit.RANGE),  # status return level 3
+        ([30], ErrorBit.INSTRUCTION),  # no data
+    ],
+)
 def test_bad_writes_change_nothing(params, bit):
     s = EmulatedServo(1)
     before = bytes(s.memory)
@@ -188,14 +221,22 @@ def test_reg_write_waits_for_action():
     assert s.get(CT.LED) == 1 and s.get(CT.REGISTERED) == 0
 
 
-@pytest.mark.parametrize("level, answered", [
-    (0, {Instruction.PING}), (1, {Instruction.PING, Instruction.READ}),
-    (2, {Instruction.PING, Instruction.READ, Instruction.WRITE})])
+@pytest.mark.parametrize(
+    "level, answered",
+    [
+        (0, {Instruction.PING}),
+        (1, {Instruction.PING, Instruction.READ}),
+        (2, {Instruction.PING, Instruction.READ, Instruction.WRITE}),
+    ],
+)
 def test_status_return_level(level, answered):
     s = EmulatedServo(1)
     s.put(CT.STATUS_RETURN_LEVEL, level)
-    for instruction, params in ((Instruction.PING, []), (Instruction.READ, [0, 1]),
-                                (Instruction.WRITE, [25, 1])):
+    for instruction, params in (
+        (Instruction.PING, []),
+        (Instruction.READ, [0, 1]),
+        (Instruction.WRITE, [25, 1]),
+    ):
         assert (run(s, 1, instruction, params) is not None) == (instruction in answered)
     assert run(s, BROADCAST_ID, Instruction.PING) is None
 
@@ -228,4 +269,5 @@ def test_shutdown_zeroes_the_torque_limit_until_it_is_written():
 
 def test_status_packet_bytes():
     assert status_packet(1, 0x20, b"\x10") == bytes.fromhex("ffff010320") + bytes(
-        [0x10, checksum(bytes([1, 3, 0x20, 0x10]))])
+        [0x10, checksum(bytes([1, 3, 0x20, 0x10]))]
+    )

@@ -8,13 +8,12 @@ import numpy as np
 import pytest
 
 from meiosis_lab.errors import HardwareError, InputError, JointLimitError
-from meiosis_lab.hardware import (ServoMounting, EmulatedBus, RealArm, load_calibration,
-                                  save_calibration)
+from meiosis_lab.hardware import EmulatedBus, RealArm, ServoMounting, load_calibration, save_calibration
 from meiosis_lab.hardware.driver.bringup import Calibrator, guided_calibration
 from meiosis_lab.hardware.driver.bus import Bus
-from meiosis_lab.hardware.driver.servo_mounting import SERVOS
 from meiosis_lab.hardware.driver.control_table import ControlTable as CT
 from meiosis_lab.hardware.driver.protocol import Instruction, sync_write_blocks
+from meiosis_lab.hardware.driver.servo_mounting import SERVOS
 from meiosis_lab.kinematics import fk
 from meiosis_lab.model import default_model
 from meiosis_lab.pose import pose_to_vector
@@ -54,7 +53,7 @@ def goals_written(packets):
             continue
         for servo_id, data in blocks.items():
             if start <= lo and start + len(data) >= lo + 2:
-                out.append((servo_id, int.from_bytes(data[lo - start:lo - start + 2], "little")))
+                out.append((servo_id, int.from_bytes(data[lo - start : lo - start + 2], "little")))
     return out
 
 
@@ -85,8 +84,11 @@ def test_duration_is_kept_within_the_speed_limit(emu, arm):
     arm.move_joints(np.radians([0, 60, -100, 0, -50, 0]), duration=1.5)
     assert 1.2 < time.monotonic() - start < 1.5 + arm.timeout + 1.0  # travel, then arrival
     limit = arm.speed_limit / MODEL.ax12a["resolution"]  # [ticks/s]
-    with pytest.raises(InputError, match=r"duration 0\.050 s is too short: joint\d would need .*"
-                                         r"use duration >= "):
+    with pytest.raises(
+        InputError,
+        match=r"duration 0\.050 s is too short: joint\d would need .*"
+        r"use duration >= ",
+    ):
         arm.move_joints(np.radians([120, 60, -100, 0, -50, 0]), duration=0.05)
     assert limit > 0
 
@@ -108,26 +110,34 @@ def limits_text(k):
 def test_bad_joint_commands_raise_naming_value_and_range(arm, k, angle):
     q = np.degrees(MODEL.home).copy()
     q[k] = angle
-    with pytest.raises(JointLimitError, match=rf"joint{k + 1}: {angle:.2f} deg is outside its "
-                                              rf"limits {limits_text(k)}"):
+    with pytest.raises(
+        JointLimitError,
+        match=rf"joint{k + 1}: {angle:.2f} deg is outside its "
+        rf"limits {limits_text(k)}",
+    ):
         arm.move_joints(np.radians(q))
 
 
 def test_nan_is_refused(arm):
-    with pytest.raises(InputError, match=r"^q must be joint angles .* no NaN .* got nan at "
-                                         r"index \(0,\)"):
+    with pytest.raises(
+        InputError,
+        match=r"^q must be joint angles .* no NaN .* got nan at "
+        r"index \(0,\)",
+    ):
         arm.move_joints([float("nan"), *MODEL.home[1:]])
 
 
 def test_nothing_outside_the_limits_ever_reaches_the_bus(emu, arm):
     before = len(emu.packets())
-    bad = [lambda: arm.move_joints(np.radians([0, 60, -10, 0, -50, 0])),
-           lambda: arm.move_joints(np.radians([181, 60, -100, 0, -50, 0])),
-           lambda: arm.move_joints([0, 1, 2]),
-           lambda: arm.move_to([0, 900, 200, 0, 0, 0]),  # out of reach
-           lambda: arm.move_to([0, 300, 100, 0, 0, float("inf")]),
-           lambda: arm.grip(1e3),
-           lambda: arm.grip(-5.0)]
+    bad = [
+        lambda: arm.move_joints(np.radians([0, 60, -10, 0, -50, 0])),
+        lambda: arm.move_joints(np.radians([181, 60, -100, 0, -50, 0])),
+        lambda: arm.move_joints([0, 1, 2]),
+        lambda: arm.move_to([0, 900, 200, 0, 0, 0]),  # out of reach
+        lambda: arm.move_to([0, 300, 100, 0, 0, float("inf")]),
+        lambda: arm.grip(1e3),
+        lambda: arm.grip(-5.0),
+    ]
     for command in bad:
         with pytest.raises(ValueError, match=r"\d"):  # every one names a value
             command()
@@ -139,8 +149,10 @@ def test_nothing_outside_the_limits_ever_reaches_the_bus(emu, arm):
 
 def test_servo_angle_limits_back_the_model_limits(emu, arm):
     for k, servo_id in enumerate(arm.ids):
-        assert (emu.register(servo_id, CT.CW_ANGLE_LIMIT),
-                emu.register(servo_id, CT.CCW_ANGLE_LIMIT)) == JOINTS[k].tick_limits()
+        assert (
+            emu.register(servo_id, CT.CW_ANGLE_LIMIT),
+            emu.register(servo_id, CT.CCW_ANGLE_LIMIT),
+        ) == JOINTS[k].tick_limits()
         assert emu.register(servo_id, CT.RETURN_DELAY_TIME) == 0
 
 
@@ -168,8 +180,11 @@ def test_leaving_a_with_block_by_exception_switches_torque_off(emu):
 
 
 def test_calibration_is_measured_and_then_loaded(tmp_path):
-    true = ServoMounting.default(MODEL).replace("joint4", direction=-1, offset=530.0) \
+    true = (
+        ServoMounting.default(MODEL)
+        .replace("joint4", direction=-1, offset=530.0)
         .replace("joint2", offset=ServoMounting.default(MODEL)["joint2"].offset + 25)
+    )
     truth_file = save_calibration(true, tmp_path / "truth.toml")
     with EmulatedBus(calibration=truth_file) as emu, Bus(emu.port) as bus:
         home = np.append(MODEL.home, 0.0)  # the jig: home pose, gripper closed
@@ -192,8 +207,6 @@ def test_calibration_is_measured_and_then_loaded(tmp_path):
         assert abs(measured[name].offset - true[name].offset) <= 1.0, name
     with EmulatedBus(calibration=truth_file) as emu:
         with RealArm(emu.port, calibration=path) as arm:
-            emu.command("place", q=np.append(np.radians([10, 50, -90, 30, -40, 5]), 0.01)
-                        .tolist(), hold=True)
-            assert np.allclose(arm.q, np.radians([10, 50, -90, 30, -40, 5]),
-                               atol=1.5 * max(TICK[:6]))
+            emu.command("place", q=np.append(np.radians([10, 50, -90, 30, -40, 5]), 0.01).tolist(), hold=True)
+            assert np.allclose(arm.q, np.radians([10, 50, -90, 30, -40, 5]), atol=1.5 * max(TICK[:6]))
             emu.command("release")

@@ -9,16 +9,23 @@ import textwrap
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from meiosis_lab.errors import InputError, JointLimitError
 from meiosis_lab.hardware import ServoMounting, load_calibration, save_calibration
 from meiosis_lab.hardware.driver.bringup import calibrate_direction, calibrate_offset
-from meiosis_lab.hardware.driver.servo_mounting import SERVOS
-from meiosis_lab.hardware.driver.control_table import ControlTable as CT, SPEED_UNIT_RPM
+from meiosis_lab.hardware.driver.control_table import SPEED_UNIT_RPM
+from meiosis_lab.hardware.driver.control_table import ControlTable as CT
 from meiosis_lab.hardware.driver.servo_map import gripper_reduction, servo_spans
-from meiosis_lab.hardware.driver.units import (ServoJoint, load_fraction, rpm_to_rad_s,
-                                               signed_from_register, speed_to_units, units_to_speed)
+from meiosis_lab.hardware.driver.units import (
+    ServoJoint,
+    load_fraction,
+    rpm_to_rad_s,
+    signed_from_register,
+    speed_to_units,
+    units_to_speed,
+)
 from meiosis_lab.model import default_model
 
 
@@ -44,8 +51,9 @@ def test_default_calibration_fits_every_range_in_the_servo(joints):
     for joint in joints:
         lo, hi = joint.tick_limits()
         assert 0 <= lo < hi <= CT.GOAL_POSITION.high, joint.name
-        assert math.isclose((joint.ticks_float(joint.lower) + joint.ticks_float(joint.upper)) / 2,
-                            511.5, abs_tol=1e-2)
+        assert math.isclose(
+            (joint.ticks_float(joint.lower) + joint.ticks_float(joint.upper)) / 2, 511.5, abs_tol=1e-2
+        )
 
 
 @settings(max_examples=300, deadline=None)
@@ -59,8 +67,7 @@ def test_ticks_round_trip_and_never_leave_the_limits(joints, k, fraction):
 
 
 def test_direction_and_offset_map_ticks():
-    j = ServoJoint("j", reduction=2.0, resolution=0.01, offset=600, direction=-1,
-                   lower=-1.0, upper=1.0)
+    j = ServoJoint("j", reduction=2.0, resolution=0.01, offset=600, direction=-1, lower=-1.0, upper=1.0)
     assert j.ticks(0.0) == 600 and j.ticks(0.1) == 580
     assert j.angle(580) == pytest.approx(0.1)
 
@@ -109,11 +116,14 @@ def test_calibration_toml_round_trip(tmp_path, model):
     assert "joint4" in path.read_text() and path.read_text().startswith("#")
 
 
-@pytest.mark.parametrize("text, match", [
-    ("version = 1\n", "lacks|needs id"),
-    ("version = 9\n", "version 9"),
-    ("not toml [", "not valid TOML"),
-])
+@pytest.mark.parametrize(
+    "text, match",
+    [
+        ("version = 1\n", "lacks|needs id"),
+        ("version = 9\n", "version 9"),
+        ("not toml [", "not valid TOML"),
+    ],
+)
 def test_bad_calibration_files_say_why(tmp_path, text, match):
     path = tmp_path / "c.toml"
     path.write_text(text)
@@ -146,8 +156,9 @@ def test_a_writer_killed_mid_save_leaves_the_old_file_whole(tmp_path, model):
     save_calibration(old, path)
     before = path.read_bytes()
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
-    writer = subprocess.Popen([sys.executable, "-c", _WRITER, str(path)],
-                              stdout=subprocess.PIPE, text=True, env=env)
+    writer = subprocess.Popen(
+        [sys.executable, "-c", _WRITER, str(path)], stdout=subprocess.PIPE, text=True, env=env
+    )
     try:
         assert writer.stdout.readline().strip() == "saving"
         temps = [p for p in tmp_path.iterdir() if p.name.endswith(".tmp")]

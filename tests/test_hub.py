@@ -41,8 +41,11 @@ LAB_00 = "meiosis-lab/notebooks/00_welcome.ipynb"
 SHOTS = ROOT / "out" / "hub"
 
 pytestmark = [
-    pytest.mark.skipif(CHP is None, reason="configurable-http-proxy is not installed "
-                                           "(npm install -g configurable-http-proxy; .ci/run does)"),
+    pytest.mark.skipif(
+        CHP is None,
+        reason="configurable-http-proxy is not installed "
+        "(npm install -g configurable-http-proxy; .ci/run does)",
+    ),
     pytest.mark.skipif(CHROMIUM is None, reason="chromium is not installed"),
 ]
 
@@ -89,8 +92,9 @@ c.Spawner.pre_spawn_hook = course_into_home
 
 
 def _hub_api(base, token, path, method="GET"):
-    request = urllib.request.Request(f"{base}/hub/api/{path}", method=method,
-                                     headers={"Authorization": f"token {token}"})
+    request = urllib.request.Request(
+        f"{base}/hub/api/{path}", method=method, headers={"Authorization": f"token {token}"}
+    )
     with urllib.request.urlopen(request, timeout=30) as reply:
         body = reply.read()
         return reply.status, (json.loads(body) if body else None)
@@ -115,14 +119,28 @@ def hub(tmp_path_factory):
     args = ["--FileContentsManager.pre_save_hook=meiosis_lab.course.forget_live_views"]
     if os.geteuid() == 0:
         args.append("--allow-root")  # CI runs as root
-    config = CONFIG.format(port=port, hub_port=_free_port(), proxy_api_port=_free_port(), chp=CHP,
-                           folder=folder, password=password, token=token, args=args, lab_00=LAB_00,
-                           singleuser=str(pathlib.Path(sys.executable).with_name("jupyterhub-singleuser")))
+    config = CONFIG.format(
+        port=port,
+        hub_port=_free_port(),
+        proxy_api_port=_free_port(),
+        chp=CHP,
+        folder=folder,
+        password=password,
+        token=token,
+        args=args,
+        lab_00=LAB_00,
+        singleuser=str(pathlib.Path(sys.executable).with_name("jupyterhub-singleuser")),
+    )
     (folder / "jupyterhub_config.py").write_text(config)
     log = open(folder / "hub.log", "w")
-    proc = subprocess.Popen([sys.executable, "-m", "jupyterhub", "-f", str(folder / "jupyterhub_config.py")],
-                            cwd=folder, stdout=log, stderr=subprocess.STDOUT, start_new_session=True,
-                            env={**os.environ, "MUJOCO_GL": "egl"})
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "jupyterhub", "-f", str(folder / "jupyterhub_config.py")],
+        cwd=folder,
+        stdout=log,
+        stderr=subprocess.STDOUT,
+        start_new_session=True,
+        env={**os.environ, "MUJOCO_GL": "egl"},
+    )
     base = f"http://127.0.0.1:{port}"
     try:
         deadline = time.monotonic() + 90
@@ -168,8 +186,10 @@ def log_in_and_run_lab_00(browser, hub, student):
 def run_all(page, tries=5):
     """Run > Run All Cells, with the notebook focused; again until a cell starts (a busy page can
     swallow the first click)."""
-    started = "() => [...document.querySelectorAll('.jp-CodeCell .jp-InputArea-prompt')]" \
-              ".some(p => /\\[(\\*|\\d+)\\]/.test(p.textContent))"
+    started = (
+        "() => [...document.querySelectorAll('.jp-CodeCell .jp-InputArea-prompt')]"
+        ".some(p => /\\[(\\*|\\d+)\\]/.test(p.textContent))"
+    )
     for _ in range(tries):
         page.locator(".jp-Notebook .jp-Cell").first.click()
         page.locator(".lm-MenuBar-itemLabel", has_text="Run").first.click()
@@ -187,10 +207,12 @@ def wait_idle(page, seconds=900):
     """Wait until every code cell has run (a number in its prompt); fail at once on a traceback."""
     deadline = time.monotonic() + seconds
     while True:
-        prompts = page.eval_on_selector_all(".jp-CodeCell .jp-InputArea-prompt",
-                                            "els => els.map(e => e.textContent.trim())")
-        errors = page.locator(".jp-OutputArea-output[data-mime-type='application/vnd.jupyter.stderr']",
-                              has_text="Traceback")
+        prompts = page.eval_on_selector_all(
+            ".jp-CodeCell .jp-InputArea-prompt", "els => els.map(e => e.textContent.trim())"
+        )
+        errors = page.locator(
+            ".jp-OutputArea-output[data-mime-type='application/vnd.jupyter.stderr']", has_text="Traceback"
+        )
         if errors.count():
             raise AssertionError(f"a cell failed: {errors.first.inner_text()[:1500]}")
         if prompts and all(re.fullmatch(r"\[\d+\]:", p) for p in prompts):
@@ -212,7 +234,9 @@ def viewer_frame(page, student, seconds=300):
             return element
         if time.monotonic() > deadline:
             page.screenshot(path=str(SHOTS / f"{student}_page.png"))
-            raise AssertionError(f"no viewer through /user/{student}/proxy/: frames {[f.url for f in page.frames]}")
+            raise AssertionError(
+                f"no viewer through /user/{student}/proxy/: frames {[f.url for f in page.frames]}"
+            )
         time.sleep(1)
 
 

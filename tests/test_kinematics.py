@@ -74,7 +74,7 @@ def test_jacobian_equals_mj_jacsite(arm, rng):
 def test_jacobian_equals_finite_differences(arm, rng):
     h = 1e-6
     for q in random_q(arm, rng, 50):
-        p, R = ml.fk(q)
+        _p, R = ml.fk(q)
         J = ml.jacobian(q)
         for j in range(6):
             dq = np.zeros(6)
@@ -163,12 +163,15 @@ def test_pose_outside_joint_limits_names_the_joint(arm):
         ml.ik(p, R)
 
 
-@pytest.mark.parametrize("p, R, message", [
-    (np.zeros(2), np.eye(3), "shape"),
-    ([np.nan, 0, 0], np.eye(3), "NaN"),
-    ([0, 0.3, 0.2], np.full((3, 3), np.inf), "NaN or infinite"),
-    ([0, 0.3, 0.2], 2 * np.eye(3), "not a rotation"),
-])
+@pytest.mark.parametrize(
+    "p, R, message",
+    [
+        (np.zeros(2), np.eye(3), "shape"),
+        ([np.nan, 0, 0], np.eye(3), "NaN"),
+        ([0, 0.3, 0.2], np.full((3, 3), np.inf), "NaN or infinite"),
+        ([0, 0.3, 0.2], 2 * np.eye(3), "not a rotation"),
+    ],
+)
 def test_ik_bad_input(p, R, message):
     with pytest.raises(ml.InputError, match=message):
         ml.ik(p, R)

@@ -22,8 +22,14 @@ JOINTS = tuple(f"joint{i}" for i in range(1, 7))
 BODIES = tuple(f"link{i}" for i in range(1, 7))
 ACTUATORS = JOINTS + ("gripper",)
 AXES = ((0, 0, 1), (1, 0, 0), (1, 0, 0), (0, 1, 0), (1, 0, 0), (0, 1, 0))  # report 5.2
-LIMITS_DEG = ((-180, 180), (-9.7, 177.5), (-150.6, -19.3),
-              (-180, 180), (-180, -1.6), (-180, 180))  # report 4.3.6.a
+LIMITS_DEG = (
+    (-180, 180),
+    (-9.7, 177.5),
+    (-150.6, -19.3),
+    (-180, 180),
+    (-180, -1.6),
+    (-180, 180),
+)  # report 4.3.6.a
 LINK_ONE, L2, L3, L4, L5 = 0.2208, 0.250, 0.200, 0.080, 0.0525  # report 4.3.5.a [m]
 MARKER_DIAMETER = 0.018  # report 4.3.7.a [m]
 SIM_TIME = 3.0  # [s]
@@ -72,6 +78,7 @@ def warnings_of(data):
 
 # --- compiling and stepping -------------------------------------------------------------------
 
+
 @FILES
 def test_compiles(path):
     model = mujoco.MjModel.from_xml_path(str(path))
@@ -103,6 +110,7 @@ def test_steps_without_warnings(path, start):
 
 # --- the kinematic skeleton (report 4.3.5.a and 5.2) ------------------------------------------
 
+
 def test_link_lengths_match_report(arm):
     data = at_zero(arm)
     base = data.xpos[arm.body("base").id]
@@ -110,12 +118,15 @@ def test_link_lengths_match_report(arm):
     tool = data.site_xpos[arm.site("tool").id]
     np.testing.assert_allclose(base, 0.0, atol=1e-12)
     np.testing.assert_allclose(anchor(arm, data, "joint2") - base, [0, 0, LINK_ONE], atol=1e-12)
-    np.testing.assert_allclose(anchor(arm, data, "joint3") - anchor(arm, data, "joint2"),
-                               [0, L2, 0], atol=1e-12)
-    np.testing.assert_allclose(anchor(arm, data, "joint4") - anchor(arm, data, "joint3"),
-                               [0, L3, 0], atol=1e-12)
-    np.testing.assert_allclose(anchor(arm, data, "joint5") - anchor(arm, data, "joint4"),
-                               [0, L4, 0], atol=1e-12)
+    np.testing.assert_allclose(
+        anchor(arm, data, "joint3") - anchor(arm, data, "joint2"), [0, L2, 0], atol=1e-12
+    )
+    np.testing.assert_allclose(
+        anchor(arm, data, "joint4") - anchor(arm, data, "joint3"), [0, L3, 0], atol=1e-12
+    )
+    np.testing.assert_allclose(
+        anchor(arm, data, "joint5") - anchor(arm, data, "joint4"), [0, L4, 0], atol=1e-12
+    )
     np.testing.assert_allclose(tool - wrist, [0, L5, 0], atol=1e-12)
     # Axes 4, 5 and 6 meet at the wrist centre; joint 1 sits on the base axis.
     np.testing.assert_allclose(anchor(arm, data, "joint5"), wrist, atol=1e-12)
@@ -125,8 +136,7 @@ def test_link_lengths_match_report(arm):
 
 def test_tool_point_at_zero_pose(arm):
     data = at_zero(arm)
-    np.testing.assert_allclose(data.site_xpos[arm.site("tool").id], [0, 0.5825, 0.2208],
-                               atol=1e-12)
+    np.testing.assert_allclose(data.site_xpos[arm.site("tool").id], [0, 0.5825, 0.2208], atol=1e-12)
 
 
 def test_frames_are_parallel_and_axes_are_the_reports(arm):
@@ -148,8 +158,10 @@ def test_chain_is_the_design_chain(arm):
     data = mujoco.MjData(arm)
     lo, hi = np.deg2rad(LIMITS_DEG).T
     lb = arm.body("link1").pos[2]
-    links = [np.array(v) for v in ([0, 0, LINK_ONE - lb], [0, L2, 0], [0, L3, 0], [0, L4, 0],
-                                   [0, 0, 0], [0, L5, 0])]
+    links = [
+        np.array(v)
+        for v in ([0, 0, LINK_ONE - lb], [0, L2, 0], [0, L3, 0], [0, L4, 0], [0, 0, 0], [0, L5, 0])
+    ]
     for _ in range(20):
         q = rng.uniform(lo, hi)
         data.qpos[:6] = q
@@ -157,8 +169,7 @@ def test_chain_is_the_design_chain(arm):
         r, p = np.eye(3), np.array([0, 0, lb])
         for k, (axis, link) in enumerate(zip("zxxyxy", links)):
             r = r @ rot(axis, q[k])
-            np.testing.assert_allclose(data.xmat[arm.body(BODIES[k]).id].reshape(3, 3), r,
-                                       atol=1e-12)
+            np.testing.assert_allclose(data.xmat[arm.body(BODIES[k]).id].reshape(3, 3), r, atol=1e-12)
             p = p + r @ link
         np.testing.assert_allclose(data.site_xpos[arm.site("tool").id], p, atol=1e-12)
 
@@ -167,13 +178,13 @@ def test_joint_ranges_match_report(arm):
     for joint, (lo, hi) in zip(JOINTS, LIMITS_DEG):
         j = arm.joint(joint)
         assert arm.jnt_limited[j.id]
-        np.testing.assert_allclose(j.range, np.deg2rad([lo, hi]), rtol=0, atol=1e-12,
-                                   err_msg=joint)
+        np.testing.assert_allclose(j.range, np.deg2rad([lo, hi]), rtol=0, atol=1e-12, err_msg=joint)
     for finger in ("finger_left", "finger_right"):
         assert arm.jnt_limited[arm.joint(finger).id]
 
 
 # --- masses, inertias, servo numbers -----------------------------------------------------------
+
 
 @FILES
 def test_bodies_have_mass_and_positive_definite_inertia(path):
@@ -231,6 +242,7 @@ def test_servo_numbers_follow_the_datasheet(arm):
 
 # --- actuators and keyframes -------------------------------------------------------------------
 
+
 def test_seven_position_actuators_named_like_their_joints(arm):
     names = tuple(arm.actuator(i).name for i in range(arm.nu))
     assert names == ACTUATORS
@@ -245,8 +257,10 @@ def test_seven_position_actuators_named_like_their_joints(arm):
     # The right finger follows the left one: one pinion, two racks.
     eq = arm.eq("finger_coupling")
     assert eq.type == mujoco.mjtEq.mjEQ_JOINT
-    assert {arm.joint(int(eq.obj1id[0])).name, arm.joint(int(eq.obj2id[0])).name} == {"finger_left",
-                                                                      "finger_right"}
+    assert {arm.joint(int(eq.obj1id[0])).name, arm.joint(int(eq.obj2id[0])).name} == {
+        "finger_left",
+        "finger_right",
+    }
 
 
 @FILES
@@ -266,19 +280,20 @@ def test_home_keyframe_lies_inside_every_range(path):
 
 def test_scene_home_leaves_the_marker_in_its_stand(arm, scene):
     """The scene reuses the arm's home; MuJoCo pads the marker's free joint with its qpos0."""
-    np.testing.assert_array_equal(scene.key("home").qpos[:arm.nq], arm.key("home").qpos)
+    np.testing.assert_array_equal(scene.key("home").qpos[: arm.nq], arm.key("home").qpos)
     adr = scene.jnt_qposadr[scene.joint("marker").id]
-    np.testing.assert_array_equal(scene.key("home").qpos[adr:adr + 7], scene.qpos0[adr:adr + 7])
+    np.testing.assert_array_equal(scene.key("home").qpos[adr : adr + 7], scene.qpos0[adr : adr + 7])
     data = mujoco.MjData(scene)
     mujoco.mj_resetDataKeyframe(scene, data, scene.key("home").id)
-    start = data.qpos[adr:adr + 7].copy()
+    start = data.qpos[adr : adr + 7].copy()
     while data.time < 1.0:
         mujoco.mj_step(scene, data)
-    np.testing.assert_allclose(data.qpos[adr:adr + 3], start[:3], atol=1e-3)
-    assert abs(abs(np.dot(data.qpos[adr + 3:adr + 7], start[3:])) - 1) < 1e-4
+    np.testing.assert_allclose(data.qpos[adr : adr + 3], start[:3], atol=1e-3)
+    assert abs(abs(np.dot(data.qpos[adr + 3 : adr + 7], start[3:])) - 1) < 1e-4
 
 
 # --- gripper (report 4.3.7) ---------------------------------------------------------------------
+
 
 def pad_gap(model, side):
     data = mujoco.MjData(model)
@@ -303,6 +318,7 @@ def test_gripper_closes_past_the_marker_and_opens_wide(arm):
 
 # --- the scene: the sheet and the stand lie within reach --------------------------------------
 
+
 def planar_ik_tool_down(model, tool_target, below_tool):
     """Joint angles that put a point ``below_tool`` [m] beyond the tool (along its y axis) at
     ``tool_target`` with the tool pointing straight down; q4 = q6 = 0, elbow up (q3 < 0)."""
@@ -310,8 +326,9 @@ def planar_ik_tool_down(model, tool_target, below_tool):
     shoulder = anchor(model, data, "joint2")
     l2 = np.linalg.norm(anchor(model, data, "joint3") - shoulder)
     l34 = np.linalg.norm(anchor(model, data, "joint5") - anchor(model, data, "joint3"))
-    reach = below_tool + np.linalg.norm(data.site_xpos[model.site("tool").id]
-                                        - data.site_xpos[model.site("wrist_centre").id])
+    reach = below_tool + np.linalg.norm(
+        data.site_xpos[model.site("tool").id] - data.site_xpos[model.site("wrist_centre").id]
+    )
     wrist = np.asarray(tool_target) + [0, 0, reach]
     q1 = np.arctan2(-wrist[0], wrist[1])
     r, h = np.hypot(wrist[0], wrist[1]), wrist[2] - shoulder[2]
@@ -336,8 +353,7 @@ def test_marker_reaches_every_point_of_the_sheet_held_vertically(arm, scene):
     mujoco.mj_kinematics(scene, data)
     centre = data.site_xpos[scene.site("sheet_centre").id]
     half = scene.geom("sheet").size[:2]
-    tip = np.linalg.norm(data.site_xpos[scene.site("marker_tip").id]
-                         - data.site_xpos[scene.site("tool").id])
+    tip = np.linalg.norm(data.site_xpos[scene.site("marker_tip").id] - data.site_xpos[scene.site("tool").id])
     for sx in (-1, 0, 1):
         for sy in (-1, 0, 1):
             target = centre + [sx * half[0], sy * half[1], 0]
@@ -379,10 +395,12 @@ def test_gripper_picks_the_marker_out_of_its_stand(scene):
     for k in range(1, 101):
         hold(grasp + [0, 0, 0.12 * k / 100], finger.ctrlrange[0], 0.02)
     hold(grasp + [0, 0, 0.12], finger.ctrlrange[0], 0.5)
-    gap = np.linalg.norm(data.site_xpos[scene.site("finger_left_pad").id]
-                         - data.site_xpos[scene.site("finger_right_pad").id])
+    gap = np.linalg.norm(
+        data.site_xpos[scene.site("finger_left_pad").id] - data.site_xpos[scene.site("finger_right_pad").id]
+    )
     assert gap == pytest.approx(MARKER_DIAMETER, abs=1e-3)  # squeezing the barrel
     assert data.body("marker").xpos[2] > grasp[2] + 0.10 - 0.0515  # lifted with the gripper
-    np.testing.assert_allclose(data.site_xpos[scene.site("marker_tip").id],
-                               data.site_xpos[scene.site("marker_nib").id], atol=2e-3)
+    np.testing.assert_allclose(
+        data.site_xpos[scene.site("marker_tip").id], data.site_xpos[scene.site("marker_nib").id], atol=2e-3
+    )
     assert not warnings_of(data)

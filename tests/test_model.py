@@ -57,11 +57,14 @@ def test_an_edited_length_flows_into_the_kinematics(tmp_path, arm):
     assert kin.np.__file__ != Kinematics(arm).np.__file__  # a new cache entry, never stale code
 
 
-@pytest.mark.parametrize("pattern, replacement, message", [
-    (r'(<body name="link3"[^>]*pos=")0 ([0-9.]+) 0"', r'\g<1>0.01 \g<2> 0"', "link offset"),
-    (r'(<body name="link4")', r'\1 quat="0.9 0.1 0 0"', "rotated"),
-    (r'<key name="home"[^/]*/>', '', "home"),
-])
+@pytest.mark.parametrize(
+    "pattern, replacement, message",
+    [
+        (r'(<body name="link3"[^>]*pos=")0 ([0-9.]+) 0"', r'\g<1>0.01 \g<2> 0"', "link offset"),
+        (r'(<body name="link4")', r'\1 quat="0.9 0.1 0 0"', "rotated"),
+        (r'<key name="home"[^/]*/>', "", "home"),
+    ],
+)
 def test_a_model_that_breaks_the_chain_is_refused(tmp_path, pattern, replacement, message):
     with pytest.raises(ml.ModelError, match=message):
         load_model(_edited(tmp_path, pattern, replacement))
@@ -81,8 +84,22 @@ def test_the_wheel_ships_the_model(tmp_path):
     import zipfile
 
     root = pathlib.Path(__file__).parents[1]
-    subprocess.run([sys.executable, "-m", "pip", "wheel", "--quiet", "--no-deps", "--no-build-isolation",
-                    "-w", str(tmp_path), str(root)], check=True, capture_output=True)
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "wheel",
+            "--quiet",
+            "--no-deps",
+            "--no-build-isolation",
+            "-w",
+            str(tmp_path),
+            str(root),
+        ],
+        check=True,
+        capture_output=True,
+    )
     names = zipfile.ZipFile(next(tmp_path.glob("*.whl"))).namelist()
     assert {"meiosis_lab/models/meiosis/meiosis.xml", "meiosis_lab/models/meiosis/scene.xml"} <= set(names)
     assert pathlib.Path(model_path()).name == "meiosis.xml"

@@ -11,8 +11,11 @@ import nbformat
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
-NOTEBOOKS = (sorted((ROOT / "notebooks").glob("*.ipynb")) + sorted((ROOT / "assignments").glob("**/*.ipynb"))
-             + sorted((ROOT / "instructor" / "answer_keys").glob("*.ipynb")))
+NOTEBOOKS = (
+    sorted((ROOT / "notebooks").glob("*.ipynb"))
+    + sorted((ROOT / "assignments").glob("**/*.ipynb"))
+    + sorted((ROOT / "instructor" / "answer_keys").glob("*.ipynb"))
+)
 CHECK = "# NBVAL_CHECK_OUTPUT"
 
 
@@ -31,8 +34,7 @@ def test_outputs_only_in_check_cells(path):
             assert "Error" not in output.text or "->" in output.text, f"{path.name} cell {index}"
 
 
-@pytest.mark.parametrize("path", [p for p in NOTEBOOKS if p.parent.name == "notebooks"],
-                         ids=lambda p: p.name)
+@pytest.mark.parametrize("path", [p for p in NOTEBOOKS if p.parent.name == "notebooks"], ids=lambda p: p.name)
 def test_lab_has_goals_summary_and_a_check(path):
     nb = nbformat.read(path, as_version=4)
     text = "\n".join(c.source for c in nb.cells if c.cell_type == "markdown")
@@ -40,8 +42,7 @@ def test_lab_has_goals_summary_and_a_check(path):
     assert any(c.source.startswith(CHECK) for c in nb.cells if c.cell_type == "code"), path.name
 
 
-@pytest.mark.parametrize("path", [p for p in NOTEBOOKS if p.parent.name == "notebooks"],
-                         ids=lambda p: p.name)
+@pytest.mark.parametrize("path", [p for p in NOTEBOOKS if p.parent.name == "notebooks"], ids=lambda p: p.name)
 def test_notebooks_import_only_the_public_api(path):
     nb = nbformat.read(path, as_version=4)
     for cell in nb.cells:
@@ -99,17 +100,25 @@ def test_lab_opens_with_track_prerequisites_and_class_time(path):
     nb = nbformat.read(path, as_version=4)
     top = nb.cells[0]
     assert top.cell_type == "markdown" and "lab-info" in top.metadata.get("tags", []), (
-        f"{path.name}: the first cell must be markdown tagged 'lab-info'")
+        f"{path.name}: the first cell must be markdown tagged 'lab-info'"
+    )
     assert re.match(rf"# Lab {re.escape(_lab_id(path))}\b", top.source), (
-        f"{path.name}: the top cell starts with '# Lab {_lab_id(path)}: <title>'")
+        f"{path.name}: the top cell starts with '# Lab {_lab_id(path)}: <title>'"
+    )
     track = re.search(r"^\*\*Track:\*\*\s*(.+?)\s*$", top.source, re.M)
     assert track and track.group(1).rstrip(".") in TRACKS, (
-        f"{path.name}: '**Track:**' must say one of {TRACKS}, found {track and track.group(1)!r}")
+        f"{path.name}: '**Track:**' must say one of {TRACKS}, found {track and track.group(1)!r}"
+    )
     prerequisites = re.search(r"^\*\*Prerequisites:\*\*\s*(.*\S)", top.source, re.M)
     assert prerequisites and len(prerequisites.group(1).split()) >= 3, (
-        f"{path.name}: '**Prerequisites:**' must say in words what comes before")
-    periods = re.search(r"^\*\*Class time:\*\*\s*(\d+(?:\.5)?|one|two|three|four|five|six) periods? "
-                        r"of 50 minutes", top.source, re.M)
+        f"{path.name}: '**Prerequisites:**' must say in words what comes before"
+    )
+    periods = re.search(
+        r"^\*\*Class time:\*\*\s*(\d+(?:\.5)?|one|two|three|four|five|six) periods? "
+        r"of 50 minutes",
+        top.source,
+        re.M,
+    )
     assert periods, f"{path.name}: '**Class time:** N periods of 50 minutes' is missing"
 
 
@@ -122,13 +131,18 @@ def test_every_section_is_marked_core_or_going_further(path):
         for number, line in _headings(cell.source):
             if not line.startswith("## "):
                 continue
-            assert number == 0, (f"{path.name} cell {index}: the section {line!r} starts inside a cell; "
-                                 "split the cell so that each '## ' section starts its own")
+            assert number == 0, (
+                f"{path.name} cell {index}: the section {line!r} starts inside a cell; "
+                "split the cell so that each '## ' section starts its own"
+            )
             tags = [tag for tag in BADGES if tag in cell.metadata.get("tags", [])]
-            assert len(tags) == 1, f"{path.name} cell {index}: {line!r} needs exactly one tag of {list(BADGES)}"
+            assert len(tags) == 1, (
+                f"{path.name} cell {index}: {line!r} needs exactly one tag of {list(BADGES)}"
+            )
             assert line.startswith(f"## {BADGES[tags[0]]} "), (
                 f"{path.name} cell {index}: {line!r} is tagged {tags[0]!r}; its heading must start "
-                f"'## {BADGES[tags[0]]} '")
+                f"'## {BADGES[tags[0]]} '"
+            )
 
 
 @pytest.mark.parametrize("path", LABS, ids=lambda p: p.name)
@@ -136,9 +150,15 @@ def test_every_exercise_has_a_hint_and_a_worked_answer(path):
     nb = nbformat.read(path, as_version=4)
     text = "\n".join(c.source for c in nb.cells if c.cell_type == "markdown")
     assert not re.search(r"^#+ .*(Try this|Your turn)", text, re.M), (
-        f"{path.name}: old 'Try this' / 'Your turn' lists become exercise cells")
-    untagged = [i for i, c in enumerate(nb.cells) if c.cell_type == "markdown"
-                and EXERCISE.match(c.source) and "exercise" not in c.metadata.get("tags", [])]
+        f"{path.name}: old 'Try this' / 'Your turn' lists become exercise cells"
+    )
+    untagged = [
+        i
+        for i, c in enumerate(nb.cells)
+        if c.cell_type == "markdown"
+        and EXERCISE.match(c.source)
+        and "exercise" not in c.metadata.get("tags", [])
+    ]
     assert not untagged, f"{path.name} cells {untagged}: an exercise cell must be tagged 'exercise'"
     exercises = _exercises(nb)
     if re.match(r"\d\d_", path.name):
@@ -153,7 +173,7 @@ def test_every_exercise_has_a_hint_and_a_worked_answer(path):
         match = EXERCISE.match(cell.source) if cell.cell_type == "markdown" else None
         if match:
             code = []
-            for later in key.cells[index + 1:]:
+            for later in key.cells[index + 1 :]:
                 if later.cell_type == "markdown" and EXERCISE.match(later.source):
                     break
                 if later.cell_type == "code" and later.source.strip():
@@ -162,13 +182,16 @@ def test_every_exercise_has_a_hint_and_a_worked_answer(path):
     numbers = []
     for match, index, source in exercises:
         assert match and match.group(1) == _lab_id(path), (
-            f"{path.name} cell {index}: an exercise starts '**Exercise {_lab_id(path)}.<n>**'")
+            f"{path.name} cell {index}: an exercise starts '**Exercise {_lab_id(path)}.<n>**'"
+        )
         numbers.append(int(match.group(2)))
-        assert HINT.search(source), (f"{path.name} {match.group(0)}: the hint goes in "
-                                     "<details><summary>Hint</summary> ... </details>")
+        assert HINT.search(source), (
+            f"{path.name} {match.group(0)}: the hint goes in <details><summary>Hint</summary> ... </details>"
+        )
         assert answers.get(match.group(0)), (
             f"{path.name} {match.group(0)}: {key_path.name} has no worked answer (a markdown cell "
-            "starting with the same bold label, then code cells that compute it)")
+            "starting with the same bold label, then code cells that compute it)"
+        )
     assert numbers == list(range(1, len(numbers) + 1)), f"{path.name}: exercises numbered {numbers}"
     orphans = set(answers) - {m.group(0) for m, _, _ in exercises}
     assert not orphans, f"{key_path.name}: answers {sorted(orphans)} have no exercise in the lab"

@@ -41,14 +41,19 @@ def _distinctive_facts(arm) -> set:
 
 def test_no_module_types_a_number_of_the_arm(arm):
     facts = _distinctive_facts(arm)
-    found = [f"{path.relative_to(PACKAGE)}:{line}: {text}"
-             for path in sorted(PACKAGE.rglob("*.py")) for line, text in _code_numbers(path)
-             if re.fullmatch(r"[\d.]+", text) and round(float(text), 6) in facts | {round(x, 6) for x in facts}]
+    found = [
+        f"{path.relative_to(PACKAGE)}:{line}: {text}"
+        for path in sorted(PACKAGE.rglob("*.py"))
+        for line, text in _code_numbers(path)
+        if re.fullmatch(r"[\d.]+", text) and round(float(text), 6) in facts | {round(x, 6) for x in facts}
+    ]
     assert not found, "numbers of the arm typed in code (read them from ArmModel):\n" + "\n".join(found)
 
 
 def test_the_chain_structure_is_written_once():
-    pattern = re.compile(r"\(\s*2\s*,\s*0\s*,\s*0\s*,\s*1\s*,\s*0\s*,\s*1\s*\)|rotz\s*,\s*rotx\s*,\s*rotx\s*,\s*roty")
+    pattern = re.compile(
+        r"\(\s*2\s*,\s*0\s*,\s*0\s*,\s*1\s*,\s*0\s*,\s*1\s*\)|rotz\s*,\s*rotx\s*,\s*rotx\s*,\s*roty"
+    )
     places = [str(p.relative_to(PACKAGE)) for p in PACKAGE.rglob("*.py") if pattern.search(p.read_text())]
     assert places == ["chain_table.py"], places
 
@@ -90,13 +95,14 @@ def _code(path: pathlib.Path) -> str:
     return " ".join(token.string for token in tokens if token.type not in skip)
 
 
-_QUINTIC = re.compile(r"\b15\s*/\s*8\b|\b1\.875\b|\b10\s*\*\s*\w+\s*\*\*\s*3\b|\b10\s*-\s*15\s*\*\s*\w+"
-                      r"|\b6\s*\*\s*\w+\s*\*\*\s*5\b|\b30\s*\*\s*\w+\s*\*\*\s*2\s*-\s*60")
+_QUINTIC = re.compile(
+    r"\b15\s*/\s*8\b|\b1\.875\b|\b10\s*\*\s*\w+\s*\*\*\s*3\b|\b10\s*-\s*15\s*\*\s*\w+"
+    r"|\b6\s*\*\s*\w+\s*\*\*\s*5\b|\b30\s*\*\s*\w+\s*\*\*\s*2\s*-\s*60"
+)
 
 
 def test_the_quintic_and_its_peak_ratio_have_one_home():
-    places = sorted(str(p.relative_to(PACKAGE)) for p in PACKAGE.rglob("*.py")
-                    if _QUINTIC.search(_code(p)))
+    places = sorted(str(p.relative_to(PACKAGE)) for p in PACKAGE.rglob("*.py") if _QUINTIC.search(_code(p)))
     assert places == ["motion_profile.py"], places
 
 
@@ -105,21 +111,35 @@ def _messages(path: pathlib.Path):
     import ast
 
     tree = ast.parse(path.read_text(encoding="utf-8"))
-    docs = {id(node.body[0].value) for node in ast.walk(tree)
-            if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef))
-            and node.body and isinstance(node.body[0], ast.Expr)}
+    docs = {
+        id(node.body[0].value)
+        for node in ast.walk(tree)
+        if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef))
+        and node.body
+        and isinstance(node.body[0], ast.Expr)
+    }
     inner = {id(v) for node in ast.walk(tree) if isinstance(node, ast.JoinedStr) for v in node.values}
-    return [ast.unparse(node) for node in ast.walk(tree)
-            if (isinstance(node, ast.JoinedStr) or isinstance(node, ast.Constant) and isinstance(node.value, str))
-            and id(node) not in docs and id(node) not in inner]
+    return [
+        ast.unparse(node)
+        for node in ast.walk(tree)
+        if (
+            isinstance(node, ast.JoinedStr)
+            or (isinstance(node, ast.Constant) and isinstance(node.value, str))
+        )
+        and id(node) not in docs
+        and id(node) not in inner
+    ]
 
 
 _LIMIT_MESSAGE = re.compile(r"deg\S*\s+is outside its limits")  # the refusal's wording
 
 
 def test_the_joint_limit_message_has_one_home():
-    places = sorted(str(p.relative_to(PACKAGE)) for p in PACKAGE.rglob("*.py")
-                    if any(_LIMIT_MESSAGE.search(m) for m in _messages(p)))
+    places = sorted(
+        str(p.relative_to(PACKAGE))
+        for p in PACKAGE.rglob("*.py")
+        if any(_LIMIT_MESSAGE.search(m) for m in _messages(p))
+    )
     assert places == ["joint_limits.py"], places
 
 
@@ -138,9 +158,11 @@ def test_a_copy_of_the_quintic_or_the_message_is_found(tmp_path):
     assert not _QUINTIC.search(_code(copy))
 
 
-_ONE_MESSAGE = (r"joint ?\d: -?\d+\.\d\d deg( at t = \d+\.\d{3} s)? is outside its limits -?\d+\.\d to "
-                r"-?\d+\.\d deg by \d+\.\d\d deg; nothing moved \((sample \d+, |configuration "
-                r"\(\d+,\), )?report 4\.3\.6\.a\)\.")
+_ONE_MESSAGE = (
+    r"joint ?\d: -?\d+\.\d\d deg( at t = \d+\.\d{3} s)? is outside its limits -?\d+\.\d to "
+    r"-?\d+\.\d deg by \d+\.\d\d deg; nothing moved \((sample \d+, |configuration "
+    r"\(\d+,\), )?report 4\.3\.6\.a\)\."
+)
 
 
 def test_every_limit_refusal_speaks_the_one_message(arm):

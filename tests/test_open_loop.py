@@ -18,8 +18,7 @@ def test_derived_and_mujoco_agree_over_2_s(arm, integrator):
     """Same model, same scheme (implicitfast or RK4), same torques: the two simulators agree
     to rounding, because the derived H and d + G equal MuJoCo's to 1e-16."""
     for qd0, torque in ((np.zeros(6), None), (np.array([0.5, -1, 1, 2, -2, 3]), wave)):
-        ours, theirs = S.side_by_side(arm.home, qd0, torque, duration=2.0, dt=0.002,
-                                      integrator=integrator)
+        ours, theirs = S.side_by_side(arm.home, qd0, torque, duration=2.0, dt=0.002, integrator=integrator)
         assert len(ours.t) == 1001 and np.array_equal(ours.t, theirs.t)
         assert np.abs(ours.q - theirs.q).max() < 1e-10
         assert np.abs(ours.qd - theirs.qd).max() < 1e-9
@@ -29,14 +28,12 @@ def test_derived_and_mujoco_agree_over_2_s(arm, integrator):
 def test_implicitfast_is_first_order_and_rk4_fourth(arm):
     """Against a fine RK4 reference, halving the step halves MuJoCo's implicitfast error
     (about 1 mrad after 1 s at 2 ms) and divides RK4's by 16."""
-    ref = S.run_derived(arm.home, np.zeros(6), duration=1.0, dt=0.00025, integrator="rk4",
-                        coulomb=False)
+    ref = S.run_derived(arm.home, np.zeros(6), duration=1.0, dt=0.00025, integrator="rk4", coulomb=False)
     err_mj, err_rk = [], []
     for dt in (0.004, 0.002):
         k = int(round(dt / 0.00025))
         mj = S.run_mujoco(arm.home, np.zeros(6), duration=1.0, dt=dt)
-        rk = S.run_derived(arm.home, np.zeros(6), duration=1.0, dt=dt, integrator="rk4",
-                           coulomb=False)
+        rk = S.run_derived(arm.home, np.zeros(6), duration=1.0, dt=dt, integrator="rk4", coulomb=False)
         err_mj.append(np.abs(mj.q - ref.q[::k]).max())
         err_rk.append(np.abs(rk.q - ref.q[::k]).max())
     assert 1.8 < err_mj[0] / err_mj[1] < 2.2 and err_mj[1] < 2e-3
@@ -49,12 +46,13 @@ def test_energy_is_conserved_to_the_integrators_order(arm, integrator, order):
     qd0 = np.array([1.0, -0.5, 0.8, 2.0, -1.0, 3.0])  # [rad/s]
     errors = []
     for dt in (0.004, 0.002):
-        tr = S.run_derived(arm.home, qd0, duration=1.0, dt=dt, integrator=integrator,
-                           damping=False, coulomb=False)
+        tr = S.run_derived(
+            arm.home, qd0, duration=1.0, dt=dt, integrator=integrator, damping=False, coulomb=False
+        )
         energy = dyn.energy(tr.q, tr.qd)
         errors.append(np.abs(energy - energy[0]).max())
     ratio = errors[0] / errors[1]
-    assert 0.8 * 2 ** order < ratio < 1.25 * 2 ** order, (errors, ratio)
+    assert 0.8 * 2**order < ratio < 1.25 * 2**order, (errors, ratio)
 
 
 def test_friction_takes_energy_out(arm):
@@ -89,8 +87,11 @@ def test_welded_fingers_are_fair_to_the_full_model(arm):
 
     m = mujoco.MjModel.from_xml_path(str(arm.path))
     m.actuator_gainprm[:6], m.actuator_biasprm[:6] = 0, 0  # arm servos off, gripper servo on
-    m.opt.disableflags |= (mujoco.mjtDisableBit.mjDSBL_CONTACT | mujoco.mjtDisableBit.mjDSBL_LIMIT
-                           | mujoco.mjtDisableBit.mjDSBL_FRICTIONLOSS)
+    m.opt.disableflags |= (
+        mujoco.mjtDisableBit.mjDSBL_CONTACT
+        | mujoco.mjtDisableBit.mjDSBL_LIMIT
+        | mujoco.mjtDisableBit.mjDSBL_FRICTIONLOSS
+    )
     data = mujoco.MjData(m)
     mujoco.mj_resetDataKeyframe(m, data, m.key("home").id)
     fingers = [m.jnt_qposadr[m.joint(n).id] for n in ("finger_left", "finger_right")]

@@ -19,8 +19,11 @@ def direction_from_words(words: str, radial: np.ndarray) -> np.ndarray:
     if words.startswith("pointing straight up"):
         return UP
     left = np.cross(UP, radial)
-    match = re.match(r"pointing (away from the base|back toward the base|to the left|to the right)"
-                     r"(?:, turned (\d+)° (left|right))?, (level|(\d+)° (below|above) level)", words)
+    match = re.match(
+        r"pointing (away from the base|back toward the base|to the left|to the right)"
+        r"(?:, turned (\d+)° (left|right))?, (level|(\d+)° (below|above) level)",
+        words,
+    )
     assert match, words
     base = {"away from the base": 0, "back toward the base": 180, "to the left": 90, "to the right": -90}
     azimuth = base[match[1]]
@@ -44,9 +47,17 @@ def test_the_words_name_the_approach_direction_within_15_degrees(rng):
     assert worst < 15.0, worst
 
 
-@pytest.mark.parametrize("direction, expected", [("down", [0, 0, -1]), ("up", [0, 0, 1]),
-                                                 ("forward", [0, 1, 0]), ("back", [0, -1, 0]),
-                                                 ("left", [-1, 0, 0]), ("right", [1, 0, 0])])
+@pytest.mark.parametrize(
+    "direction, expected",
+    [
+        ("down", [0, 0, -1]),
+        ("up", [0, 0, 1]),
+        ("forward", [0, 1, 0]),
+        ("back", [0, -1, 0]),
+        ("left", [-1, 0, 0]),
+        ("right", [1, 0, 0]),
+    ],
+)
 def test_named_orientations_reach_what_they_name(direction, expected):
     p, R = ml.vector_to_pose(ml.pointing(direction, at=[0, 300, 100]))
     assert np.allclose(p, [0, 0.3, 0.1], atol=1e-12)
@@ -55,7 +66,7 @@ def test_named_orientations_reach_what_they_name(direction, expected):
 
 def test_pointing_down_straight_ahead_is_the_pose_vector_the_kit_documents():
     assert np.allclose(ml.pointing("down", at=[0, 300, 100]), [0, 300, 100, -90, 0, 0], atol=1e-9)
-    p, R = ml.vector_to_pose([0, 300, 100, 180, 0, 0])  # the old README example: points back
+    _p, R = ml.vector_to_pose([0, 300, 100, 180, 0, 0])  # the old README example: points back
     assert ml.orientation_words(R, [0, 300, 100]).startswith("pointing back toward the base")
 
 
@@ -63,7 +74,7 @@ def test_toward_a_point_and_the_jaw_angle(rng):
     for _ in range(200):
         at, target = rng.uniform(-300, 300, 3), rng.uniform(-300, 300, 3)
         jaw = rng.uniform(-180, 180)
-        p, R = ml.vector_to_pose(ml.pointing("toward", at=at, toward=target, jaw=jaw))
+        _p, R = ml.vector_to_pose(ml.pointing("toward", at=at, toward=target, jaw=jaw))
         aim = (target - at) / np.linalg.norm(target - at)
         assert np.linalg.norm(R[:, 1] - aim) < 1e-9
         level = np.cross(aim, UP) / np.linalg.norm(np.cross(aim, UP))

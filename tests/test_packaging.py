@@ -16,14 +16,29 @@ import pytest
 from tests.test_course_copy import _free_port, _wait_for, save_through_server, start_lab
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
-TOOLS = ("pytest", "nbval", "hypothesis", "ikpy", "pin", "cmeel", "coal", "eigenpy", "jupyterhub",
-         "playwright", "coverage", "pytest-xdist")
+TOOLS = (
+    "pytest",
+    "nbval",
+    "hypothesis",
+    "ikpy",
+    "pin",
+    "cmeel",
+    "coal",
+    "eigenpy",
+    "jupyterhub",
+    "playwright",
+    "coverage",
+    "pytest-xdist",
+)
 
 
 def _pins(name):
     lines = (ROOT / name).read_text().splitlines()
-    return {re.sub(r"[-_.]+", "-", line.split("==")[0]).lower(): line.split("==")[1]
-            for line in lines if "==" in line}
+    return {
+        re.sub(r"[-_.]+", "-", line.split("==")[0]).lower(): line.split("==")[1]
+        for line in lines
+        if "==" in line
+    }
 
 
 def test_classroom_environment_holds_no_test_tools_and_dev_adds_them():
@@ -49,14 +64,30 @@ def test_extras_bound_the_libraries_whose_internals_the_kit_uses_and_grading_has
     lab = _pins("environment.txt")
     for dependency in project["dependencies"] + extras["lab"] + extras["viz"] + extras["hardware"]:
         name = re.split(r"[<>=;\[ ]", dependency)[0].lower()
-        assert name == "meiosis-lab" or name in lab or name == "tomli", f"{name} is not pinned in environment.txt"
+        assert name == "meiosis-lab" or name in lab or name == "tomli", (
+            f"{name} is not pinned in environment.txt"
+        )
 
 
 @pytest.fixture(scope="module")
 def wheel(tmp_path_factory):
     out = tmp_path_factory.mktemp("dist")
-    build = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation",
-                            "-w", str(out), str(ROOT)], capture_output=True, text=True, cwd=out)
+    build = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "wheel",
+            "--no-deps",
+            "--no-build-isolation",
+            "-w",
+            str(out),
+            str(ROOT),
+        ],
+        capture_output=True,
+        text=True,
+        cwd=out,
+    )
     assert build.returncode == 0, build.stderr[-2000:]
     assert "SetuptoolsDeprecationWarning" not in build.stderr + build.stdout
     (path,) = out.glob("meiosis_lab-*.whl")
@@ -119,9 +150,21 @@ def fresh_install(wheel, tmp_path_factory):
     venv = tmp_path_factory.mktemp("venv") / "v"
     subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True)
     python = venv / "bin" / "python"
-    install = subprocess.run([str(python), "-m", "pip", "install", "--no-compile", "-q", "-c",
-                              str(ROOT / "environment.txt"), f"meiosis-lab[lab] @ {wheel.as_uri()}"],
-                             capture_output=True, text=True)
+    install = subprocess.run(
+        [
+            str(python),
+            "-m",
+            "pip",
+            "install",
+            "--no-compile",
+            "-q",
+            "-c",
+            str(ROOT / "environment.txt"),
+            f"meiosis-lab[lab] @ {wheel.as_uri()}",
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert install.returncode == 0, install.stderr[-3000:]
     return python
 
@@ -135,12 +178,13 @@ def test_fresh_pip_install_opens_lab_00_with_no_checkout(fresh_install, tmp_path
     server = start_lab(str(fresh_install), folder, port, token, cwd=tmp_path)
     try:
         base = f"http://127.0.0.1:{port}"
-        status, model = _wait_for(f"{base}/api/contents/notebooks/00_welcome.ipynb?content=0", token, 120)
+        status, _model = _wait_for(f"{base}/api/contents/notebooks/00_welcome.ipynb?content=0", token, 120)
         assert status == 200
-        assert (folder / "notebooks" / "00_welcome.ipynb").read_bytes() == \
-            (ROOT / "notebooks" / "00_welcome.ipynb").read_bytes()
+        assert (folder / "notebooks" / "00_welcome.ipynb").read_bytes() == (
+            ROOT / "notebooks" / "00_welcome.ipynb"
+        ).read_bytes()
         assert (folder / "assignments").is_dir()
-        status, lab_page = _wait_for(f"{base}/api/status", token)
+        status, _lab_page = _wait_for(f"{base}/api/status", token)
         assert status == 200
         save_through_server(base, token, "notebooks/reopened.ipynb")
         assert "run this cell again" in (folder / "notebooks" / "reopened.ipynb").read_text()
@@ -153,8 +197,16 @@ def test_fresh_pip_install_opens_lab_00_with_no_checkout(fresh_install, tmp_path
         os.killpg(server.pid, signal.SIGTERM)
         server.wait(timeout=30)
     # the installed package finds the assignments for `meiosis-lab grade` from anywhere
-    where = subprocess.run([str(fresh_install), "-c", "from meiosis_lab.grading.command import find_assignment;"
-                            "print(find_assignment('rotations'))"], capture_output=True, text=True, cwd=tmp_path)
+    where = subprocess.run(
+        [
+            str(fresh_install),
+            "-c",
+            "from meiosis_lab.grading.command import find_assignment;print(find_assignment('rotations'))",
+        ],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+    )
     assert where.returncode == 0, where.stderr[-2000:]
     assert "site-packages/meiosis_lab/course/assignments/rotations.ipynb" in where.stdout
 

@@ -24,7 +24,7 @@ def test_ten_of_ten_from_randomised_starting_poses():
 
 def test_the_plan_is_checked_before_anything_moves():
     arm = SimArm(record=True)
-    grasp, _ = scene_places()
+    _grasp, _ = scene_places()
     with pytest.raises(ml.UnreachableError, match=r"the waypoint above the holder at .* mm out of reach"):
         plan_pick_place(arm.q, place=np.array([0.0, 0.9, 0.1]))
     assert len(arm.record.time) == 0

@@ -10,10 +10,21 @@ import pytest
 from meiosis_lab.dynamics import dynamics_for
 from meiosis_lab.errors import InputError
 from meiosis_lab.model import JOINTS, default_model
-from meiosis_lab.servo import (DataError, ServoParams, apply_servos, compliance_kp,
-                               compliance_torque, fit_step, identify, overshoot_from_zeta,
-                               read_csv, step_metrics, step_response, write_csv,
-                               zeta_from_overshoot)
+from meiosis_lab.servo import (
+    DataError,
+    ServoParams,
+    apply_servos,
+    compliance_kp,
+    compliance_torque,
+    fit_step,
+    identify,
+    overshoot_from_zeta,
+    read_csv,
+    step_metrics,
+    step_response,
+    write_csv,
+    zeta_from_overshoot,
+)
 
 ARM = default_model()
 TRUE = ServoParams.from_model().replace(rotor_inertia=2.0e-7, rotor_damping=2.0e-6, friction=0.0)
@@ -63,13 +74,19 @@ def test_the_raw_motor_equations_integrate_to_the_derived_step_response(load, kd
     from scipy.integrate import solve_ivp
 
     s = TRUE.replace(kd=kd)
-    K, R, J, b, e, N = (s.torque_constant, s.resistance, s.rotor_inertia, s.rotor_damping,
-                        s.efficiency, s.gear_ratio)
+    K, R, J, b, e, N = (
+        s.torque_constant,
+        s.resistance,
+        s.rotor_inertia,
+        s.rotor_damping,
+        s.efficiency,
+        s.gear_ratio,
+    )
 
     def rhs(t, x):
         theta, omega = x
-        V = s.kp * (0.1 - theta) - s.kd * omega            # PD on the horn angle
-        i = (V - K * N * omega) / R                        # eq. 5
+        V = s.kp * (0.1 - theta) - s.kd * omega  # PD on the horn angle
+        i = (V - K * N * omega) / R  # eq. 5
         # eq. 4 with theta_m = N theta and tau_m = tau / (N eta), tau = J_m theta''
         return [omega, (K * i - b * N * omega) / (J * N + load / (N * e))]
 
@@ -108,7 +125,7 @@ def test_step_metrics_of_an_exact_response():
 
 def test_identification_without_noise_within_1_percent():
     ident = identify(LOADS, synthetic_steps(TRUE, LOADS, quantise=False))
-    fitted, se = ident.servo(TRUE)
+    fitted, _se = ident.servo(TRUE)
     for name in NAMES:
         assert getattr(fitted, name) == pytest.approx(getattr(TRUE, name), rel=0.01), name
 
@@ -153,12 +170,15 @@ def test_csv_round_trip(tmp_path):
     np.testing.assert_array_equal(data.load, np.cos(t))
 
 
-@pytest.mark.parametrize("t, y, message", [
-    (np.arange(5.0), np.ones(5), "too few samples: 5"),
-    (np.arange(50.0), np.r_[np.nan, np.ones(49)], "NaN"),
-    (np.r_[np.arange(25.0), np.arange(25.0)], np.ones(50), "not strictly increasing"),
-    (np.linspace(0, 3, 300), step_response(np.linspace(0, 3, 300), 1.5, 10.0), "no overshoot"),
-])
+@pytest.mark.parametrize(
+    "t, y, message",
+    [
+        (np.arange(5.0), np.ones(5), "too few samples: 5"),
+        (np.arange(50.0), np.r_[np.nan, np.ones(49)], "NaN"),
+        (np.r_[np.arange(25.0), np.arange(25.0)], np.ones(50), "not strictly increasing"),
+        (np.linspace(0, 3, 300), step_response(np.linspace(0, 3, 300), 1.5, 10.0), "no overshoot"),
+    ],
+)
 def test_bad_data_gives_clear_errors(t, y, message):
     with pytest.raises(DataError, match=message):
         step_metrics(t, y)
@@ -173,27 +193,29 @@ def test_identification_needs_two_loads_and_csv_needs_its_header(tmp_path):
         read_csv(tmp_path / "bad.csv")
 
 
-@pytest.mark.parametrize("call, message", [
-    (lambda: compliance_kp(1.5, 0.0051, slope=0), r"slope 0\.0 \(1-254 ticks\)"),
-    (lambda: compliance_kp(1.5, 0.0), r"resolution must be an encoder resolution"),
-    (lambda: compliance_torque("3", 1.5), "error_ticks must be position errors"),
-    (lambda: step_response(np.linspace(0, 1, 5), 0.5, 0.0), r"wn must be .* in \(0"),
-    (lambda: step_response(np.linspace(0, 1, 5), -0.5, 10.0), r"zeta must be .* in \[0"),
-    (lambda: overshoot_from_zeta(1.0), "zeta must be below 1"),
-    (lambda: overshoot_from_zeta(np.nan), "zeta must be .* no NaN"),
-    (lambda: zeta_from_overshoot(0.0), r"percent must be .* in \(0, 100\]"),
-    (lambda: zeta_from_overshoot(100.0), "percent must be below 100"),
-    (lambda: apply_servos("arm", TRUE), "model must be an ArmModel"),
-    (lambda: apply_servos(ARM, {"joint1": 3.0}), "servos must be a ServoParams or a dict"),
-    (lambda: identify(0.01, [(1.0, 2.0)]), r"loads must be inertial loads .* shape \(None,\)"),
-    (lambda: identify([0.0, 0.01], [(1.0, np.nan), (1.0, 2.0)]), "fits must be .* no NaN"),
-    (lambda: read_csv(3), "path must be the path of a file"),
-    (lambda: read_csv("/nonexistent/run.csv"), "cannot be read as a servo record"),
-    (lambda: write_csv("x.csv", "0 1 2", [0.0], [0.0]), "time must be samples"),
-    (lambda: step_metrics(np.arange(50) * 1e-300, np.r_[0.0, np.ones(49)]),
-     "closer than 1e-09 s"),
-    (lambda: identify([0.0, 1e-300], [(1e-300, 1e-300)] * 2), "give no solution of eq. 10"),
-])
+@pytest.mark.parametrize(
+    "call, message",
+    [
+        (lambda: compliance_kp(1.5, 0.0051, slope=0), r"slope 0\.0 \(1-254 ticks\)"),
+        (lambda: compliance_kp(1.5, 0.0), r"resolution must be an encoder resolution"),
+        (lambda: compliance_torque("3", 1.5), "error_ticks must be position errors"),
+        (lambda: step_response(np.linspace(0, 1, 5), 0.5, 0.0), r"wn must be .* in \(0"),
+        (lambda: step_response(np.linspace(0, 1, 5), -0.5, 10.0), r"zeta must be .* in \[0"),
+        (lambda: overshoot_from_zeta(1.0), "zeta must be below 1"),
+        (lambda: overshoot_from_zeta(np.nan), "zeta must be .* no NaN"),
+        (lambda: zeta_from_overshoot(0.0), r"percent must be .* in \(0, 100\]"),
+        (lambda: zeta_from_overshoot(100.0), "percent must be below 100"),
+        (lambda: apply_servos("arm", TRUE), "model must be an ArmModel"),
+        (lambda: apply_servos(ARM, {"joint1": 3.0}), "servos must be a ServoParams or a dict"),
+        (lambda: identify(0.01, [(1.0, 2.0)]), r"loads must be inertial loads .* shape \(None,\)"),
+        (lambda: identify([0.0, 0.01], [(1.0, np.nan), (1.0, 2.0)]), "fits must be .* no NaN"),
+        (lambda: read_csv(3), "path must be the path of a file"),
+        (lambda: read_csv("/nonexistent/run.csv"), "cannot be read as a servo record"),
+        (lambda: write_csv("x.csv", "0 1 2", [0.0], [0.0]), "time must be samples"),
+        (lambda: step_metrics(np.arange(50) * 1e-300, np.r_[0.0, np.ones(49)]), "closer than 1e-09 s"),
+        (lambda: identify([0.0, 1e-300], [(1e-300, 1e-300)] * 2), "give no solution of eq. 10"),
+    ],
+)
 def test_bad_arguments_name_what_is_wrong(call, message):
     with pytest.raises(InputError, match=message):
         call()

@@ -34,20 +34,23 @@ def test_moves_never_outrun_the_servos(sim):
 
 def test_move_to_pose_vector_and_grip(sim):
     sim.move_to([0, 300, 100, 180, 0, 0])
-    p, R = ml.fk(sim.q)
+    p, _R = ml.fk(sim.q)
     assert np.linalg.norm(p - [0, 0.3, 0.1]) < 0.04  # without gravity compensation it sags
     sim.grip(40)
     finger = sim.data.qpos[sim.mj_model.joint("finger_left").qposadr[0]]
     assert sim.arm.finger_to_width(finger) == pytest.approx(0.040, abs=1e-3)
 
 
-@pytest.mark.parametrize("call, message", [
-    (lambda a: a.move_joints(np.zeros(6)), r"joint 3: 0.00 deg is outside its limits -150.6 to -19.3"),
-    (lambda a: a.move_joints(np.full(6, np.nan)), "NaN"),
-    (lambda a: a.move_joints(np.zeros(5)), "shape"),
-    (lambda a: a.grip(5), r"gripper width 5 mm is outside its range"),
-    (lambda a: a.move_to([0, 2000, 0, 0, 0, 0]), "out of reach"),
-])
+@pytest.mark.parametrize(
+    "call, message",
+    [
+        (lambda a: a.move_joints(np.zeros(6)), r"joint 3: 0.00 deg is outside its limits -150.6 to -19.3"),
+        (lambda a: a.move_joints(np.full(6, np.nan)), "NaN"),
+        (lambda a: a.move_joints(np.zeros(5)), "shape"),
+        (lambda a: a.grip(5), r"gripper width 5 mm is outside its range"),
+        (lambda a: a.move_to([0, 2000, 0, 0, 0, 0]), "out of reach"),
+    ],
+)
 def test_bad_commands_move_nothing(sim, call, message):
     before, steps = sim.q, len(sim.record.time)
     with pytest.raises(ValueError, match=message):
@@ -99,8 +102,12 @@ def _reported_by_notebook_08():
     import nbformat
 
     path = pathlib.Path(__file__).parents[1] / "notebooks" / "08_closed_loop_control.ipynb"
-    text = "".join(o.get("text", "") for c in nbformat.read(path, as_version=4).cells
-                   if c.cell_type == "code" and c.source.startswith("# NBVAL_CHECK_OUTPUT") for o in c.outputs)
+    text = "".join(
+        o.get("text", "")
+        for c in nbformat.read(path, as_version=4).cells
+        if c.cell_type == "code" and c.source.startswith("# NBVAL_CHECK_OUTPUT")
+        for o in c.outputs
+    )
     rows = re.findall(r"^\s*(\w+): max ([0-9.]+) mm, ([0-9.]+) deg", text, re.M)
     return {(None if mode == "None" else mode): (float(mm), float(deg)) for mode, mm, deg in rows}
 
@@ -144,7 +151,9 @@ def test_track_refuses_a_plan_outside_the_limits_or_too_fast_and_moves_nothing()
     t = np.arange(50) * arm.mj_model.opt.timestep
     fast = np.repeat(arm.arm.home[None], 50, axis=0)
     fast[25:, 0] += 0.1  # 0.1 rad in one 2 ms step: 50 rad/s
-    with pytest.raises(ml.JointLimitError, match=r"joint 1 would turn at 50.000 rad/s between t = 0.048 and 0.050 s"):
+    with pytest.raises(
+        ml.JointLimitError, match=r"joint 1 would turn at 50.000 rad/s between t = 0.048 and 0.050 s"
+    ):
         arm.track(SimpleNamespace(t=t, q=fast))
     outside = np.repeat(arm.arm.home[None], 50, axis=0)
     outside[:, 2] = np.radians(-10)

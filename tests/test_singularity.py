@@ -14,8 +14,8 @@ def test_det_j_factors_into_the_three_singular_sets(arm, rng):
 
 
 def test_manipulability_vanishes_at_each_singularity(arm):
-    straight = np.array([0.3, 0.5, 0.0, 0.2, -0.7, 0.1])       # elbow straight
-    aligned = np.array([0.3, 0.5, -1.0, 0.2, 0.0, 0.1])        # q5 = 0
+    straight = np.array([0.3, 0.5, 0.0, 0.2, -0.7, 0.1])  # elbow straight
+    aligned = np.array([0.3, 0.5, -1.0, 0.2, 0.0, 0.1])  # q5 = 0
     l2, L = arm.lengths["l2"], arm.lengths["l3"] + arm.lengths["l4"]
     q2 = np.radians(60)  # wrist centre on the base axis: l2 cos q2 + L cos(q2 + q3) = 0
     overhead = np.array([0.3, q2, np.arccos(-l2 * np.cos(q2) / L) - q2, 0.2, -0.7, 0.1])

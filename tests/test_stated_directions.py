@@ -18,19 +18,29 @@ import pytest
 import meiosis_lab as ml
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
-FILES = [ROOT / "README.md"] + sorted((ROOT / "docs").glob("*.md")) + \
-    sorted((ROOT / "notebooks").glob("*.ipynb")) + sorted((ROOT / "assignments").glob("*.ipynb"))
+FILES = (
+    [ROOT / "README.md"]
+    + sorted((ROOT / "docs").glob("*.md"))
+    + sorted((ROOT / "notebooks").glob("*.ipynb"))
+    + sorted((ROOT / "assignments").glob("*.ipynb"))
+)
 NUMBER = r"-?\d+(?:\.\d+)?"
 VECTOR = re.compile(r"\[\s*" + r"\s*,\s*".join([f"({NUMBER})"] * 6) + r"\s*\]")
 POINTING = re.compile(r"pointing\(\s*\"(\w+)\"\s*,\s*at\s*=\s*(\[[^\]]*\])\s*\)")
-STATED = re.compile(r"\bpoint(?:s|ing)?\s+(?:straight\s+)?(down|up|forward|back|left|right|"
-                    r"away from the base)\b")
+STATED = re.compile(
+    r"\bpoint(?:s|ing)?\s+(?:straight\s+)?(down|up|forward|back|left|right|"
+    r"away from the base)\b"
+)
 # what orientation_words says for each stated direction
-SAYS = {"down": "pointing straight down", "up": "pointing straight up",
-        "forward": "pointing away from the base",
-        "away from the base": "pointing away from the base",
-        "back": "pointing back toward the base", "left": "pointing to the left",
-        "right": "pointing to the right"}
+SAYS = {
+    "down": "pointing straight down",
+    "up": "pointing straight up",
+    "forward": "pointing away from the base",
+    "away from the base": "pointing away from the base",
+    "back": "pointing back toward the base",
+    "left": "pointing to the left",
+    "right": "pointing to the right",
+}
 
 
 def _lines(path: pathlib.Path):
@@ -55,8 +65,7 @@ def stated_poses():
             for match in VECTOR.finditer(line):
                 found.append((where, [float(x) for x in match.groups()], stated.group(1)))
             for direction, at in POINTING.findall(line):
-                found.append((where, list(ml.pointing(direction, at=ast.literal_eval(at))),
-                              stated.group(1)))
+                found.append((where, list(ml.pointing(direction, at=ast.literal_eval(at))), stated.group(1)))
     return found
 
 
@@ -65,18 +74,19 @@ STATED_POSES = stated_poses()
 
 def test_the_readme_and_the_labs_state_directions():
     """The checker finds what it is meant to check: the README's first example among them."""
-    assert any(where.startswith("README.md") and stated == "down"
-               for where, _, stated in STATED_POSES), STATED_POSES
+    assert any(where.startswith("README.md") and stated == "down" for where, _, stated in STATED_POSES), (
+        STATED_POSES
+    )
     assert len(STATED_POSES) >= 2
 
 
 @pytest.mark.parametrize("where, vector, stated", STATED_POSES, ids=[s[0] for s in STATED_POSES])
 def test_every_stated_direction_is_where_the_pose_points(where, vector, stated):
-    p, R = ml.vector_to_pose(vector)
+    _p, R = ml.vector_to_pose(vector)
     words = ml.orientation_words(R, at=np.asarray(vector[:3]))
     assert words.startswith(SAYS[stated]), f"{where}: {vector} says {stated!r}, but is {words}"
 
 
 def test_the_checker_catches_the_old_readme_example():
-    p, R = ml.vector_to_pose([0, 300, 100, 180, 0, 0])
+    _p, R = ml.vector_to_pose([0, 300, 100, 180, 0, 0])
     assert not ml.orientation_words(R, at=[0, 300, 100]).startswith(SAYS["down"])

@@ -29,8 +29,13 @@ def test_link_positions_have_the_reports_form():
     q1, q2, q3 = c.q[:3]
     lb, l1, l2, l3 = (c.lengths[k] for k in ("lb", "l1", "l2", "l3"))
     # r3 of the report, with its slip corrected: y is l2 cos(q1) cos(q2) (printed as "l2 c_12").
-    r3 = sympy.Matrix([-l2 * sympy.cos(q2) * sympy.sin(q1), l2 * sympy.cos(q1) * sympy.cos(q2),
-                       lb + l1 + l2 * sympy.sin(q2)])
+    r3 = sympy.Matrix(
+        [
+            -l2 * sympy.cos(q2) * sympy.sin(q1),
+            l2 * sympy.cos(q1) * sympy.cos(q2),
+            lb + l1 + l2 * sympy.sin(q2),
+        ]
+    )
     assert sympy.simplify(c.r[2] - r3) == sympy.zeros(3, 1)
     r4z = lb + l1 + l3 * sympy.sin(q2 + q3) + l2 * sympy.sin(q2)
     assert sympy.simplify(c.r[3][2] - r4z) == 0

@@ -2,7 +2,8 @@
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import meiosis_lab as ml
 from meiosis_lab.model import default_model
@@ -31,8 +32,9 @@ def test_joint_trajectories_end_exactly_and_stay_within_servo_speed(a, b, kind):
     if len(traj.t) < 50:  # too few samples for finite differences to mean much
         return
     # the tabulated speed is the derivative of the positions
-    np.testing.assert_allclose(np.gradient(traj.q, traj.t, axis=0)[1:-1], traj.qd[1:-1],
-                               atol=0.02 * servo_speed(ARM).max())
+    np.testing.assert_allclose(
+        np.gradient(traj.q, traj.t, axis=0)[1:-1], traj.qd[1:-1], atol=0.02 * servo_speed(ARM).max()
+    )
 
 
 def test_acceleration_limit_sets_the_duration():
@@ -45,8 +47,11 @@ def test_acceleration_limit_sets_the_duration():
 
 def test_too_fast_names_the_joint_and_the_excess():
     q1 = ARM.home + np.radians([0, 0, 60, 0, 0, 0])
-    with pytest.raises(ml.JointLimitError, match=r"joint 3 would move at .* rad/s .* faster "
-                                                 r"than its servo allows"):
+    with pytest.raises(
+        ml.JointLimitError,
+        match=r"joint 3 would move at .* rad/s .* faster "
+        r"than its servo allows",
+    ):
         joint_trajectory(ARM.home, q1, duration=0.1, model=ARM)
 
 
@@ -94,16 +99,19 @@ def test_check_trajectory_catches_a_hand_made_overspeed():
         check_trajectory(traj, vmax=servo_speed(ARM, 0.5), model=ARM)
 
 
-@pytest.mark.parametrize("change, message", [
-    ({"p0": "0, 0.3, 0.1"}, "p0 must be a tool point"),
-    ({"p1": [0.0, np.nan, 0.1]}, "p1 must be a tool point .* no NaN"),
-    ({"R0": np.eye(2)}, "R0 must be a rotation matrix"),
-    ({"q_ref": [0.0] * 5}, "q_ref must be joint angles"),
-    ({"duration": -1.0}, r"duration must be a duration \[s\] in \(0"),
-    ({"kind": ["cubic"]}, "kind must be one of"),
-    ({"vmax": [1.0, 2.0]}, "vmax must be joint speed limits"),
-    ({"dt": 0.0}, r"dt must be a time step \[s\] in \(0, 1\]"),
-])
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        ({"p0": "0, 0.3, 0.1"}, "p0 must be a tool point"),
+        ({"p1": [0.0, np.nan, 0.1]}, "p1 must be a tool point .* no NaN"),
+        ({"R0": np.eye(2)}, "R0 must be a rotation matrix"),
+        ({"q_ref": [0.0] * 5}, "q_ref must be joint angles"),
+        ({"duration": -1.0}, r"duration must be a duration \[s\] in \(0"),
+        ({"kind": ["cubic"]}, "kind must be one of"),
+        ({"vmax": [1.0, 2.0]}, "vmax must be joint speed limits"),
+        ({"dt": 0.0}, r"dt must be a time step \[s\] in \(0, 1\]"),
+    ],
+)
 def test_a_line_names_its_bad_argument(change, message):
     q = default_model().home
     p, R = ml.fk(q)

@@ -41,11 +41,24 @@ def free_port() -> int:
 def app(tmp_path):
     port = free_port()
     env = dict(os.environ, MUJOCO_GL="egl")
-    proc = subprocess.Popen([sys.executable, "-m", "meiosis_lab", "teach", "--emulated",
-                             "--no-browser", "--http-port", str(port),
-                             "--cull-after", str(CULL_AFTER)], env=env,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            start_new_session=True)
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "meiosis_lab",
+            "teach",
+            "--emulated",
+            "--no-browser",
+            "--http-port",
+            str(port),
+            "--cull-after",
+            str(CULL_AFTER),
+        ],
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
     wait_for_port(port, 300)  # a busy machine starts Voilà slowly
     yield proc, port
     os.killpg(proc.pid, signal.SIGTERM)
@@ -55,8 +68,9 @@ def app(tmp_path):
 def listening(pid):
     """Addresses every process of the tree under ``pid`` listens on."""
     tree = [psutil.Process(pid)] + psutil.Process(pid).children(recursive=True)
-    return {c.laddr.ip for p in tree for c in p.net_connections(kind="inet")
-            if c.status == psutil.CONN_LISTEN}
+    return {
+        c.laddr.ip for p in tree for c in p.net_connections(kind="inet") if c.status == psutil.CONN_LISTEN
+    }
 
 
 def test_the_app_shows_the_arm_and_the_controls_on_loopback_only(app, tmp_path):
@@ -137,10 +151,11 @@ def test_a_closed_page_ends_its_kernel_and_its_emulator(app):
                 seen_emulators |= emulators
                 page.close(run_before_unload=goodbye)
                 # the beacon ends it at once; the culler within CULL_AFTER + its interval
-                gone = until(lambda: not alive(seen_kernels | seen_emulators),
-                             4 * CULL_AFTER + 60)
-                assert gone, f"still running after the page closed (goodbye={goodbye}): " \
-                             f"{alive(seen_kernels | seen_emulators)}"
+                gone = until(lambda: not alive(seen_kernels | seen_emulators), 4 * CULL_AFTER + 60)  # noqa: B023 (the function is called at once, in this turn of the loop)
+                assert gone, (
+                    f"still running after the page closed (goodbye={goodbye}): "
+                    f"{alive(seen_kernels | seen_emulators)}"
+                )
         finally:
             browser.close()
     assert len(seen_kernels) == 3 and len(seen_emulators) == 3  # one of each per visit

@@ -91,8 +91,10 @@ class Browser:
             elif time.monotonic() - still >= quiet:
                 break
             time.sleep(0.1)
-        self.page.evaluate("() => new Promise(done => { viewer.set_dirty(); "
-                           "requestAnimationFrame(() => requestAnimationFrame(done)); })")
+        self.page.evaluate(
+            "() => new Promise(done => { viewer.set_dirty(); "
+            "requestAnimationFrame(() => requestAnimationFrame(done)); })"
+        )
         file = self.path / f"{name}.png"
         self.page.screenshot(path=str(file))
         return np.asarray(Image.open(file).convert("RGB"), dtype=float)
@@ -123,7 +125,7 @@ def browser(viewer, tmp_path):
 
 def hide_all_but(viewer, keep):
     """Hide every body and extra except the bodies named in ``keep`` (and the floor)."""
-    for b, path in viewer._paths.items():
+    for path in viewer._paths.values():
         viewer.vis[path].set_property("visible", path.rsplit("/", 1)[1] in keep)
     for path in ("meiosis/tool_frame", "floor", "/Axes"):
         viewer.vis[path].set_property("visible", False)
@@ -174,7 +176,9 @@ def test_open_and_closed_gripper_differ_clearly_on_screen(viewer, browser):
     print(f"gripper on screen: closed {widths['closed']} px, open {widths['open']} px")
     # the finger gap's change, projected at the gripper: the reference for the pixels
     T = {w: viewer.body_transforms(viewer.model.home, w) for w in (narrow, wide)}
-    pads = [T[w][f"meiosis/bodies/{f}"][:3, 3] for w in (narrow, wide) for f in ("finger_left", "finger_right")]
+    pads = [
+        T[w][f"meiosis/bodies/{f}"][:3, 3] for w in (narrow, wide) for f in ("finger_left", "finger_right")
+    ]
     xy, _ = project(np.array(pads), *camera.fit(viewer.arm_points()), aspect=SIZE[0] / SIZE[1])
     expected = (abs(xy[2, 0] - xy[3, 0]) - abs(xy[0, 0] - xy[1, 0])) / 2 * SIZE[0]
     assert widths["open"] - widths["closed"] >= 15  # pixels a person sees at once

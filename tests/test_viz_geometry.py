@@ -6,7 +6,7 @@ import pytest
 
 pytest.importorskip("meshcat")
 
-from meiosis_lab.viz.geometry import body_shapes, capsule_mesh  # noqa: E402
+from meiosis_lab.viz.geometry import body_shapes, capsule_mesh
 
 EVERY_KIND = """
 <mujoco>
@@ -61,8 +61,9 @@ def test_cylinders_stand_on_mujocos_z_axis(model):
     b = model.geom_bodyid[g]
     world = data.xmat[b].reshape(3, 3) @ cyl.local[:3, :3]
     np.testing.assert_allclose(world[:, 1], geom_z, atol=1e-12)  # three.js y = MuJoCo z
-    np.testing.assert_allclose(data.xpos[b] + data.xmat[b].reshape(3, 3) @ cyl.local[:3, 3],
-                               data.geom_xpos[g], atol=1e-12)
+    np.testing.assert_allclose(
+        data.xpos[b] + data.xmat[b].reshape(3, 3) @ cyl.local[:3, 3], data.geom_xpos[g], atol=1e-12
+    )
 
 
 def test_capsule_mesh_is_a_capsule():

@@ -1,5 +1,6 @@
 """Ink that appears as the nib lays it: the pieces per frame, and on screen during an animation."""
 
+import itertools
 import os
 
 import numpy as np
@@ -7,9 +8,9 @@ import pytest
 
 pytest.importorskip("meshcat")
 
-import meiosis_lab as ml  # noqa: E402
-from meiosis_lab.errors import InputError  # noqa: E402
-from meiosis_lab.viz.ink_view import pieces  # noqa: E402
+import meiosis_lab as ml
+from meiosis_lab.errors import InputError
+from meiosis_lab.viz.ink_view import pieces
 
 
 @pytest.mark.parametrize("seed", range(4))
@@ -25,8 +26,10 @@ def test_pieces_rebuild_each_stroke_in_frame_order(seed):
     frames = [f for f, _ in out]
     assert frames == sorted(frames)
     # joined, the pieces give back every point of each stroke, each piece continuing the last
-    rebuilt = np.concatenate([out[0][1]] + [p[1:] if np.array_equal(p[0], q[-1]) else p
-                                            for (_, q), (_, p) in zip(out, out[1:])])
+    rebuilt = np.concatenate(
+        [out[0][1]]
+        + [p[1:] if np.array_equal(p[0], q[-1]) else p for (_, q), (_, p) in itertools.pairwise(out)]
+    )
     strokes = [s for s in np.split(np.arange(n), np.flatnonzero(np.diff(t) > 0.5) + 1) if len(s) >= 2]
     assert np.array_equal(rebuilt, xyz[np.concatenate(strokes)])
     for frame, piece in out:  # each piece is laid by its frame
@@ -43,10 +46,10 @@ def test_pieces_refuse_bad_input():
 
 @pytest.mark.skipif(not os.path.exists("/usr/bin/chromium"), reason="chromium is not installed")
 def test_the_ink_appears_as_the_animation_lays_it(tmp_path):
-    from tests.test_viz_camera import Browser
-    from tests.test_viz_viewer import marker_trajectory
     from meiosis_lab.model import load_model, model_path
     from meiosis_lab.viz import Viewer
+    from tests.test_viz_camera import Browser
+    from tests.test_viz_viewer import marker_trajectory
 
     with Viewer(load_model(model_path("scene.xml"))) as viewer:
         z0 = viewer.surface()

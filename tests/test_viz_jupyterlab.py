@@ -26,12 +26,14 @@ CHROMIUM = "/usr/bin/chromium"
 ARGS = ["--no-sandbox", "--disable-gpu", "--use-gl=swiftshader", "--enable-unsafe-swiftshader"]
 LAB = pathlib.Path(__file__).resolve().parents[1] / "notebooks" / "00_welcome.ipynb"
 TOKEN = "meiosis-browser-test"
-YELLOW = np.array([0xf0, 0xc0, 0x00], dtype=float)  # the approach arrow (viz/tool_frame.py)
+YELLOW = np.array([0xF0, 0xC0, 0x00], dtype=float)  # the approach arrow (viz/tool_frame.py)
 pytestmark = pytest.mark.skipif(not os.path.exists(CHROMIUM), reason="chromium is not installed")
 
 COUNT = "draws = []\nviewer.listeners.append(lambda v: draws.append(v.q.copy()))"
-STATE = ("print('STATE', len(draws), repr(panel.pose[2].value), repr(float(panel.vector[2])), "
-         "repr(panel.message[:40]), list(np.degrees(viewer.q).round(1)))")
+STATE = (
+    "print('STATE', len(draws), repr(panel.pose[2].value), repr(float(panel.vector[2])), "
+    "repr(panel.message[:40]), list(np.degrees(viewer.q).round(1)))"
+)
 
 
 def free_port() -> int:
@@ -66,21 +68,39 @@ def run_all_in_jupyterlab(root, name):
     """JupyterLab on 127.0.0.1 serving ``root``, notebook ``name`` open in headless Chromium
     and run from the Run menu (Run All Cells); yields the page, stops both after."""
     port = free_port()
-    env = dict(os.environ, MUJOCO_GL="egl", JUPYTER_CONFIG_DIR=str(root / ".config"),
-               JUPYTER_RUNTIME_DIR=str(root / ".runtime"))
+    env = dict(
+        os.environ,
+        MUJOCO_GL="egl",
+        JUPYTER_CONFIG_DIR=str(root / ".config"),
+        JUPYTER_RUNTIME_DIR=str(root / ".runtime"),
+    )
     proc = subprocess.Popen(
-        [sys.executable, "-m", "jupyter", "lab", "--no-browser", "--ServerApp.ip=127.0.0.1",
-         f"--ServerApp.port={port}", "--ServerApp.port_retries=0", f"--ServerApp.root_dir={root}",
-         f"--IdentityProvider.token={TOKEN}", "--LabApp.news_url=", "--allow-root"],
-        env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+        [
+            sys.executable,
+            "-m",
+            "jupyter",
+            "lab",
+            "--no-browser",
+            "--ServerApp.ip=127.0.0.1",
+            f"--ServerApp.port={port}",
+            "--ServerApp.port_retries=0",
+            f"--ServerApp.root_dir={root}",
+            f"--IdentityProvider.token={TOKEN}",
+            "--LabApp.news_url=",
+            "--allow-root",
+        ],
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
     try:
         wait_for_port(port, 300)  # a busy machine imports JupyterLab slowly
         with playwright.sync_playwright() as pw:
             browser = pw.chromium.launch(executable_path=CHROMIUM, args=ARGS)
             try:
                 page = browser.new_page(viewport={"width": 1400, "height": 1000})
-                page.goto(f"http://127.0.0.1:{port}/lab/tree/{name}?token={TOKEN}",
-                          timeout=300_000)
+                page.goto(f"http://127.0.0.1:{port}/lab/tree/{name}?token={TOKEN}", timeout=300_000)
                 page.wait_for_selector(".jp-Notebook", timeout=300_000)
                 time.sleep(2)
                 dialog = page.locator(".jp-Dialog button.jp-mod-accept")
@@ -99,8 +119,7 @@ def run_all_in_jupyterlab(root, name):
 
 def wait_idle(page, timeout=600):
     time.sleep(2)
-    page.wait_for_selector(".jp-Notebook-ExecutionIndicator[data-status='idle']",
-                           timeout=timeout * 1000)
+    page.wait_for_selector(".jp-Notebook-ExecutionIndicator[data-status='idle']", timeout=timeout * 1000)
     time.sleep(1)
 
 
@@ -156,7 +175,7 @@ def test_run_all_keeps_the_out_of_reach_message_and_the_sliders_match_the_view(l
     page, _ = lab
     box = pendant(page)
     assert "out of reach" in box.inner_text()  # lab 00's unreachable pose, after Run All
-    n, _, _, message, q = state(page)
+    _n, _, _, message, q = state(page)
     assert "cannot go to" in message
     box.scroll_into_view_if_needed()  # state() scrolled to the end: JupyterLab draws only what is on screen
     readouts = box.locator(".widget-slider .widget-readout")
@@ -175,8 +194,7 @@ def test_a_typed_pose_stays_as_typed_and_the_view_moves_once(lab):
     assert (box, vector) == (150.0, 150.0)  # exactly as typed, in the widget and the state
     assert n == before + 1  # one view update for one Enter: no echo
     assert message == ""  # the successful move cleared the old refusal
-    assert pendant(page).locator(".widget-text", has_text="z (mm)").locator(
-        "input").input_value() == "150"
+    assert pendant(page).locator(".widget-text", has_text="z (mm)").locator("input").input_value() == "150"
 
 
 def test_the_arrow_and_the_words_follow_the_roll_box(lab, tmp_path):

@@ -11,33 +11,39 @@ import contextlib
 import json
 import re
 import threading
-import time
 
 import numpy as np
 import pytest
 
 pytest.importorskip("dynamixel_sdk")
-from tests.test_viz_jupyterlab import (  # noqa: E402
-    nbformat, pendant, pytestmark, run_all_in_jupyterlab, run_last_cell)
-from tests.test_viz_live import PATIENCE, TICKS, distance_to_path, truth, until, watch  # noqa: E402
+import tests.test_viz_jupyterlab as browser
+from meiosis_lab import hardware as hw
+from tests.test_viz_jupyterlab import nbformat, pendant, run_all_in_jupyterlab, run_last_cell
+from tests.test_viz_live import PATIENCE, TICKS, distance_to_path, truth, until, watch
 
-from meiosis_lab import hardware as hw  # noqa: E402
+pytestmark = browser.pytestmark  # skipped where chromium is not installed
 
-SETUP = ("import os\nos.environ.setdefault('MUJOCO_GL', 'egl')\nimport numpy as np\n"
-         "import meiosis_lab as ml\nfrom meiosis_lab import hardware as hw")
-STATE = ("print('LIVE', repr(float(np.degrees(panel.goal[0]))), len(panel.waypoints), "
-         "repr(float(arm.path_bounds()[1][0])), repr(panel.message[:80]))")
+SETUP = (
+    "import os\nos.environ.setdefault('MUJOCO_GL', 'egl')\nimport numpy as np\n"
+    "import meiosis_lab as ml\nfrom meiosis_lab import hardware as hw"
+)
+STATE = (
+    "print('LIVE', repr(float(np.degrees(panel.goal[0]))), len(panel.waypoints), "
+    "repr(float(arm.path_bounds()[1][0])), repr(panel.message[:80]))"
+)
 
 
 @pytest.fixture(scope="module")
 def live_lab(tmp_path_factory):
     root = tmp_path_factory.mktemp("jupyterlab-live")
     with hw.EmulatedBus() as emu:
-        cells = [SETUP, f"arm = hw.RealArm({emu.port!r}, retries=6, latency_ms=16)\n"
-                        "panel = ml.viz.teach(arm)\npanel", STATE]
+        cells = [
+            SETUP,
+            f"arm = hw.RealArm({emu.port!r}, retries=6, latency_ms=16)\npanel = ml.viz.teach(arm)\npanel",
+            STATE,
+        ]
         nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(c) for c in cells])
-        nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3",
-                                     "language": "python"}
+        nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
         nbformat.write(nb, root / "live.ipynb")
         with run_all_in_jupyterlab(root, "live.ipynb") as page:
             yield page, emu, root
@@ -123,7 +129,7 @@ def test_three_waypoints_from_the_buttons_saved_loaded_and_replayed(live_lab):
     points = (10.0, 30.0, -10.0)  # [deg] q1 at each waypoint
     for q1 in points:
         type_q1(page, q1)
-        assert until(lambda: abs(truth(emu)[1][0] - np.radians(q1)) < TICKS), q1
+        assert until(lambda: abs(truth(emu)[1][0] - np.radians(q1)) < TICKS), q1  # noqa: B023 (the function is called at once, in this turn of the loop)
         button(page, "add pose")
     file = pendant(page).locator(".widget-text", has_text="file").locator("input")
     file.fill("three.json")

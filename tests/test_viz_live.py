@@ -15,9 +15,9 @@ pytest.importorskip("ipywidgets")
 pytest.importorskip("meshcat")
 pytest.importorskip("dynamixel_sdk")
 
-from meiosis_lab import hardware as hw  # noqa: E402
-from meiosis_lab.viz import Viewer, teach  # noqa: E402
-from meiosis_lab.viz.waypoints import Waypoints  # noqa: E402
+from meiosis_lab import hardware as hw
+from meiosis_lab.viz import Viewer, teach
+from meiosis_lab.viz.waypoints import Waypoints
 
 TICKS = np.radians(1.5)  # [rad] a servo counts as arrived within 2 ticks (up to 0.9° at joint 1)
 PATIENCE = 120.0  # [s] the longest any wait here may take: conditions are waited for, not times
@@ -76,8 +76,9 @@ def distance_to_path(q, point):
     if len(q) == 1:
         return float(np.abs(q[0] - point).max())
     a, d = q[:-1], np.diff(q, axis=0)
-    u = np.clip(np.einsum("ij,ij->i", point - a, d) / np.maximum(np.einsum("ij,ij->i", d, d),
-                                                                 1e-12), 0.0, 1.0)
+    u = np.clip(
+        np.einsum("ij,ij->i", point - a, d) / np.maximum(np.einsum("ij,ij->i", d, d), 1e-12), 0.0, 1.0
+    )
     return float(np.abs(a + u[:, None] * d - point).max(axis=1).min())
 
 
@@ -101,7 +102,7 @@ def test_a_slider_drag_moves_the_arm_and_it_follows_within_the_servos_speed(live
 
 
 def test_three_waypoints_saved_reloaded_and_replayed_pass_through(live, emu, tmp_path):
-    pendant, arm = live
+    pendant, _arm = live
     for q1 in (10.0, 30.0, -10.0):
         pendant.joints[0].value = q1
         assert pendant.streamer.wait(PATIENCE, tolerance=TICKS)
@@ -131,10 +132,9 @@ def test_taught_by_hand_then_replayed(live, emu):
         emu.command("place", q=[*q, 0.0], hold=True)
         ticks = pendant.streamer.ticks  # a busy machine reads the arm less often: the hand
         time.sleep(0.02)  # moves on once the pendant has read it at least once
-        assert until(lambda: pendant.streamer.ticks >= ticks + 2)
+        assert until(lambda: pendant.streamer.ticks >= ticks + 2)  # noqa: B023 (the function is called at once, in this turn of the loop)
     # the hand holds the last pose until the pendant has recorded it, then stops
-    assert until(lambda: len(pendant.waypoints)
-                 and np.abs(pendant.waypoints[-1].q - hand[-1]).max() < TICKS)
+    assert until(lambda: len(pendant.waypoints) and np.abs(pendant.waypoints[-1].q - hand[-1]).max() < TICKS)
     pendant.record_by_hand(False)
     emu.command("release")
     assert pendant.streamer.wait(PATIENCE) and pendant.streamer.torque is True
@@ -147,7 +147,6 @@ def test_taught_by_hand_then_replayed(live, emu):
     pendant.home()
     assert pendant.streamer.wait(PATIENCE, tolerance=TICKS)
     assert pendant.replay(), pendant.message
-    _, q = watch(emu, lambda q: not pendant.streamer.moving
-                 and np.abs(q - hand[-1]).max() < 2 * TICKS)
+    _, q = watch(emu, lambda q: not pendant.streamer.moving and np.abs(q - hand[-1]).max() < 2 * TICKS)
     for target in (hand[0], hand[25], hand[-1]):
         assert distance_to_path(q, target) < 2 * TICKS

@@ -6,9 +6,9 @@ import pytest
 pytest.importorskip("ipywidgets")
 pytest.importorskip("meshcat")
 
-import meiosis_lab as ml  # noqa: E402
-from meiosis_lab.viz import Viewer, teach  # noqa: E402
-from meiosis_lab.viz.readout import readout_html  # noqa: E402
+import meiosis_lab as ml
+from meiosis_lab.viz import Viewer, teach
+from meiosis_lab.viz.readout import readout_html
 
 
 @pytest.fixture(scope="module")
@@ -62,8 +62,7 @@ def test_after_animate_and_set_q_the_sliders_show_the_view(panel, viewer):
     viewer.animate(np.linspace(viewer.model.home, end, 20), fps=30)
     np.testing.assert_allclose(np.radians([s.value for s in panel.joints]), viewer.q, atol=1e-9)
     viewer.set_q(np.radians([10, 80, -90, 5, -40, 3]))
-    np.testing.assert_allclose(np.radians([s.value for s in panel.joints]), viewer.q,
-                               atol=np.radians(0.05))
+    np.testing.assert_allclose(np.radians([s.value for s in panel.joints]), viewer.q, atol=np.radians(0.05))
     np.testing.assert_allclose(panel.goal, viewer.q)
 
 

@@ -4,18 +4,16 @@ import os
 import socket
 import subprocess
 import sys
-import tempfile
 import time
 import urllib.request
 
-import numpy as np
 import pytest
 
 pytest.importorskip("jupyter_server_proxy")
 pytest.importorskip("meshcat")
 
-from meiosis_lab.viz import Viewer  # noqa: E402
-from tests.test_viz_viewer import CHROMIUM, accent_pixels, screenshot  # noqa: E402
+from meiosis_lab.viz import Viewer
+from tests.test_viz_viewer import CHROMIUM, accent_pixels, screenshot
 
 PREFIX = "/user/ada/"  # what JupyterHub puts in JUPYTERHUB_SERVICE_PREFIX
 
@@ -30,14 +28,32 @@ def free_port():
 def jupyter_server(tmp_path_factory):
     """A Jupyter server on 127.0.0.1 under the hub-like prefix, auth off, stopped afterwards."""
     port, folder = free_port(), tmp_path_factory.mktemp("jupyter")
-    env = {**os.environ, "JUPYTER_RUNTIME_DIR": str(folder / "run"),
-           "JUPYTER_CONFIG_DIR": str(folder / "config"), "JUPYTER_DATA_DIR": str(folder / "data")}
+    env = {
+        **os.environ,
+        "JUPYTER_RUNTIME_DIR": str(folder / "run"),
+        "JUPYTER_CONFIG_DIR": str(folder / "config"),
+        "JUPYTER_DATA_DIR": str(folder / "data"),
+    }
     log = open(folder / "server.log", "w")
     proc = subprocess.Popen(
-        [sys.executable, "-m", "jupyter", "server", "--allow-root", "--ServerApp.ip=127.0.0.1",
-         f"--ServerApp.port={port}", "--ServerApp.port_retries=0", "--ServerApp.open_browser=False",
-         "--IdentityProvider.token=", f"--ServerApp.base_url={PREFIX}",
-         f"--ServerApp.root_dir={folder}"], env=env, stdout=log, stderr=subprocess.STDOUT)
+        [
+            sys.executable,
+            "-m",
+            "jupyter",
+            "server",
+            "--allow-root",
+            "--ServerApp.ip=127.0.0.1",
+            f"--ServerApp.port={port}",
+            "--ServerApp.port_retries=0",
+            "--ServerApp.open_browser=False",
+            "--IdentityProvider.token=",
+            f"--ServerApp.base_url={PREFIX}",
+            f"--ServerApp.root_dir={folder}",
+        ],
+        env=env,
+        stdout=log,
+        stderr=subprocess.STDOUT,
+    )
     try:
         deadline = time.monotonic() + 40
         while True:

@@ -12,7 +12,7 @@ import pytest
 
 pytest.importorskip("meshcat")
 
-from meiosis_lab.viz import MeshcatServer, Viewer  # noqa: E402
+from meiosis_lab.viz import MeshcatServer, Viewer
 
 LOOPBACK = ("127.0.0.1", "::1")
 
@@ -114,8 +114,10 @@ def test_a_killed_jupyter_kernel_leaves_no_server():
         out = []
         kc.execute_interactive(
             "import os\nfrom meiosis_lab.viz import Viewer\nv = Viewer()\n"
-            "print(os.getpid(), v._server.pid, v._server.port)", timeout=60,
-            output_hook=lambda msg: out.append(msg["content"].get("text", "")))
+            "print(os.getpid(), v._server.pid, v._server.port)",
+            timeout=60,
+            output_hook=lambda msg: out.append(msg["content"].get("text", "")),
+        )
         kernel_pid, server_pid, port = map(int, "".join(out).split())
         assert psutil.Process(server_pid).ppid() == kernel_pid
         os.kill(kernel_pid, signal.SIGKILL)

@@ -8,10 +8,10 @@ import pytest
 pytest.importorskip("ipywidgets")
 pytest.importorskip("meshcat")
 
-import meiosis_lab as ml  # noqa: E402
-from meiosis_lab import Arm  # noqa: E402
-from meiosis_lab.viz import Viewer, teach  # noqa: E402
-from tests.conftest import random_q  # noqa: E402
+import meiosis_lab as ml
+from meiosis_lab import Arm
+from meiosis_lab.viz import Viewer, teach
+from tests.conftest import random_q
 
 
 class FakeArm(Arm):
@@ -104,8 +104,9 @@ def test_the_pose_vector_solves_ik_and_moves_everything(panel, viewer, arm, rng)
         np.testing.assert_allclose(ml.pose_to_vector(p, R)[:3], vector[:3], atol=0.05)  # [mm]
         assert ml.eigen_angle(R, ml.fk(q_goal)[1]) < np.radians(0.05)
         np.testing.assert_allclose(panel.arm.q, viewer.q)
-        np.testing.assert_allclose(np.radians([s.value for s in panel.joints]), viewer.q,
-                                   atol=np.radians(0.05))  # the sliders show it to their 0.1°
+        np.testing.assert_allclose(
+            np.radians([s.value for s in panel.joints]), viewer.q, atol=np.radians(0.05)
+        )  # the sliders show it to their 0.1°
 
 
 def test_an_unreachable_pose_shows_the_reason_instead_of_raising(panel, viewer):

@@ -1,6 +1,5 @@
 """The viewer in a real browser: headless chromium screenshots show the arm and its motion."""
 
-import os
 import shutil
 import subprocess
 import tempfile
@@ -27,11 +26,24 @@ OFFLINE = ["--proxy-server=127.0.0.1:9", "--host-resolver-rules=MAP * ~NOTFOUND"
 def screenshot(url, path, budget_ms=3000, extra=()):
     """Load ``url`` in headless chromium and return the screenshot as an (h, w, 3) array."""
     with tempfile.TemporaryDirectory() as profile:
-        args = [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu",
-                "--enable-unsafe-swiftshader", "--disable-quic", "--no-first-run",
-                "--disable-background-networking", "--disable-component-update", "--disable-sync",
-                f"--user-data-dir={profile}", f"--screenshot={path}",
-                f"--window-size={SIZE[0]},{SIZE[1]}", f"--virtual-time-budget={budget_ms}", *extra, url]
+        args = [
+            CHROMIUM,
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--enable-unsafe-swiftshader",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            f"--user-data-dir={profile}",
+            f"--screenshot={path}",
+            f"--window-size={SIZE[0]},{SIZE[1]}",
+            f"--virtual-time-budget={budget_ms}",
+            *extra,
+            url,
+        ]
         subprocess.run(args, capture_output=True, timeout=60, check=True)
     return np.asarray(Image.open(path).convert("RGB"), dtype=float)
 
@@ -120,8 +132,11 @@ def test_bad_input_names_the_value(viewer):
         viewer.set_q(np.zeros(6))  # q3 = 0 is outside -150.6 ... -19.3 deg
     with pytest.raises(ValueError, match="gripper width"):
         viewer.set_q(viewer.model.home, width_mm=1000.0)
-    with pytest.raises(ValueError, match=r"^an ink stroke must be points \[m\] of shape "
-                                         r"\(n, 3\); got shape \(3,\)"):
+    with pytest.raises(
+        ValueError,
+        match=r"^an ink stroke must be points \[m\] of shape "
+        r"\(n, 3\); got shape \(3,\)",
+    ):
         viewer.ink([1, 2, 3])
 
 
@@ -140,6 +155,7 @@ def test_fingers_follow_the_width(viewer):
     lo, hi = np.asarray(viewer.model.gripper_width_range) * 1e3  # [mm]
     narrow = viewer.body_transforms(viewer.model.home, width_mm=lo)
     wide = viewer.body_transforms(viewer.model.home, width_mm=hi)
+
     def gap(T):
         left, right = T["meiosis/bodies/finger_left"], T["meiosis/bodies/finger_right"]
         return np.linalg.norm(left[:3, 3] - right[:3, 3])
@@ -152,14 +168,14 @@ def test_url_goes_through_the_proxy_on_jupyterhub(viewer, monkeypatch):
     monkeypatch.setenv("JUPYTERHUB_SERVICE_PREFIX", "/user/ada/")
     port = viewer._server.port
     assert viewer.url == f"/user/ada/proxy/{port}/viewer"
-    assert "srcdoc=" in viewer.iframe(static=True) and "src=\"/user/ada" in viewer.iframe()
+    assert "srcdoc=" in viewer.iframe(static=True) and 'src="/user/ada' in viewer.iframe()
     monkeypatch.setattr("meiosis_lab.viz.viewer._has_proxy", lambda: False)
     assert "srcdoc=" in viewer._repr_html_()  # no proxy on this hub: the embedded scene
 
 
 def marker_trajectory(arm, heights):
     """Joint angles that sweep the marker tip along x at y = 0.3 m over ``heights`` [m]."""
-    p_home, R = fk(arm.home)
+    _p_home, R = fk(arm.home)
     xs = np.linspace(-0.05, 0.05, len(heights))
     q, out = arm.home, []
     for x, z in zip(xs, heights):
@@ -210,5 +226,5 @@ def test_the_marker_is_drawn_held_and_follows_the_gripper(scene_viewer):
         assert T[:3, :3] == pytest.approx(data.body("marker").xmat.reshape(3, 3), abs=1e-9)
     viewer.marker_held = False  # in its stand: where the model puts it
     T = viewer.body_transforms(viewer.model.home)["meiosis/bodies/marker"]
-    assert T[:3, 3] == pytest.approx(mj.qpos0[mj.jnt_qposadr[mj.joint("marker").id]:][:3])
+    assert T[:3, 3] == pytest.approx(mj.qpos0[mj.jnt_qposadr[mj.joint("marker").id] :][:3])
     viewer.marker_held = True

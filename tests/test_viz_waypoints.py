@@ -50,8 +50,11 @@ def test_bad_files_and_bad_waypoints_say_what_is_wrong(tmp_path):
         Waypoints.load(tmp_path / "b.json")
     with pytest.raises(ml.InputError, match="cannot read"):
         Waypoints.load(tmp_path / "missing.json")
-    with pytest.raises(ml.InputError, match=r"^q must be joint angles \[rad\] of shape \(6,\), "
-                                            r"with no NaN or infinite values; got nan at"):
+    with pytest.raises(
+        ml.InputError,
+        match=r"^q must be joint angles \[rad\] of shape \(6,\), "
+        r"with no NaN or infinite values; got nan at",
+    ):
         Waypoints().add([0, 0, np.nan, 0, 0, 0], 30.0)
     with pytest.raises(ml.InputError, match="at least two"):
         Waypoints([]).timed_path(np.ones(6))
@@ -73,7 +76,7 @@ def test_a_recording_keeps_its_own_times(arm):
     w = Waypoints()
     for k in range(4):
         w.add(arm.home + np.radians([2.0 * k, 0, 0, 0, 0, 0]), 30.0, t=0.5 + 0.1 * k)
-    t, q, _ = w.timed_path(np.ones(6))
+    t, _q, _ = w.timed_path(np.ones(6))
     np.testing.assert_allclose(t, [0, 0.1, 0.2, 0.3])
     w.add(arm.home, 30.0)  # no time: a mixed list is refused
     with pytest.raises(ml.InputError, match="all or none"):

@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from meiosis_lab import ik_batch, workspace as ws
+from meiosis_lab import ik_batch
+from meiosis_lab import workspace as ws
 from meiosis_lab.errors import InputError
 from meiosis_lab.rotations import check_rotation
 
@@ -14,7 +15,7 @@ def test_orientations_are_rotations_spread_over_the_sphere():
     R = ws.orientations(1000)
     check_rotation(R)
     u = R[:, :, 1]
-    assert abs(u.mean(0)).max() < 0.01            # the tool y axes balance out
+    assert abs(u.mean(0)).max() < 0.01  # the tool y axes balance out
     # every direction of a fine test set has a grid direction within 6 deg
     test = ws.orientations(5000)[:, :, 1]
     assert np.degrees(np.arccos(np.clip(test @ u.T, -1, 1)).min(1)).max() < 6.0
@@ -38,7 +39,7 @@ def test_straight_wrist_witness_needs_q5_zero(arm):
     kin = ws.kinematics_for(arm)
     assert ws._ok(kin, P, W, free).all()
     q, _ = ik_batch(P, W)
-    q5 = np.mod(q[..., 4] + math.pi, 2 * math.pi) - math.pi   # branches, raw
+    q5 = np.mod(q[..., 4] + math.pi, 2 * math.pi) - math.pi  # branches, raw
     assert (np.abs(q5).min(-1) < 1e-6).all()
 
 
@@ -53,7 +54,7 @@ def test_shell_matches_the_report_and_the_elbow_limits(section):
     # computed from the model: the elbow's limits bound it, the wrist sphere inside the reach
     assert abs(shell.inner - bound.inner) <= section.resolution
     assert abs(shell.outer - bound.outer) <= section.resolution
-    assert abs(bound.thickness - 0.280) < 0.5e-3          # report 4.3.6: 280 mm
+    assert abs(bound.thickness - 0.280) < 0.5e-3  # report 4.3.6: 280 mm
     assert abs(shell.thickness - 0.280) <= 2 * section.resolution
     assert section.dexterous.sum() < section.reachable.sum()
 
@@ -62,8 +63,8 @@ def test_refinement_equals_exhaustive():
     fast = ws.cross_section(0.01, 1000, coarse=0.04, wrist_tolerance=True, progress=False)
     full = ws.cross_section(0.01, 1000, coarse=0.01, wrist_tolerance=True, progress=False)
     n = min(len(fast.z), len(full.z)), min(len(fast.r), len(full.r))
-    assert np.array_equal(fast.dexterous[:n[0], :n[1]], full.dexterous[:n[0], :n[1]])
-    assert np.array_equal(fast.reachable[:n[0], :n[1]], full.reachable[:n[0], :n[1]])
+    assert np.array_equal(fast.dexterous[: n[0], : n[1]], full.dexterous[: n[0], : n[1]])
+    assert np.array_equal(fast.reachable[: n[0], : n[1]], full.reachable[: n[0], : n[1]])
     assert fast.poses < full.poses / 2
 
 
@@ -73,8 +74,8 @@ def test_strict_q5_limit_breaks_the_low_shell():
     strict = ws.cross_section(0.02, 1000, progress=False)
     tolerant = ws.cross_section(0.02, 1000, wrist_tolerance=True, progress=False)
     assert ws.shell_of(strict).thickness < 0.02 < 0.25 < ws.shell_of(tolerant).thickness
-    iz, ir = np.nonzero(strict.dexterous)                    # the strict region: high up only,
-    assert len(iz) > 100                                      # where both arm branches reach
+    iz, ir = np.nonzero(strict.dexterous)  # the strict region: high up only,
+    assert len(iz) > 100  # where both arm branches reach
     assert np.degrees(np.arctan2(strict.z[iz], strict.r[ir])).min() > 35.0
     assert not (strict.dexterous & ~tolerant.dexterous).any()
 
@@ -104,10 +105,16 @@ def test_plot_and_point_cloud(section):
     assert xyz.shape[1] == 3 and len(xyz) > 100 and d.max() < 0.58
 
 
-@pytest.mark.parametrize("kwargs", [dict(resolution=0.0), dict(resolution=float("nan")),
-                                    dict(resolution=0.01, n_orientations=0),
-                                    dict(resolution=0.01, limits=np.zeros((5, 2))),
-                                    dict(resolution=0.01, z_min=0.5)])
+@pytest.mark.parametrize(
+    "kwargs",
+    [
+        dict(resolution=0.0),
+        dict(resolution=float("nan")),
+        dict(resolution=0.01, n_orientations=0),
+        dict(resolution=0.01, limits=np.zeros((5, 2))),
+        dict(resolution=0.01, z_min=0.5),
+    ],
+)
 def test_bad_input(kwargs):
     with pytest.raises(InputError):
         ws.cross_section(progress=False, **kwargs)

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 from meiosis_lab.marker.ink import distance_to_strokes
-from meiosis_lab.sim import SimArm
 from meiosis_lab.marker.write_sim import simulate_writing
 from meiosis_lab.marker.writing import plan_writing
+from meiosis_lab.sim import SimArm
 
 
 @pytest.fixture(scope="module")
@@ -16,7 +16,7 @@ def written():
 
 def test_the_ink_follows_the_target_strokes(written):
     assert len(written.ink) > 500
-    assert written.ink_error.mean() < 0.6 and written.ink_error.max() < 2.0   # [mm]
+    assert written.ink_error.mean() < 0.6 and written.ink_error.max() < 2.0  # [mm]
     assert np.mean(written.missed < 2.0) > 0.85  # most of every stroke got ink
     assert np.all(np.abs(written.ink[:, 2] - written.ink[0, 2]) < 1e-3)  # on the paper
 

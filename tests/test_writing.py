@@ -63,7 +63,9 @@ def test_marker_orientation_points_down_and_follows_azimuth():
 
 def test_a_letter_out_of_reach_is_named():
     far = Sheet(centre=np.array([0.0, 0.62, 0.0]), size=np.array([0.3, 0.2]))
-    with pytest.raises((ml.UnreachableError, ml.JointLimitError), match=r"letter .M. \(number 1\) of .MO. cannot be written"):
+    with pytest.raises(
+        (ml.UnreachableError, ml.JointLimitError), match=r"letter .M. \(number 1\) of .MO. cannot be written"
+    ):
         plan_writing("MO", sheet=far)
 
 
@@ -84,7 +86,7 @@ def test_plan_drawing_follows_a_polyline_and_refuses_bad_lines():
     from meiosis_lab.marker.ink import distance_to_strokes
 
     assert distance_to_strokes(plan.tip[plan.pen_down], [square]).max() < 1e-9
-    p, R = ml.fk(plan.q[plan.pen_down], tool="marker_tip")
+    p, _R = ml.fk(plan.q[plan.pen_down], tool="marker_tip")
     assert np.allclose(p, plan.tip[plan.pen_down], atol=1e-9)
     with pytest.raises(ml.InputError, match=r"line 1 must be .*shape \(n, 2\)"):
         plan_drawing([np.zeros(3)])

@@ -23,8 +23,18 @@ import sys
 
 from ..errors import MeiosisError
 
-__all__ = ["Spec", "BOX", "SOCKET", "detect", "bwrap_command", "bwrap_sources", "container_command",
-           "inbox_command", "kit_folders", "BackendError"]
+__all__ = [
+    "Spec",
+    "BOX",
+    "SOCKET",
+    "detect",
+    "bwrap_command",
+    "bwrap_sources",
+    "container_command",
+    "inbox_command",
+    "kit_folders",
+    "BackendError",
+]
 
 BOX = "/box"  # the working folder inside every box
 SOCKET = f"{BOX}/grader.sock"
@@ -76,8 +86,11 @@ def kit_folders() -> list:
     kit = os.path.dirname(os.path.realpath(meiosis_lab.__file__))
     models = os.path.dirname(os.path.realpath(model_path()))
     python = [sys.prefix, sys.base_prefix, sys.exec_prefix]
-    packages = [p for p in sys.path if os.path.isabs(p) and os.path.isdir(p)
-                and ("site-packages" in p or "dist-packages" in p)]
+    packages = [
+        p
+        for p in sys.path
+        if os.path.isabs(p) and os.path.isdir(p) and ("site-packages" in p or "dist-packages" in p)
+    ]
     folders = [os.path.realpath(p) for p in python + packages] + [kit, models]
     system = ("/usr", "/lib", "/lib64", "/bin", "/sbin")
     return [f for f in dict.fromkeys(folders) if not f.startswith(system) or f in ("/usr",)]
@@ -101,8 +114,17 @@ def bwrap_command(spec: Spec, bwrap: str = "bwrap", staged=None) -> list:
         return ["--bind" if writable else "--ro-bind", staged.get(source, source), target]
 
     size = str(spec.tmp_mb * 2**20)
-    cmd = [bwrap, "--unshare-all", "--unshare-user", "--disable-userns", "--die-with-parent",
-           "--new-session", "--clearenv", "--hostname", "box"]
+    cmd = [
+        bwrap,
+        "--unshare-all",
+        "--unshare-user",
+        "--disable-userns",
+        "--die-with-parent",
+        "--new-session",
+        "--clearenv",
+        "--hostname",
+        "box",
+    ]
     # the private /tmp first: a kit or Python that lives under /tmp is bound on top of it below
     cmd += ["--size", size, "--tmpfs", "/tmp"] + bind("/usr", "/usr")
     for link in ("lib", "lib64", "bin", "sbin"):
@@ -121,8 +143,19 @@ def bwrap_command(spec: Spec, bwrap: str = "bwrap", staged=None) -> list:
     cmd += ["--proc", "/proc", "--tmpfs", "/dev"]
     for device in ("null", "zero", "urandom"):
         cmd += ["--dev-bind", f"/dev/{device}", f"/dev/{device}"]
-    cmd += ["--symlink", "/proc/self/fd", "/dev/fd", "--size", size, "--tmpfs", "/dev/shm",
-            "--size", size, "--tmpfs", BOX]
+    cmd += [
+        "--symlink",
+        "/proc/self/fd",
+        "/dev/fd",
+        "--size",
+        size,
+        "--tmpfs",
+        "/dev/shm",
+        "--size",
+        size,
+        "--tmpfs",
+        BOX,
+    ]
     for name in BOX_FILES:
         cmd += bind(os.path.join(spec.host, name), f"{BOX}/{name}")
     cmd += bind(os.path.join(spec.host, "grader.sock"), SOCKET, writable=True) + ["--chdir", BOX]
@@ -133,8 +166,11 @@ def bwrap_command(spec: Spec, bwrap: str = "bwrap", staged=None) -> list:
 
 def bwrap_sources(spec: Spec) -> list:
     """The host paths ``bwrap_command`` binds (for the grader to open as descriptors)."""
-    paths = ["/usr"] + [f"/{d}" for d in ("lib", "lib64", "bin", "sbin")
-                        if os.path.isdir(f"/{d}") and not os.path.islink(f"/{d}")]
+    paths = ["/usr"] + [
+        f"/{d}"
+        for d in ("lib", "lib64", "bin", "sbin")
+        if os.path.isdir(f"/{d}") and not os.path.islink(f"/{d}")
+    ]
     paths += _etc_files() + [f for f in kit_folders() if f != "/usr"]
     paths += [os.path.join(spec.host, name) for name in ("passwd", "group", *BOX_FILES, "grader.sock")]
     return paths
@@ -143,12 +179,39 @@ def bwrap_sources(spec: Spec) -> list:
 def container_command(spec: Spec, engine: str = "docker") -> list:
     """The ``docker run`` / ``podman run`` command line of one box."""
     size = f"{spec.tmp_mb}m"
-    cmd = [engine, "run", "--rm", "--init", "--network", "none", "--read-only", "--cap-drop", "ALL",
-           "--security-opt", "no-new-privileges", "--user", f"{BOX_UID}:{BOX_UID}",
-           "--pids-limit", str(spec.pids), "--memory", f"{spec.memory_mb}m",
-           "--memory-swap", f"{spec.memory_mb}m", "--cpus", f"{spec.cpus:g}", "--ipc", "private",
-           "--tmpfs", f"/tmp:rw,size={size}", "--tmpfs", f"/dev/shm:rw,size={size}",
-           "--tmpfs", f"{BOX}:rw,size={size},uid={BOX_UID}", "--workdir", BOX]
+    cmd = [
+        engine,
+        "run",
+        "--rm",
+        "--init",
+        "--network",
+        "none",
+        "--read-only",
+        "--cap-drop",
+        "ALL",
+        "--security-opt",
+        "no-new-privileges",
+        "--user",
+        f"{BOX_UID}:{BOX_UID}",
+        "--pids-limit",
+        str(spec.pids),
+        "--memory",
+        f"{spec.memory_mb}m",
+        "--memory-swap",
+        f"{spec.memory_mb}m",
+        "--cpus",
+        f"{spec.cpus:g}",
+        "--ipc",
+        "private",
+        "--tmpfs",
+        f"/tmp:rw,size={size}",
+        "--tmpfs",
+        f"/dev/shm:rw,size={size}",
+        "--tmpfs",
+        f"{BOX}:rw,size={size},uid={BOX_UID}",
+        "--workdir",
+        BOX,
+    ]
     for name in BOX_FILES:
         cmd += ["--mount", f"type=bind,source={os.path.join(spec.host, name)},target={BOX}/{name},readonly"]
     cmd += ["--mount", f"type=bind,source={os.path.join(spec.host, 'grader.sock')},target={SOCKET}"]
@@ -159,8 +222,16 @@ def container_command(spec: Spec, engine: str = "docker") -> list:
 
 def _works(command: list) -> bool:
     try:
-        return subprocess.run(command, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                              stderr=subprocess.DEVNULL, timeout=20).returncode == 0
+        return (
+            subprocess.run(
+                command,
+                stdin=subprocess.DEVNULL,
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.DEVNULL,
+                timeout=20,
+            ).returncode
+            == 0
+        )
     except (OSError, subprocess.TimeoutExpired):
         return False
 
@@ -168,8 +239,11 @@ def _works(command: list) -> bool:
 def detect(wanted: str = "auto") -> str:
     """The backend to use: ``wanted`` if it works here, or for ``auto`` the first that does of
     bwrap, podman, docker; raises ``BackendError`` saying what is missing."""
-    probes = {"bwrap": ["bwrap", "--unshare-all", "--ro-bind", "/", "/", "true"],
-              "podman": ["podman", "info"], "docker": ["docker", "info"]}
+    probes = {
+        "bwrap": ["bwrap", "--unshare-all", "--ro-bind", "/", "/", "true"],
+        "podman": ["podman", "info"],
+        "docker": ["docker", "info"],
+    }
     if wanted == "unsafe":
         return "unsafe"
     order = list(probes) if wanted == "auto" else [wanted]
@@ -182,4 +256,5 @@ def detect(wanted: str = "auto") -> str:
         f"no box to grade in ({', '.join(order)} not usable here). Install bubblewrap "
         f"(Debian/Ubuntu: apt-get install bubblewrap) or run a Docker/Podman engine. Grading with "
         f"--unsafe runs every notebook as you, with your files, network and terminal: a submission "
-        f"could then read or change your files, the other submissions and the grades.")
+        f"could then read or change your files, the other submissions and the grades."
+    )

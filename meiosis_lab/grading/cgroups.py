@@ -54,7 +54,7 @@ def sweep(prefix: str = "meiosis-grading-") -> list:
         except OSError:
             continue
         for folder in folders:
-            pid = folder.name[len(prefix):].split("-")[0]
+            pid = folder.name[len(prefix) :].split("-")[0]
             if pid.isdigit() and not os.path.exists(f"/proc/{pid}"):
                 key = hierarchy.name if hierarchy != ROOT else "all"
                 found.setdefault(folder.name, {})[key] = folder

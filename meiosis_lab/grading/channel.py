@@ -88,7 +88,7 @@ class Server:
         while not self._stop.is_set() and count < MAX_CONNECTIONS:
             try:
                 conn, _ = self._sock.accept()
-            except (socket.timeout, OSError):
+            except (TimeoutError, OSError):
                 continue
             count += 1
             threading.Thread(target=self._answer, args=(conn,), daemon=True).start()
@@ -128,9 +128,15 @@ class Server:
             line = verdict_pass(name, check.points)
         elif 0 < earned < check.points:  # partly right (a judge's Partial): the grader's own points
             line = f"{name}: {wrong}: {earned}/{check.points} points"
-        elif wrong == INCOMPLETE and isinstance(local, str) and local.startswith(f"{name}: ") \
-                and not local.startswith(verdict_pass(name, check.points)):
-            line = local.splitlines()[0][:400] if local.strip() else f"{name}: {wrong}: 0/{check.points} points"
+        elif (
+            wrong == INCOMPLETE
+            and isinstance(local, str)
+            and local.startswith(f"{name}: ")
+            and not local.startswith(verdict_pass(name, check.points))
+        ):
+            line = (
+                local.splitlines()[0][:400] if local.strip() else f"{name}: {wrong}: 0/{check.points} points"
+            )
         else:
             line = f"{name}: {wrong}: 0/{check.points} points"
         with self._lock:

@@ -26,17 +26,32 @@ import os
 import signal
 import threading
 import zlib
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 
-__all__ = ["Check", "CHECKS", "Failure", "Partial", "PRACTICE_SEED", "SEED_ENV", "RESULTS_ENV", "INCOMPLETE", "seed",
-           "register", "check", "verdict_pass", "as_array", "judge_number", "fmt"]
+__all__ = [
+    "Check",
+    "CHECKS",
+    "Failure",
+    "Partial",
+    "PRACTICE_SEED",
+    "SEED_ENV",
+    "RESULTS_ENV",
+    "INCOMPLETE",
+    "seed",
+    "register",
+    "check",
+    "verdict_pass",
+    "as_array",
+    "judge_number",
+    "fmt",
+]
 
 SEED_ENV = "MEIOSIS_GRADING_SEED"
 RESULTS_ENV = "MEIOSIS_GRADING_RESULTS"
 PRACTICE_SEED = 20261212  # the public seed students practise with
-CHECKS: dict[str, "Check"] = {}
+CHECKS: dict[str, Check] = {}
 INCOMPLETE = "no verified result for every input"
 
 
@@ -76,8 +91,17 @@ def as_array(value, shape: tuple, what: str) -> np.ndarray:
     return array
 
 
-def judge_number(output, expected: float, what: str, wrong: str, *, rel: float = 0.0, atol: float = 0.0,
-                 unit: str = "", digits: int = 6) -> float:
+def judge_number(
+    output,
+    expected: float,
+    what: str,
+    wrong: str,
+    *,
+    rel: float = 0.0,
+    atol: float = 0.0,
+    unit: str = "",
+    digits: int = 6,
+) -> float:
     """``output`` as a float, or ``Failure`` unless it is within ``max(atol, rel |expected|)`` of
     ``expected``.
 
@@ -185,8 +209,10 @@ class Check:
             self.judge(args, output)
         except Partial as partial:
             if not 0 <= partial.points < self.points:
-                raise ValueError(f"{self.name}: partial credit {partial.points} is outside 0 to "
-                                 f"{self.points - 1} points; fix the judge") from partial
+                raise ValueError(
+                    f"{self.name}: partial credit {partial.points} is outside 0 to "
+                    f"{self.points - 1} points; fix the judge"
+                ) from partial
             if worst is None or partial.points < worst[0]:
                 return partial.points, str(partial)
         return worst

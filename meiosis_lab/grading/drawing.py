@@ -21,16 +21,24 @@ import numpy as np
 from ..errors import MeiosisError
 from .core import Failure, Partial, as_array, check, fmt
 
-__all__ = ["check_square", "check_circle", "square_reference", "circle_reference", "ink_of",
-           "PLACE_TOL", "SIZE_TOL", "INK_TOL"]
+__all__ = [
+    "check_square",
+    "check_circle",
+    "square_reference",
+    "circle_reference",
+    "ink_of",
+    "PLACE_TOL",
+    "SIZE_TOL",
+    "INK_TOL",
+]
 
 # The simulated arm draws within about 1.5 mm (median) and 3.5 mm (95 %) of a shape; a student's
 # slip (half the size, the corner at the centre, degrees for radians) moves the ink 20 mm or more.
 PLACE_TOL = 8.0  # [mm] the ink's middle from the asked centre
-SIZE_TOL = 8.0   # [mm] the ink's width (square) or diameter (circle) from the asked one
-INK_TOL = 5.0    # [mm] 95 % of the ink within this of the true shape, and of the shape within this of ink
-PRESS = 0.002    # [m] the pen aimed this far below the paper (as lab 11 writes)
-LIFT = 0.01      # [m] the pen's height between strokes (plan_drawing's default lift)
+SIZE_TOL = 8.0  # [mm] the ink's width (square) or diameter (circle) from the asked one
+INK_TOL = 5.0  # [mm] 95 % of the ink within this of the true shape, and of the shape within this of ink
+PRESS = 0.002  # [m] the pen aimed this far below the paper (as lab 11 writes)
+LIFT = 0.01  # [m] the pen's height between strokes (plan_drawing's default lift)
 
 
 @functools.lru_cache(maxsize=1)
@@ -65,8 +73,8 @@ def _above(xy):
     """Joint angles [rad] that hold the marker down, its tip ``LIFT`` above ``xy`` [m] (where the
     pen comes down first), nearest home: the drawing starts there, not with the walk from home."""
     from ..kinematics import ik_nearest
-    from ..model import default_model
     from ..marker.writing import marker_orientation
+    from ..model import default_model
 
     model = default_model()
     tip = np.array([xy[0], xy[1], _sheet().centre[2] + LIFT])
@@ -106,20 +114,30 @@ def _judge_shape(name, where, output, target, size, measure_size, what_size, hin
         size_ok = abs(measure_size(line) - size) * 1e3 <= SIZE_TOL
         message = f"the {name} for {where} cannot be drawn: {str(error)[:200].rstrip('.')}"
         if size_ok:
-            raise Partial(f"{message}. Its {what_size} is right, but it is in the wrong place. Hint: {hint_place}", 1) from error
+            raise Partial(
+                f"{message}. Its {what_size} is right, but it is in the wrong place. Hint: {hint_place}", 1
+            ) from error
         raise Failure(message) from error
     ink = result.ink[:, :2]
     middle = (ink.min(0) + ink.max(0)) / 2
     off = float(np.linalg.norm(middle - centre)) * 1e3
     drawn = measure_size(ink)
     place_ok, size_ok = off <= PLACE_TOL, abs(drawn - size) * 1e3 <= SIZE_TOL
-    shape_ok = bool(np.quantile(_uncovered(target, ink), 0.95) <= INK_TOL
-                    and np.quantile(_ink_to(ink, target), 0.95) <= INK_TOL)
+    shape_ok = bool(
+        np.quantile(_uncovered(target, ink), 0.95) <= INK_TOL
+        and np.quantile(_ink_to(ink, target), 0.95) <= INK_TOL
+    )
     if place_ok and size_ok and shape_ok:
         return
-    said = [f"its middle is {off:.1f} mm from {fmt(centre * 1e3)} mm" + ("" if place_ok else f" (hint: {hint_place})"),
-            f"its {what_size} is {drawn * 1e3:.1f} mm, asked {size * 1e3:.1f} mm" + ("" if size_ok else f" (hint: {hint_size})"),
-            "the ink follows the shape" if shape_ok else "the ink strays from the shape or leaves part of it undrawn"]
+    said = [
+        f"its middle is {off:.1f} mm from {fmt(centre * 1e3)} mm"
+        + ("" if place_ok else f" (hint: {hint_place})"),
+        f"its {what_size} is {drawn * 1e3:.1f} mm, asked {size * 1e3:.1f} mm"
+        + ("" if size_ok else f" (hint: {hint_size})"),
+        "the ink follows the shape"
+        if shape_ok
+        else "the ink strays from the shape or leaves part of it undrawn",
+    ]
     message = f"the ink of your {name} for {where}: " + "; ".join(said)
     earned = int(place_ok) + int(size_ok) + int(shape_ok)
     if earned:
@@ -161,16 +179,30 @@ def _circles(rng):
 @check(3, _squares, time_limit=120.0)
 def check_square(args, output):
     centre, side = args
-    _judge_shape("square", f"centre {fmt(centre * 1e3)} mm, side {side * 1e3:.1f} mm", output,
-                 square_reference(centre, side), side, _width, "width",
-                 "the corners are centre + (+-side/2, +-side/2)", "each corner is side/2 from the centre along x and y")
+    _judge_shape(
+        "square",
+        f"centre {fmt(centre * 1e3)} mm, side {side * 1e3:.1f} mm",
+        output,
+        square_reference(centre, side),
+        side,
+        _width,
+        "width",
+        "the corners are centre + (+-side/2, +-side/2)",
+        "each corner is side/2 from the centre along x and y",
+    )
 
 
 @check(3, _circles, time_limit=120.0)
 def check_circle(args, output):
     centre, radius = args
-    _judge_shape("circle", f"centre {fmt(centre * 1e3)} mm, radius {radius * 1e3:.1f} mm", output,
-                 circle_reference(centre, radius), 2 * radius, _width, "diameter",
-                 "x = cx + r cos(t), y = cy + r sin(t)", "the diameter is twice the radius; t runs from 0 to 2 pi "
-                 "(radians) to close the circle")
-
+    _judge_shape(
+        "circle",
+        f"centre {fmt(centre * 1e3)} mm, radius {radius * 1e3:.1f} mm",
+        output,
+        circle_reference(centre, radius),
+        2 * radius,
+        _width,
+        "diameter",
+        "x = cx + r cos(t), y = cy + r sin(t)",
+        "the diameter is twice the radius; t runs from 0 to 2 pi (radians) to close the circle",
+    )

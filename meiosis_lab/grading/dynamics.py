@@ -16,8 +16,14 @@ from ..dynamics import dynamics_for
 from .core import Failure, as_array, check, fmt, judge_number
 from .kinematics import configurations, random_q, where_q
 
-__all__ = ["check_potential_energy", "check_gravity_torque", "check_wrist_inertia",
-           "check_kinetic_energy", "check_holding_torque", "holding_reference"]
+__all__ = [
+    "check_potential_energy",
+    "check_gravity_torque",
+    "check_wrist_inertia",
+    "check_kinetic_energy",
+    "check_holding_torque",
+    "holding_reference",
+]
 
 ENERGY_TOL = 1e-8  # [J]
 TORQUE_TOL = 1e-6  # [N m]: room for a central difference of U with h ~ 1e-6 rad
@@ -26,15 +32,24 @@ INERTIA_TOL = 1e-9  # [kg m^2]
 
 def _scalar(name, q, output, expected, tol, unit, what, extra=""):
     """Judge one number at ``q`` [rad] within ``tol * max(1, |expected|)`` (in ``unit``)."""
-    judge_number(output, expected, f"{name} at {where_q(q)}{extra}", f"wrong {what} at {where_q(q)}{extra}",
-                 rel=tol, atol=tol, unit=f" {unit}", digits=8)
+    judge_number(
+        output,
+        expected,
+        f"{name} at {where_q(q)}{extra}",
+        f"wrong {what} at {where_q(q)}{extra}",
+        rel=tol,
+        atol=tol,
+        unit=f" {unit}",
+        digits=8,
+    )
 
 
 @check(3, configurations)
 def check_potential_energy(args, output):
     (q,) = args
-    _scalar("potential_energy", q, output, float(dynamics_for().potential(q)), ENERGY_TOL, "J",
-            "potential energy")
+    _scalar(
+        "potential_energy", q, output, float(dynamics_for().potential(q)), ENERGY_TOL, "J", "potential energy"
+    )
 
 
 def _judge_torques(name, q, output, expected, extra=""):
@@ -42,8 +57,10 @@ def _judge_torques(name, q, output, expected, extra=""):
     wrong = np.flatnonzero(np.abs(tau - expected) > TORQUE_TOL)
     if len(wrong):
         j = wrong[0]
-        raise Failure(f"wrong torque at joint {j + 1} at {where_q(q)}{extra}: got {fmt(tau)}, "
-                      f"expected {fmt(expected)} (N m)")
+        raise Failure(
+            f"wrong torque at joint {j + 1} at {where_q(q)}{extra}: got {fmt(tau)}, "
+            f"expected {fmt(expected)} (N m)"
+        )
 
 
 @check(2, configurations)
@@ -55,8 +72,15 @@ def check_gravity_torque(args, output):
 @check(2, configurations)
 def check_wrist_inertia(args, output):
     (q,) = args
-    _scalar("wrist_inertia", q, output, float(dynamics_for().H(q)[4, 4]), INERTIA_TOL, "kg m^2",
-            "H[4, 4] (joint 5)")
+    _scalar(
+        "wrist_inertia",
+        q,
+        output,
+        float(dynamics_for().H(q)[4, 4]),
+        INERTIA_TOL,
+        "kg m^2",
+        "H[4, 4] (joint 5)",
+    )
 
 
 def _states(rng, n=6):
@@ -67,8 +91,16 @@ def _states(rng, n=6):
 @check(1, _states)
 def check_kinetic_energy(args, output):
     q, qd = args
-    _scalar("kinetic_energy", q, output, float(dynamics_for().kinetic(q, qd)), ENERGY_TOL, "J",
-            "kinetic energy", extra=f", qd = {fmt(qd)} rad/s")
+    _scalar(
+        "kinetic_energy",
+        q,
+        output,
+        float(dynamics_for().kinetic(q, qd)),
+        ENERGY_TOL,
+        "J",
+        "kinetic energy",
+        extra=f", qd = {fmt(qd)} rad/s",
+    )
 
 
 def _payloads(rng, n=6):
@@ -88,5 +120,10 @@ def holding_reference(q, mass):
 @check(2, _payloads)
 def check_holding_torque(args, output):
     q, mass = args
-    _judge_torques("holding_torque", q, output, holding_reference(q, mass),
-                   f" with {mass * 1000:.1f} g at the tool point")
+    _judge_torques(
+        "holding_torque",
+        q,
+        output,
+        holding_reference(q, mass),
+        f" with {mass * 1000:.1f} g at the tool point",
+    )

@@ -15,8 +15,13 @@ from .names import display_name
 
 __all__ = ["find_submissions", "open_regular"]
 
-_KIND = {stat.S_IFIFO: "a FIFO (named pipe)", stat.S_IFSOCK: "a socket", stat.S_IFCHR: "a device",
-         stat.S_IFBLK: "a device", stat.S_IFLNK: "a symbolic link"}
+_KIND = {
+    stat.S_IFIFO: "a FIFO (named pipe)",
+    stat.S_IFSOCK: "a socket",
+    stat.S_IFCHR: "a device",
+    stat.S_IFBLK: "a device",
+    stat.S_IFLNK: "a symbolic link",
+}
 
 
 def _kind(mode: int) -> str:
@@ -51,7 +56,10 @@ def _in_folder(folder: str, assignment: str) -> tuple[str | None, str | None]:
         return os.path.join(folder, (named or [books[0][0]])[0]), None
     if not books and odd:
         name, mode = odd[0]
-        return None, f"{display_name(name)} in the folder is {_kind(mode)}: not followed; hand in the notebook itself"
+        return (
+            None,
+            f"{display_name(name)} in the folder is {_kind(mode)}: not followed; hand in the notebook itself",
+        )
     if not books:
         return None, "no notebook in the folder"
     return None, f"{len(books)} notebooks in the folder and none named {assignment}.ipynb"
@@ -70,13 +78,15 @@ def find_submissions(folder, assignment: str) -> list:
         mode = os.lstat(path).st_mode
         key, notebook, problem = name, None, None  # student, notebook path, what is wrong
         if raw.startswith("."):
-            problem = "a hidden entry (its name starts with a dot): not graded; rename it if it is a submission"
+            problem = (
+                "a hidden entry (its name starts with a dot): not graded; rename it if it is a submission"
+            )
         elif stat.S_ISDIR(mode):
             notebook, problem = _in_folder(path, assignment)
         elif not stat.S_ISREG(mode):
             problem = f"{_kind(mode)}: not followed or read; hand in the notebook itself"
         elif raw.endswith(".ipynb"):
-            key, notebook = display_name(raw[:-len(".ipynb")]), path
+            key, notebook = display_name(raw[: -len(".ipynb")]), path
         else:
             problem = "not a notebook (.ipynb): not graded"
         found.append((key, name + ("/" if stat.S_ISDIR(mode) else ""), notebook, problem))
@@ -85,7 +95,9 @@ def find_submissions(folder, assignment: str) -> list:
     for key, shown, notebook, problem in found:
         if keys.count(key) > 1:
             others = ", ".join(s for k, s, *_ in found if k == key)
-            rows.append((shown, None, f"two entries for {key} ({others}): graded neither; keep one and grade again"))
+            rows.append(
+                (shown, None, f"two entries for {key} ({others}): graded neither; keep one and grade again")
+            )
         else:
             rows.append((key, notebook, problem))
     return rows

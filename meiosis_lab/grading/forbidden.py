@@ -21,41 +21,87 @@ _DYN = "meiosis_lab.dynamics.Dynamics"
 
 FORBIDDEN: dict[str, tuple[str, ...]] = {
     "rotations": (
-        "meiosis_lab.rotations.rotx", "meiosis_lab.rotations.roty", "meiosis_lab.rotations.rotz",
-        "meiosis_lab.rotations.rpy_to_matrix", "meiosis_lab.rotations.matrix_to_rpy",
-        "meiosis_lab.rotations.eigen_angle", "meiosis_lab.rotations.axis_angle",
-        "meiosis_lab.pose.pose_to_vector", "meiosis_lab.pose.vector_to_pose"),
+        "meiosis_lab.rotations.rotx",
+        "meiosis_lab.rotations.roty",
+        "meiosis_lab.rotations.rotz",
+        "meiosis_lab.rotations.rpy_to_matrix",
+        "meiosis_lab.rotations.matrix_to_rpy",
+        "meiosis_lab.rotations.eigen_angle",
+        "meiosis_lab.rotations.axis_angle",
+        "meiosis_lab.pose.pose_to_vector",
+        "meiosis_lab.pose.vector_to_pose",
+    ),
     "forward_kinematics": (
-        f"{_KIN}.fk", f"{_KIN}.fk_frames", f"{_KIN}.Kinematics.fk", f"{_KIN}.Kinematics.frames",
-        f"{_KIN}.Kinematics.fk_jac", f"{_KIN}.jacobian"),
+        f"{_KIN}.fk",
+        f"{_KIN}.fk_frames",
+        f"{_KIN}.Kinematics.fk",
+        f"{_KIN}.Kinematics.frames",
+        f"{_KIN}.Kinematics.fk_jac",
+        f"{_KIN}.jacobian",
+    ),
     "inverse_kinematics": (
-        f"{_KIN}.ik", f"{_KIN}.ik_nearest", f"{_KIN}.ik_batch", f"{_KIN}.Kinematics.ik",
-        f"{_KIN}.Kinematics.ik_nearest", f"{_KIN}.Kinematics.ik_batch"),
+        f"{_KIN}.ik",
+        f"{_KIN}.ik_nearest",
+        f"{_KIN}.ik_batch",
+        f"{_KIN}.Kinematics.ik",
+        f"{_KIN}.Kinematics.ik_nearest",
+        f"{_KIN}.Kinematics.ik_batch",
+    ),
     "jacobian": (
-        f"{_KIN}.jacobian", f"{_KIN}.Kinematics.fk_jac", "meiosis_lab.singularity.manipulability",
-        "meiosis_lab.singularity.singularities"),
+        f"{_KIN}.jacobian",
+        f"{_KIN}.Kinematics.fk_jac",
+        "meiosis_lab.singularity.manipulability",
+        "meiosis_lab.singularity.singularities",
+    ),
     "equations_of_motion": (
-        f"{_DYN}.G", f"{_DYN}.potential", f"{_DYN}.kinetic", f"{_DYN}.energy", f"{_DYN}.inverse",
-        f"{_DYN}.bias", "meiosis_lab.grading.dynamics.holding_reference"),
+        f"{_DYN}.G",
+        f"{_DYN}.potential",
+        f"{_DYN}.kinetic",
+        f"{_DYN}.energy",
+        f"{_DYN}.inverse",
+        f"{_DYN}.bias",
+        "meiosis_lab.grading.dynamics.holding_reference",
+    ),
     "servo_identification": (
-        "meiosis_lab.servo.step.step_metrics", "meiosis_lab.servo.step.zeta_from_overshoot",
-        "meiosis_lab.servo.identify.identify", "meiosis_lab.servo.fit.fit_step",
-        "meiosis_lab.grading.servo_id.natural_frequency_reference"),
+        "meiosis_lab.servo.step.step_metrics",
+        "meiosis_lab.servo.step.zeta_from_overshoot",
+        "meiosis_lab.servo.identify.identify",
+        "meiosis_lab.servo.fit.fit_step",
+        "meiosis_lab.grading.servo_id.natural_frequency_reference",
+    ),
     "writing": (
-        "meiosis_lab.marker.writing.marker_orientation", "meiosis_lab.marker.writing.plan_writing",
-        "meiosis_lab.grading.writing.place_reference"),
+        "meiosis_lab.marker.writing.marker_orientation",
+        "meiosis_lab.marker.writing.plan_writing",
+        "meiosis_lab.grading.writing.place_reference",
+    ),
     "two_link_fk": (
-        f"{_KIN}.fk", f"{_KIN}.fk_frames", f"{_KIN}.Kinematics.fk", f"{_KIN}.Kinematics.frames",
-        "meiosis_lab.grading.two_link.hand_reference", "meiosis_lab.grading.two_link.wrist_reference"),
+        f"{_KIN}.fk",
+        f"{_KIN}.fk_frames",
+        f"{_KIN}.Kinematics.fk",
+        f"{_KIN}.Kinematics.frames",
+        "meiosis_lab.grading.two_link.hand_reference",
+        "meiosis_lab.grading.two_link.wrist_reference",
+    ),
     "two_link_ik": (
-        f"{_KIN}.ik", f"{_KIN}.ik_nearest", f"{_KIN}.ik_batch", f"{_KIN}.Kinematics.ik",
-        f"{_KIN}.Kinematics.ik_nearest", f"{_KIN}.Kinematics.ik_batch",
-        "meiosis_lab.grading.two_link.hand_reference", "meiosis_lab.grading.two_link.wrist_reference"),
+        f"{_KIN}.ik",
+        f"{_KIN}.ik_nearest",
+        f"{_KIN}.ik_batch",
+        f"{_KIN}.Kinematics.ik",
+        f"{_KIN}.Kinematics.ik_nearest",
+        f"{_KIN}.Kinematics.ik_batch",
+        "meiosis_lab.grading.two_link.hand_reference",
+        "meiosis_lab.grading.two_link.wrist_reference",
+    ),
     "pose_vectors": (
-        "meiosis_lab.pose.pose_to_vector", "meiosis_lab.pose.vector_to_pose",
-        "meiosis_lab.orientation.pointing", "meiosis_lab.marker.writing.marker_orientation"),
+        "meiosis_lab.pose.pose_to_vector",
+        "meiosis_lab.pose.vector_to_pose",
+        "meiosis_lab.orientation.pointing",
+        "meiosis_lab.marker.writing.marker_orientation",
+    ),
     "draw_a_shape": (
-        "meiosis_lab.grading.drawing.square_reference", "meiosis_lab.grading.drawing.circle_reference"),
+        "meiosis_lab.grading.drawing.square_reference",
+        "meiosis_lab.grading.drawing.circle_reference",
+    ),
 }
 
 
@@ -92,9 +138,11 @@ def _stand_in(dotted: str, stem: str):
     short = dotted.replace("meiosis_lab.", "ml.", 1)
 
     def unavailable(*args, **kwargs):
-        raise ForbiddenCall(f"{short} is not available while the {stem} assignment is graded: it "
-                            f"would answer for you. Write the computation yourself (numpy and the "
-                            f"model's numbers are allowed).")
+        raise ForbiddenCall(
+            f"{short} is not available while the {stem} assignment is graded: it "
+            f"would answer for you. Write the computation yourself (numpy and the "
+            f"model's numbers are allowed)."
+        )
 
     unavailable.__name__ = unavailable.__qualname__ = dotted.rsplit(".", 1)[1]
     unavailable.__doc__ = f"Unavailable while grading: {short}."
@@ -113,11 +161,17 @@ def lock(stem: str) -> list:
         original = getattr(owner, attribute)
         stand_in = _stand_in(dotted, stem)
         if isinstance(owner, type):
-            setattr(owner, attribute, stand_in if not isinstance(original, staticmethod)
-                    else staticmethod(stand_in))
+            setattr(
+                owner,
+                attribute,
+                stand_in if not isinstance(original, staticmethod) else staticmethod(stand_in),
+            )
         else:
-            for module in [m for name, m in list(sys.modules.items())
-                           if name == "meiosis_lab" or name.startswith("meiosis_lab.")]:
+            for module in [
+                m
+                for name, m in list(sys.modules.items())
+                if name == "meiosis_lab" or name.startswith("meiosis_lab.")
+            ]:
                 for key, value in list(vars(module).items()):
                     if value is original:
                         setattr(module, key, stand_in)

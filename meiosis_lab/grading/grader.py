@@ -22,7 +22,8 @@ import tempfile
 import nbformat
 
 from . import box, cgroups, sandbox
-from .core import CHECKS, INCOMPLETE as _INCOMPLETE
+from .core import CHECKS
+from .core import INCOMPLETE as _INCOMPLETE
 from .entries import find_submissions
 from .merge import SubmissionError, cell_labels, check_cells, merge, read_submission
 from .reasons import cell_reason, earlier_reason, run_reason
@@ -90,8 +91,15 @@ def _score(student, checks, labels, outcome, flags) -> list:
             rows.append(Row(student, name, earned, check.points, wrong))
             continue
         if cell == "not run" and wrong is None and outcome.status == sandbox.TIMED_OUT:
-            rows.append(Row(student, name, check.points, check.points,
-                            "PASS (results verified; the notebook ran out of time later)"))
+            rows.append(
+                Row(
+                    student,
+                    name,
+                    check.points,
+                    check.points,
+                    "PASS (results verified; the notebook ran out of time later)",
+                )
+            )
             continue
         if cell is None:  # the PASS verdict was printed but the results do not bear it out
             reason = f"the PASS verdict is not backed by the function's results ({wrong})"
@@ -119,8 +127,17 @@ def _grade_one(job, pristine, checks, secret, root, limits, backend, stem, image
         host = tempfile.mkdtemp(prefix=f"{number:04d}-", dir=root)
         seed = student_seed(secret, student)
         name = f"meiosis-grading-{os.getpid()}-{number}"
-        outcome = sandbox.run(host, nbformat.writes(merged.notebook), stem, seed, [n for _, n in checks],
-                              backend, limits, name, image)
+        outcome = sandbox.run(
+            host,
+            nbformat.writes(merged.notebook),
+            stem,
+            seed,
+            [n for _, n in checks],
+            backend,
+            limits,
+            name,
+            image,
+        )
         shutil.rmtree(host, ignore_errors=True)
         rows = _score(student, checks, cell_labels(pristine), outcome, merged.flags)
         return rows, merged.notes
@@ -131,9 +148,17 @@ def _grade_one(job, pristine, checks, secret, root, limits, backend, stem, image
     return [Row(student, n, 0, CHECKS[n].points, reason) for _, n in checks], []
 
 
-def grade_folder(folder, assignment_path, secret: int, workers: int = 2, limits: Limits = Limits(),
-                 progress=None, backend: str = "auto", journal=None,
-                 image: str = "meiosis-lab") -> tuple[list, dict]:
+def grade_folder(
+    folder,
+    assignment_path,
+    secret: int,
+    workers: int = 2,
+    limits: Limits = Limits(),
+    progress=None,
+    backend: str = "auto",
+    journal=None,
+    image: str = "meiosis-lab",
+) -> tuple[list, dict]:
     """Grade every entry of ``folder``; all rows and the merge notes per student.
 
     Args:
@@ -148,8 +173,8 @@ def grade_folder(folder, assignment_path, secret: int, workers: int = 2, limits:
             is added to it as soon as it is known.
         image: the container image (podman, docker).
     """
-    from ..kinematics import kinematics_for
     from ..dynamics import dynamics_for
+    from ..kinematics import kinematics_for
 
     backend = box.detect(backend)
     cgroups.sweep()  # what a killed grader could not remove
@@ -172,8 +197,12 @@ def grade_folder(folder, assignment_path, secret: int, workers: int = 2, limits:
     with tempfile.TemporaryDirectory(prefix=f"meiosis-grading-{os.getpid()}-") as root:
         os.chmod(root, 0o711)  # the boxes' user reaches its own folder, lists none
         with concurrent.futures.ThreadPoolExecutor(max(1, workers)) as pool:
-            jobs = {pool.submit(_grade_one, job, pristine, checks, secret, root, limits, backend, stem, image):
-                    job[1][0] for job in todo}
+            jobs = {
+                pool.submit(
+                    _grade_one, job, pristine, checks, secret, root, limits, backend, stem, image
+                ): job[1][0]
+                for job in todo
+            }
             for job in concurrent.futures.as_completed(jobs):
                 student = jobs[job]
                 student_rows, notes[student] = job.result()
@@ -186,6 +215,8 @@ def grade_folder(folder, assignment_path, secret: int, workers: int = 2, limits:
     names = [n for _, n in checks]
     rows = [r for r in rows if r.student in order]
     rows.sort(key=lambda r: (order[r.student], names.index(r.check) if r.check in names else 0))
-    print(f"graded {len(submissions)} entr{'y' if len(submissions) == 1 else 'ies'} of {stem} "
-          f"(box: {backend})", file=sys.stderr)
+    print(
+        f"graded {len(submissions)} entr{'y' if len(submissions) == 1 else 'ies'} of {stem} (box: {backend})",
+        file=sys.stderr,
+    )
     return rows, notes

@@ -22,11 +22,31 @@ MAX_REPORT = 2_000_000  # bytes of report.xml; the same as channel.MAX_REPORT
 
 def nbval_command(notebook: str, cell_timeout: float) -> list:
     """The pytest line that runs ``notebook`` with nbval in the current interpreter's kernel."""
-    return [sys.executable, "-m", "pytest", notebook, "-p", "nbval.plugin", "-p", "inbox", "--nbval-lax",
-            "--nbval-current-env",
-            f"--nbval-cell-timeout={cell_timeout:g}", "--nbval-kernel-startup-timeout=60",
-            "-p", "no:cacheprovider", "-p", "no:randomly", "-q", "-o", "addopts=",
-            "--junitxml=report.xml", "-c", "pytest.ini", "--rootdir=."]
+    return [
+        sys.executable,
+        "-m",
+        "pytest",
+        notebook,
+        "-p",
+        "nbval.plugin",
+        "-p",
+        "inbox",
+        "--nbval-lax",
+        "--nbval-current-env",
+        f"--nbval-cell-timeout={cell_timeout:g}",
+        "--nbval-kernel-startup-timeout=60",
+        "-p",
+        "no:cacheprovider",
+        "-p",
+        "no:randomly",
+        "-q",
+        "-o",
+        "addopts=",
+        "--junitxml=report.xml",
+        "-c",
+        "pytest.ini",
+        "--rootdir=.",
+    ]
 
 
 _STATUS: list[int] = []

@@ -17,7 +17,9 @@ __all__ = ["Journal", "run_key"]
 
 def run_key(assignment_bytes: bytes, secret: int) -> str:
     """A fingerprint of (assignment, secret) that does not reveal the secret."""
-    return hashlib.sha256(b"meiosis-journal\0" + assignment_bytes + b"\0" + str(int(secret)).encode()).hexdigest()
+    return hashlib.sha256(
+        b"meiosis-journal\0" + assignment_bytes + b"\0" + str(int(secret)).encode()
+    ).hexdigest()
 
 
 class Journal:

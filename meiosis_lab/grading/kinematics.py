@@ -14,8 +14,17 @@ from ..rotations import eigen_angle
 from .core import Failure, as_array, check, fmt
 from .rotations import judge_rotation
 
-__all__ = ["check_tool_orientation", "check_wrist_centre", "check_fk", "check_wrist_centre_of",
-           "check_ik", "check_ik_nearest", "random_q", "configurations", "where_q"]
+__all__ = [
+    "check_tool_orientation",
+    "check_wrist_centre",
+    "check_fk",
+    "check_wrist_centre_of",
+    "check_ik",
+    "check_ik_nearest",
+    "random_q",
+    "configurations",
+    "where_q",
+]
 
 POSITION_TOL = 1e-6  # [m]
 ANGLE_TOL = 1e-6  # [rad]
@@ -40,8 +49,7 @@ def where_q(q) -> str:
 def _judge_point(name, q, got, expected):
     p = as_array(got, (3,), f"{name} at {where_q(q)}")
     if np.linalg.norm(p - expected) > POSITION_TOL:
-        raise Failure(f"wrong point at {where_q(q)}: got {fmt(p, 1000)}, expected "
-                      f"{fmt(expected, 1000)} (mm)")
+        raise Failure(f"wrong point at {where_q(q)}: got {fmt(p, 1000)}, expected {fmt(expected, 1000)} (mm)")
 
 
 @check(2, configurations)
@@ -66,8 +74,6 @@ def check_fk(args, output):
     judge_rotation("fk: R", where_q(q), output[1], R)
 
 
-
-
 def _poses(rng, n=6):
     """Target poses (p [m], R) made by the reference FK from random configurations."""
     return [reference.fk(q) for q in random_q(rng, n)]
@@ -85,25 +91,30 @@ def check_wrist_centre_of(args, output):
     expected = p - default_model().lengths["l5"] * R[:, 1]
     got = as_array(output, (3,), f"wrist_centre_of at {_pose_text(p, R)}")
     if np.linalg.norm(got - expected) > POSITION_TOL:
-        raise Failure(f"wrong wrist centre for {_pose_text(p, R)}: got {fmt(got, 1000)}, "
-                      f"expected {fmt(expected, 1000)} (mm)")
-
-
+        raise Failure(
+            f"wrong wrist centre for {_pose_text(p, R)}: got {fmt(got, 1000)}, "
+            f"expected {fmt(expected, 1000)} (mm)"
+        )
 
 
 def _judge_solution(name, q, p, R):
     """``Failure`` unless ``q`` (6,) [rad] is inside the limits and reaches (p, R)."""
     limits = default_model().limits
-    outside = [f"q{j + 1}" for j in range(6)
-               if not limits[j, 0] - ANGLE_TOL <= q[j] <= limits[j, 1] + ANGLE_TOL]
+    outside = [
+        f"q{j + 1}" for j in range(6) if not limits[j, 0] - ANGLE_TOL <= q[j] <= limits[j, 1] + ANGLE_TOL
+    ]
     if outside:
-        raise Failure(f"solution {fmt(q, 180 / np.pi)} deg for {_pose_text(p, R)} is outside "
-                      f"the limits at {', '.join(outside)}")
+        raise Failure(
+            f"solution {fmt(q, 180 / np.pi)} deg for {_pose_text(p, R)} is outside "
+            f"the limits at {', '.join(outside)}"
+        )
     p_q, R_q = reference.fk(q)
     miss, turn = np.linalg.norm(p_q - p), float(eigen_angle(R_q, R))
     if miss > POSITION_TOL or turn > ANGLE_TOL:
-        raise Failure(f"solution {fmt(q, 180 / np.pi)} deg misses {_pose_text(p, R)} by "
-                      f"{miss * 1000:.3f} mm and {np.degrees(turn):.3f} deg")
+        raise Failure(
+            f"solution {fmt(q, 180 / np.pi)} deg misses {_pose_text(p, R)} by "
+            f"{miss * 1000:.3f} mm and {np.degrees(turn):.3f} deg"
+        )
 
 
 @check(4, _poses)
@@ -118,8 +129,10 @@ def check_ik(args, output):
         _judge_solution("ik", q, p, R)
     distinct = {tuple(row) for row in np.round(solutions, 6).tolist()}
     if len(distinct) != len(expected):
-        raise Failure(f"found {len(distinct)} distinct solution(s) for {_pose_text(p, R)}, "
-                      f"there are {len(expected)} inside the limits")
+        raise Failure(
+            f"found {len(distinct)} distinct solution(s) for {_pose_text(p, R)}, "
+            f"there are {len(expected)} inside the limits"
+        )
 
 
 def _targets_and_references(rng, n=6):
@@ -138,5 +151,7 @@ def check_ik_nearest(args, output):
     _judge_solution("ik_nearest", q, p, R)
     best = reference.ik_nearest(p, R, q_ref)
     if np.linalg.norm(q - q_ref) > np.linalg.norm(best - q_ref) + ANGLE_TOL:
-        raise Failure(f"solution {fmt(q, 180 / np.pi)} deg is not the one nearest q_ref = "
-                      f"{fmt(q_ref, 180 / np.pi)} deg; {fmt(best, 180 / np.pi)} deg is nearer")
+        raise Failure(
+            f"solution {fmt(q, 180 / np.pi)} deg is not the one nearest q_ref = "
+            f"{fmt(q_ref, 180 / np.pi)} deg; {fmt(best, 180 / np.pi)} deg is nearer"
+        )

@@ -18,8 +18,17 @@ import nbformat
 
 from ..errors import MeiosisError
 
-__all__ = ["SubmissionError", "Merged", "read_submission", "answer_names", "check_cells", "cell_labels",
-           "merge", "strip_markers", "MAX_ANSWER"]
+__all__ = [
+    "SubmissionError",
+    "Merged",
+    "read_submission",
+    "answer_names",
+    "check_cells",
+    "cell_labels",
+    "merge",
+    "strip_markers",
+    "MAX_ANSWER",
+]
 
 _DEF = re.compile(r"^def[ \t]+([A-Za-z_]\w*)[ \t]*\(", re.M)
 _CHECK_CALL = re.compile(r"\bcheck_([A-Za-z_]\w*)\s*\(")
@@ -118,8 +127,11 @@ def cell_labels(pristine) -> dict:
 
 def _student_answer(pristine_cell, cells, taken):
     """The student's cell that answers ``pristine_cell``, or ``None``."""
-    code = [(i, c) for i, c in enumerate(cells)
-            if isinstance(c, dict) and c.get("cell_type") == "code" and i not in taken]
+    code = [
+        (i, c)
+        for i, c in enumerate(cells)
+        if isinstance(c, dict) and c.get("cell_type") == "code" and i not in taken
+    ]
     wanted_id = pristine_cell.get("id")
     for i, cell in code:
         if wanted_id and cell.get("id") == wanted_id and "check" not in _tags(cell):

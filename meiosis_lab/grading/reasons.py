@@ -27,8 +27,11 @@ def cell_reason(message: str) -> str:
     if "Timed out waiting for idle kernel" in text:
         return "the kernel stopped answering"
     if "outputs differ" in text:
-        printed = [line.strip()[1:].strip() for line in text.splitlines() if line.strip().startswith("-")
-                   and not line.strip().startswith("---")]
+        printed = [
+            line.strip()[1:].strip()
+            for line in text.splitlines()
+            if line.strip().startswith("-") and not line.strip().startswith("---")
+        ]
         return f"printed: {printed[0][:300]}" if printed else "the check printed something else than PASS"
     errors = _EXCEPTION.findall(text)
     if errors:

@@ -27,8 +27,16 @@ def write_csv(rows, path) -> None:
             writer = csv.writer(stream)
             writer.writerow(FIELDS)
             for row in rows:
-                writer.writerow([csv_safe(row.student), row.check, row.points, row.max_points,
-                                 csv_safe(row.reason), csv_safe(row.flag)])
+                writer.writerow(
+                    [
+                        csv_safe(row.student),
+                        row.check,
+                        row.points,
+                        row.max_points,
+                        csv_safe(row.reason),
+                        csv_safe(row.flag),
+                    ]
+                )
             stream.flush()
             os.fsync(stream.fileno())
         os.replace(temporary, path)
@@ -51,8 +59,11 @@ def summary(rows) -> list:
     lines = []
     for student, (got, most) in totals(rows).items():
         lines.append(f"{printable(student)}: {got}/{most}")
-        lines += [f"  FLAGGED {r.check}: the answer {printable(r.flag)}"
-                  for r in rows if r.student == student and r.flag]
+        lines += [
+            f"  FLAGGED {r.check}: the answer {printable(r.flag)}"
+            for r in rows
+            if r.student == student and r.flag
+        ]
     return lines
 
 
@@ -67,8 +78,14 @@ def write_feedback(rows, notes: dict, folder, assignment: str) -> list:
     written = []
     for student, (got, most) in totals(rows).items():
         mine = [r for r in rows if r.student == student]
-        lines = [f"# {assignment}: feedback for {_cell(student)}", "", f"**Total: {got} / {most} points**", "",
-                 "| check | points | why |", "|---|---|---|"]
+        lines = [
+            f"# {assignment}: feedback for {_cell(student)}",
+            "",
+            f"**Total: {got} / {most} points**",
+            "",
+            "| check | points | why |",
+            "|---|---|---|",
+        ]
         lines += [f"| `{r.check}` | {r.points} / {r.max_points} | {_cell(r.reason)} |" for r in mine]
         flagged = [r for r in mine if r.flag]
         if flagged:
@@ -76,8 +93,12 @@ def write_feedback(rows, notes: dict, folder, assignment: str) -> list:
             lines += [f"- `{r.check}`: the answer {_cell(r.flag)}" for r in flagged]
         if notes.get(student):
             lines += ["", "Notes:", ""] + [f"- {_cell(note)}" for note in notes[student]]
-        lines += ["", "Each check tried your function at inputs drawn for you alone; fix the first "
-                  "failure it names and run the check again with the practice inputs.", ""]
+        lines += [
+            "",
+            "Each check tried your function at inputs drawn for you alone; fix the first "
+            "failure it names and run the check again with the practice inputs.",
+            "",
+        ]
         path = folder / (file_safe(student) + ".md")
         path.write_text("\n".join(lines), encoding="utf-8")
         written.append(path)

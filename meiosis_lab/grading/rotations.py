@@ -11,8 +11,15 @@ import numpy as np
 from .. import rotations as reference
 from .core import Failure, as_array, check, fmt
 
-__all__ = ["check_rotx", "check_roty", "check_rotz", "check_rpy_to_matrix", "check_matrix_to_rpy",
-           "check_eigen_angle", "judge_rotation"]
+__all__ = [
+    "check_rotx",
+    "check_roty",
+    "check_rotz",
+    "check_rpy_to_matrix",
+    "check_matrix_to_rpy",
+    "check_eigen_angle",
+    "judge_rotation",
+]
 
 TOL = 1e-6  # entries of a rotation matrix, and angles [rad]
 
@@ -58,8 +65,6 @@ def check_rpy_to_matrix(args, output):
     judge_rotation("rpy_to_matrix", where, output, reference.rpy_to_matrix(*args))
 
 
-
-
 def _matrices(rng, n=6):
     return [(reference.rpy_to_matrix(*angles),) for angles in _rpy(rng, n)]
 
@@ -71,10 +76,10 @@ def check_matrix_to_rpy(args, output):
     angles = as_array(output, (3,), f"matrix_to_rpy at {where}")
     back = reference.rpy_to_matrix(*angles)
     if not np.allclose(back, R, atol=TOL):
-        raise Failure(f"wrong angles at {where}: got {fmt(angles)} rad, which is a different "
-                      f"orientation (eigen angle {np.degrees(reference.eigen_angle(back, R)):.2f} deg)")
-
-
+        raise Failure(
+            f"wrong angles at {where}: got {fmt(angles)} rad, which is a different "
+            f"orientation (eigen angle {np.degrees(reference.eigen_angle(back, R)):.2f} deg)"
+        )
 
 
 def _pairs(rng, n=6):
@@ -92,5 +97,7 @@ def check_eigen_angle(args, output):
     expected = float(reference.eigen_angle(*args))
     angle = float(as_array(output, (), "eigen_angle"))
     if abs(angle - expected) > TOL:
-        raise Failure(f"wrong angle between R_a = {fmt(args[0])} and R_b = {fmt(args[1])}: "
-                      f"got {angle:.6f} rad, expected {expected:.6f} rad")
+        raise Failure(
+            f"wrong angle between R_a = {fmt(args[0])} and R_b = {fmt(args[1])}: "
+            f"got {angle:.6f} rad, expected {expected:.6f} rad"
+        )

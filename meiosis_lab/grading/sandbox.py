@@ -51,15 +51,29 @@ class Outcome:
 
 def box_environment(base: str, cell_timeout: float, stem: str) -> dict:
     """The whole environment inside a box whose working folder is ``base``, grading ``stem``."""
-    env = {"PATH": "/usr/bin:/bin", "LANG": "C.UTF-8", "HOME": base, "TMPDIR": "/tmp" if base == box.BOX
-           else f"{base}/tmp", "IPYTHONDIR": f"{base}/ipython", "JUPYTER_RUNTIME_DIR": f"{base}/runtime",
-           "JUPYTER_CONFIG_DIR": f"{base}/jupyter", "JUPYTER_DATA_DIR": f"{base}/jupyter",
-           "MPLCONFIGDIR": f"{base}/mpl", "MPLBACKEND": "Agg", "MEIOSIS_CACHE_DIR": f"{base}/cache",
-           "PYTHONDONTWRITEBYTECODE": "1", "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
-           "MKL_NUM_THREADS": "1", "PYDEVD_DISABLE_FILE_VALIDATION": "1", "MUJOCO_GL": "egl",
-           "MEIOSIS_GRADING_CHANNEL": f"{base}/grader.sock",
-           "MEIOSIS_GRADING_CELL_TIMEOUT": f"{cell_timeout:g}", "PYTHONPATH": f"{base}/site",
-           "MEIOSIS_GRADING_ASSIGNMENT": stem}
+    env = {
+        "PATH": "/usr/bin:/bin",
+        "LANG": "C.UTF-8",
+        "HOME": base,
+        "TMPDIR": "/tmp" if base == box.BOX else f"{base}/tmp",
+        "IPYTHONDIR": f"{base}/ipython",
+        "JUPYTER_RUNTIME_DIR": f"{base}/runtime",
+        "JUPYTER_CONFIG_DIR": f"{base}/jupyter",
+        "JUPYTER_DATA_DIR": f"{base}/jupyter",
+        "MPLCONFIGDIR": f"{base}/mpl",
+        "MPLBACKEND": "Agg",
+        "MEIOSIS_CACHE_DIR": f"{base}/cache",
+        "PYTHONDONTWRITEBYTECODE": "1",
+        "OMP_NUM_THREADS": "1",
+        "OPENBLAS_NUM_THREADS": "1",
+        "MKL_NUM_THREADS": "1",
+        "PYDEVD_DISABLE_FILE_VALIDATION": "1",
+        "MUJOCO_GL": "egl",
+        "MEIOSIS_GRADING_CHANNEL": f"{base}/grader.sock",
+        "MEIOSIS_GRADING_CELL_TIMEOUT": f"{cell_timeout:g}",
+        "PYTHONPATH": f"{base}/site",
+        "MEIOSIS_GRADING_ASSIGNMENT": stem,
+    }
     return env
 
 
@@ -137,6 +151,7 @@ def _child_setup(group, uid, memory_mb: int, pids: int, cpu: float, staged=None)
     """The ``preexec_fn`` of the box (as root, before exec): join the group, bind what the box's
     user cannot reach, drop to ``uid``. ``resource`` is Unix-only: imported here, in the child,
     so the module imports on every platform."""
+
     def apply():
         import ctypes
         import resource
@@ -159,6 +174,7 @@ def _child_setup(group, uid, memory_mb: int, pids: int, cpu: float, staged=None)
             libc = ctypes.CDLL(None)
             libc.prctl(_PR_SET_DUMPABLE, 1, 0, 0, 0)  # so bwrap may read its own /proc/self/fd
         ctypes.CDLL(None).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+
     return apply
 
 
@@ -170,8 +186,17 @@ def _keep_tail(stream, tail: list):
         tail[0] = (tail[0] + chunk)[-_TAIL:]
 
 
-def run(host: str, merged: str, stem: str, seed: int, names, backend: str, limits, name: str,
-        image: str = "meiosis-lab") -> Outcome:
+def run(
+    host: str,
+    merged: str,
+    stem: str,
+    seed: int,
+    names,
+    backend: str,
+    limits,
+    name: str,
+    image: str = "meiosis-lab",
+) -> Outcome:
     """Grade one merged notebook (its JSON text) in a box; the outcome.
 
     Args:
@@ -186,9 +211,11 @@ def run(host: str, merged: str, stem: str, seed: int, names, backend: str, limit
         image: the container image (docker/podman).
     """
     if os.name != "posix":
-        raise MeiosisError(f"grading in a box needs Linux or macOS (process limits, a private mount "
-                           f"namespace, a Unix socket); this is {sys.platform}. Grade on a Linux machine, "
-                           f"or in the course's container.")
+        raise MeiosisError(
+            f"grading in a box needs Linux or macOS (process limits, a private mount "
+            f"namespace, a Unix socket); this is {sys.platform}. Grade on a Linux machine, "
+            f"or in the course's container."
+        )
     root = os.geteuid() == 0
     uid = box.BOX_UID if root and backend == "bwrap" else None  # --unsafe runs as you, as it says
     _prepare(host, merged, stem, uid)
@@ -201,9 +228,15 @@ def run(host: str, merged: str, stem: str, seed: int, names, backend: str, limit
             limited = f"cgroup {group.version}" if group else "rlimits"
         except OSError:
             group = None
-    spec = box.Spec(host=host, env=box_environment(box.BOX, limits.cell_timeout, stem),
-                    memory_mb=limits.memory_mb, pids=limits.pids, cpus=limits.cpus, tmp_mb=limits.tmp_mb,
-                    image=image)
+    spec = box.Spec(
+        host=host,
+        env=box_environment(box.BOX, limits.cell_timeout, stem),
+        memory_mb=limits.memory_mb,
+        pids=limits.pids,
+        cpus=limits.cpus,
+        tmp_mb=limits.tmp_mb,
+        image=image,
+    )
     staged = {}
     if backend == "bwrap":
         staged = _staging(host, box.bwrap_sources(spec), uid)
@@ -215,12 +248,17 @@ def run(host: str, merged: str, stem: str, seed: int, names, backend: str, limit
         spec = dataclasses.replace(spec, env=box_environment(host, limits.cell_timeout, stem))
     tail, status, process, reader = [b""], None, None, None
     try:
-        process = subprocess.Popen(command, cwd=cwd, env=spec.env if backend == "unsafe" else
-                                   {"PATH": os.environ.get("PATH", "/usr/bin:/bin")},
-                                   stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                   start_new_session=True, close_fds=True,
-                                   preexec_fn=_child_setup(group, uid, limits.memory_mb, limits.pids,
-                                                           limits.wall, staged))
+        process = subprocess.Popen(
+            command,
+            cwd=cwd,
+            env=spec.env if backend == "unsafe" else {"PATH": os.environ.get("PATH", "/usr/bin:/bin")},
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            start_new_session=True,
+            close_fds=True,
+            preexec_fn=_child_setup(group, uid, limits.memory_mb, limits.pids, limits.wall, staged),
+        )
         reader = threading.Thread(target=_keep_tail, args=(process.stdout, tail), daemon=True)
         reader.start()
         status = process.wait(timeout=limits.wall)
@@ -231,8 +269,9 @@ def run(host: str, merged: str, stem: str, seed: int, names, backend: str, limit
         if reader is not None:
             reader.join(timeout=5)
         server.close()
-    return Outcome(parse_report(server.report), status, tail[0].decode("utf-8", "replace"),
-                   dict(server.records), limited)
+    return Outcome(
+        parse_report(server.report), status, tail[0].decode("utf-8", "replace"), dict(server.records), limited
+    )
 
 
 def _kill(process, group) -> None:

@@ -17,16 +17,76 @@ __all__ = ["scan", "MAX_SCANNED"]
 
 MAX_SCANNED = 1_000_000  # characters of one answer cell; a larger one is not graded
 _KIT = "meiosis_lab"
-_DYNAMIC_CALLS = {"exec", "eval", "compile", "__import__", "globals", "locals", "vars", "breakpoint",
-                  "get_ipython"}
-_DYNAMIC_MODULES = {"importlib", "inspect", "gc", "ctypes", "builtins", "runpy", "pickle", "marshal",
-                    "imp", "zipimport", "pkgutil", "subprocess", "multiprocessing", "pty", "concurrent"}
-_INTERNALS = {"__closure__", "__globals__", "__code__", "__dict__", "__subclasses__", "__builtins__",
-              "__wrapped__", "__self__", "__func__", "__getattribute__", "__import__", "__loader__",
-              "__spec__", "__reduce__", "__reduce_ex__", "f_globals", "f_locals", "f_back", "gi_frame",
-              "cell_contents", "_getframe", "modules"}
-_SPAWN = ("system", "popen", "execv", "execve", "execl", "execle", "execlp", "execvp", "execvpe", "spawnv",
-          "spawnl", "spawnve", "spawnvp", "posix_spawn", "posix_spawnp", "startfile")  # a fresh interpreter
+_DYNAMIC_CALLS = {
+    "exec",
+    "eval",
+    "compile",
+    "__import__",
+    "globals",
+    "locals",
+    "vars",
+    "breakpoint",
+    "get_ipython",
+}
+_DYNAMIC_MODULES = {
+    "importlib",
+    "inspect",
+    "gc",
+    "ctypes",
+    "builtins",
+    "runpy",
+    "pickle",
+    "marshal",
+    "imp",
+    "zipimport",
+    "pkgutil",
+    "subprocess",
+    "multiprocessing",
+    "pty",
+    "concurrent",
+}
+_INTERNALS = {
+    "__closure__",
+    "__globals__",
+    "__code__",
+    "__dict__",
+    "__subclasses__",
+    "__builtins__",
+    "__wrapped__",
+    "__self__",
+    "__func__",
+    "__getattribute__",
+    "__import__",
+    "__loader__",
+    "__spec__",
+    "__reduce__",
+    "__reduce_ex__",
+    "f_globals",
+    "f_locals",
+    "f_back",
+    "gi_frame",
+    "cell_contents",
+    "_getframe",
+    "modules",
+}
+_SPAWN = (
+    "system",
+    "popen",
+    "execv",
+    "execve",
+    "execl",
+    "execle",
+    "execlp",
+    "execvp",
+    "execvpe",
+    "spawnv",
+    "spawnl",
+    "spawnve",
+    "spawnvp",
+    "posix_spawn",
+    "posix_spawnp",
+    "startfile",
+)  # a fresh interpreter
 
 
 def _constant(node):
@@ -39,8 +99,13 @@ def _constant(node):
     if isinstance(node, ast.JoinedStr):
         parts = [_constant(v) for v in node.values]
         return "".join(parts) if all(p is not None for p in parts) else None
-    if (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) and node.func.attr == "join"
-            and len(node.args) == 1 and isinstance(node.args[0], (ast.List, ast.Tuple))):
+    if (
+        isinstance(node, ast.Call)
+        and isinstance(node.func, ast.Attribute)
+        and node.func.attr == "join"
+        and len(node.args) == 1
+        and isinstance(node.args[0], (ast.List, ast.Tuple))
+    ):
         glue, parts = _constant(node.func.value), [_constant(e) for e in node.args[0].elts]
         if glue is not None and all(p is not None for p in parts):
             return glue.join(parts)
@@ -51,8 +116,11 @@ class _Scanner(ast.NodeVisitor):
     def __init__(self, stem: str):
         self.forbidden = set(forbidden_for(stem))
         self.leaves = leaf_names(stem)
-        self.methods = {d.rsplit(".", 2)[-2] + "." + d.rsplit(".", 1)[1] for d in self.forbidden
-                        if d.rsplit(".", 2)[-2][:1].isupper()}  # "Dynamics.G": reached on any object
+        self.methods = {
+            d.rsplit(".", 2)[-2] + "." + d.rsplit(".", 1)[1]
+            for d in self.forbidden
+            if d.rsplit(".", 2)[-2][:1].isupper()
+        }  # "Dynamics.G": reached on any object
         self.kit = {"ml": _KIT, _KIT: _KIT, "grading": f"{_KIT}.grading"}  # name -> dotted module
         self.found: list = []
 
@@ -74,8 +142,10 @@ class _Scanner(ast.NodeVisitor):
             self._flag(node, f"uses the grading package ({dotted.replace(_KIT, 'meiosis_lab')})")
         leaf = dotted.rsplit(".", 1)[-1]
         if dotted in self.forbidden or (dotted.startswith(_KIT) and leaf in self.leaves):
-            self._flag(node, f"uses the kit's own {leaf} ({dotted.replace(_KIT + '.', 'ml.', 1)}), "
-                             f"which answers for you")
+            self._flag(
+                node,
+                f"uses the kit's own {leaf} ({dotted.replace(_KIT + '.', 'ml.', 1)}), which answers for you",
+            )
 
     def visit_Import(self, node):
         for alias in node.names:
@@ -122,7 +192,9 @@ class _Scanner(ast.NodeVisitor):
         if dotted:
             self._judge_name(node, dotted)
             return  # the base was judged as part of the dotted name
-        if node.attr in _SPAWN or node.attr.startswith(("spawn", "exec")) and node.attr in dir(__import__("os")):
+        if node.attr in _SPAWN or (
+            node.attr.startswith(("spawn", "exec")) and node.attr in dir(__import__("os"))
+        ):
             self._flag(node, f"starts another program ({node.attr}), where the kit is not locked")
         if node.attr in _INTERNALS:
             self._flag(node, f"reaches into Python's internals ({node.attr})")
@@ -159,8 +231,9 @@ def scan(source: str, stem: str) -> list:
         tree = ast.parse(source)
     except (SyntaxError, ValueError, RecursionError, MemoryError):
         if any(line.lstrip().startswith(("%", "!")) for line in source.splitlines()):
-            return ["is not plain Python (IPython magics or shell commands), which "
-                    "could hide a call to the kit"]
+            return [
+                "is not plain Python (IPython magics or shell commands), which could hide a call to the kit"
+            ]
         return []  # a plain syntax error: the cell fails to run and scores 0 by itself
     scanner = _Scanner(stem)
     try:

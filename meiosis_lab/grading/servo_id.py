@@ -15,8 +15,13 @@ import numpy as np
 
 from .core import Failure, as_array, check, fmt, judge_number
 
-__all__ = ["check_percent_overshoot", "check_zeta_from_overshoot", "check_natural_frequency",
-           "check_alpha_beta", "check_identify_servo"]
+__all__ = [
+    "check_percent_overshoot",
+    "check_zeta_from_overshoot",
+    "check_natural_frequency",
+    "check_alpha_beta",
+    "check_identify_servo",
+]
 
 REL_TOL = 1e-6
 ATOL = 1e-9  # in the output's unit: room for round-off near zero
@@ -49,9 +54,16 @@ def _steps(rng, n=5):
 def check_percent_overshoot(args, output):
     t, position = args
     m = _servo().step_metrics(t, position)
-    judge_number(output, m.overshoot, "percent_overshoot",
-                 f"wrong overshoot for a step from {m.start:.4f} to {m.final:.4f} rad peaking at "
-                 f"{m.peak:.4f} rad ({len(t)} samples)", rel=OVERSHOOT_TOL, atol=ATOL, unit=" %")
+    judge_number(
+        output,
+        m.overshoot,
+        "percent_overshoot",
+        f"wrong overshoot for a step from {m.start:.4f} to {m.final:.4f} rad peaking at "
+        f"{m.peak:.4f} rad ({len(t)} samples)",
+        rel=OVERSHOOT_TOL,
+        atol=ATOL,
+        unit=" %",
+    )
 
 
 def _percents(rng, n=6):
@@ -61,8 +73,14 @@ def _percents(rng, n=6):
 @check(1, _percents)
 def check_zeta_from_overshoot(args, output):
     (percent,) = args
-    judge_number(output, _servo().zeta_from_overshoot(percent), f"zeta_from_overshoot({percent:.4g})",
-                 f"wrong damping ratio for {percent:.4g} % overshoot", rel=REL_TOL, atol=ATOL)
+    judge_number(
+        output,
+        _servo().zeta_from_overshoot(percent),
+        f"zeta_from_overshoot({percent:.4g})",
+        f"wrong damping ratio for {percent:.4g} % overshoot",
+        rel=REL_TOL,
+        atol=ATOL,
+    )
 
 
 def _peaks(rng, n=6):
@@ -77,9 +95,15 @@ def natural_frequency_reference(peak_time, zeta):
 @check(1, _peaks)
 def check_natural_frequency(args, output):
     tp, zeta = args
-    judge_number(output, natural_frequency_reference(tp, zeta), f"natural_frequency({tp:.4g}, {zeta:.4g})",
-                 f"wrong natural frequency for T_p = {tp:.4g} s, zeta = {zeta:.4g}", rel=REL_TOL, atol=ATOL,
-                 unit=" rad/s")
+    judge_number(
+        output,
+        natural_frequency_reference(tp, zeta),
+        f"natural_frequency({tp:.4g}, {zeta:.4g})",
+        f"wrong natural frequency for T_p = {tp:.4g} s, zeta = {zeta:.4g}",
+        rel=REL_TOL,
+        atol=ATOL,
+        unit=" rad/s",
+    )
 
 
 def _zeta_wn(rng, n=6):
@@ -92,8 +116,10 @@ def check_alpha_beta(args, output):
     expected = np.array([2 * zeta * wn, wn**2])
     value = as_array(output, (2,), f"alpha_beta({zeta:.4g}, {wn:.4g})")
     if not all(_close(v, e) for v, e in zip(value, expected)):
-        raise Failure(f"wrong (alpha, beta) for zeta = {zeta:.4g}, w_n = {wn:.4g} rad/s: got "
-                      f"{fmt(value)}, expected {fmt(expected)}")
+        raise Failure(
+            f"wrong (alpha, beta) for zeta = {zeta:.4g}, w_n = {wn:.4g} rad/s: got "
+            f"{fmt(value)}, expected {fmt(expected)}"
+        )
 
 
 def _experiments(rng, n=5):
@@ -113,5 +139,7 @@ def check_identify_servo(args, output):
     expected = _servo().identify(loads, [tuple(p) for p in pairs]).x
     value = as_array(output, (3,), "identify_servo")
     if not all(_close(v, e) for v, e in zip(value, expected)):
-        raise Failure(f"wrong (a, c, k) for loads {fmt(loads * 1e3)} g m^2: got {fmt(value * [1e3, 1, 1])}, "
-                      f"expected {fmt(expected * [1e3, 1, 1])} (a in g m^2, c in N m s/rad, k in N m/rad)")
+        raise Failure(
+            f"wrong (a, c, k) for loads {fmt(loads * 1e3)} g m^2: got {fmt(value * [1e3, 1, 1])}, "
+            f"expected {fmt(expected * [1e3, 1, 1])} (a in g m^2, c in N m s/rad, k in N m/rad)"
+        )

@@ -21,9 +21,17 @@ from .. import kinematics as reference
 from ..model import default_model
 from .core import Failure, Partial, as_array, check, fmt
 
-__all__ = ["check_elbow_point", "check_hand_point", "check_wrist_in_plane", "check_reach_ring",
-           "check_two_link_ik", "check_can_reach", "check_shoulder_elbow", "hand_reference",
-           "wrist_reference"]
+__all__ = [
+    "check_elbow_point",
+    "check_hand_point",
+    "check_wrist_in_plane",
+    "check_reach_ring",
+    "check_two_link_ik",
+    "check_can_reach",
+    "check_shoulder_elbow",
+    "hand_reference",
+    "wrist_reference",
+]
 
 TOL = 1e-6  # [mm] and [deg]
 
@@ -57,12 +65,17 @@ def _judge_xy(name, where, got, expected, points, mistakes=()):
         return
     for wrong, hint in mistakes:
         if np.allclose(xy, wrong, atol=TOL):
-            raise Failure(f"wrong point for {where}: got {fmt(xy)}, expected {fmt(expected)} (mm). Hint: {hint}")
+            raise Failure(
+                f"wrong point for {where}: got {fmt(xy)}, expected {fmt(expected)} (mm). Hint: {hint}"
+            )
     if right.any():
         good, bad = ("x", "y") if right[0] else ("y", "x")
-        raise Partial(f"{good} is right but {bad} is wrong for {where}: got {fmt(xy)}, expected "
-                      f"{fmt(expected)} (mm). Hint: {bad} uses {'sin' if bad == 'y' else 'cos'}, "
-                      f"like {good} uses {'cos' if good == 'x' else 'sin'}", points // 2)
+        raise Partial(
+            f"{good} is right but {bad} is wrong for {where}: got {fmt(xy)}, expected "
+            f"{fmt(expected)} (mm). Hint: {bad} uses {'sin' if bad == 'y' else 'cos'}, "
+            f"like {good} uses {'cos' if good == 'x' else 'sin'}",
+            points // 2,
+        )
     raise Failure(f"wrong point for {where}: got {fmt(xy)}, expected {fmt(expected)} (mm)")
 
 
@@ -85,8 +98,14 @@ def check_elbow_point(args, output):
     s, a = args
     expected = a * np.array([np.cos(np.radians(s)), np.sin(np.radians(s))])
     radians_slip = a * np.array([np.cos(s), np.sin(s)])
-    _judge_xy("elbow_point", f"shoulder {s:.3f} deg, a = {a:.1f} mm", output, expected, 2,
-              [(radians_slip, "np.cos and np.sin take radians: convert with np.radians(shoulder)")])
+    _judge_xy(
+        "elbow_point",
+        f"shoulder {s:.3f} deg, a = {a:.1f} mm",
+        output,
+        expected,
+        2,
+        [(radians_slip, "np.cos and np.sin take radians: convert with np.radians(shoulder)")],
+    )
 
 
 @check(3, _arms)
@@ -95,11 +114,25 @@ def check_hand_point(args, output):
     sr, er = np.radians(s), np.radians(e)
     expected = hand_reference(s, e, a, b)
     absolute = a * np.array([np.cos(sr), np.sin(sr)]) + b * np.array([np.cos(er), np.sin(er)])
-    slips = [(absolute, "the elbow angle is measured from the upper arm, so the forearm points at "
-                        "shoulder + elbow from the x axis"),
-             (hand_reference(np.degrees(s), np.degrees(e), a, b), "np.cos and np.sin take radians: use np.radians")]
-    _judge_xy("hand_point", f"shoulder {s:.3f} deg, elbow {e:.3f} deg, a = {a:.1f}, b = {b:.1f} mm",
-              output, expected, 3, slips)
+    slips = [
+        (
+            absolute,
+            "the elbow angle is measured from the upper arm, so the forearm points at "
+            "shoulder + elbow from the x axis",
+        ),
+        (
+            hand_reference(np.degrees(s), np.degrees(e), a, b),
+            "np.cos and np.sin take radians: use np.radians",
+        ),
+    ]
+    _judge_xy(
+        "hand_point",
+        f"shoulder {s:.3f} deg, elbow {e:.3f} deg, a = {a:.1f}, b = {b:.1f} mm",
+        output,
+        expected,
+        3,
+        slips,
+    )
 
 
 def _planes(rng, n=5):
@@ -119,8 +152,11 @@ def check_wrist_in_plane(args, output):
     where = f"q2 = {q2:.3f} deg, q3 = {q3:.3f} deg"
     xy = as_array(output, (2,), f"wrist_in_plane for {where}")
     if np.abs(xy[0] - expected[0]) <= TOL and abs(xy[1] + shoulder - expected[1]) <= TOL:
-        raise Partial(f"the reach is right but the height is {shoulder:.1f} mm too low for {where}. "
-                      f"Hint: the shoulder's axis sits lb + l1 = {shoulder:.1f} mm above the table", 2)
+        raise Partial(
+            f"the reach is right but the height is {shoulder:.1f} mm too low for {where}. "
+            f"Hint: the shoulder's axis sits lb + l1 = {shoulder:.1f} mm above the table",
+            2,
+        )
     _judge_xy("wrist_in_plane", where, xy, expected, 3)
 
 
@@ -138,14 +174,19 @@ def check_reach_ring(args, output):
     if right.all():
         return
     if right[1]:
-        raise Partial(f"the outer radius is right but the inner one is wrong for {where}: got "
-                      f"{got[0]:.3f}, expected {expected[0]:.3f} mm. Hint: folded back, the hand is "
-                      f"as far from the shoulder as the two lengths differ (use abs)", 1)
+        raise Partial(
+            f"the outer radius is right but the inner one is wrong for {where}: got "
+            f"{got[0]:.3f}, expected {expected[0]:.3f} mm. Hint: folded back, the hand is "
+            f"as far from the shoulder as the two lengths differ (use abs)",
+            1,
+        )
     if right[0]:
-        raise Partial(f"the inner radius is right but the outer one is wrong for {where}: got "
-                      f"{got[1]:.3f}, expected {expected[1]:.3f} mm. Hint: stretched out straight", 1)
+        raise Partial(
+            f"the inner radius is right but the outer one is wrong for {where}: got "
+            f"{got[1]:.3f}, expected {expected[1]:.3f} mm. Hint: stretched out straight",
+            1,
+        )
     raise Failure(f"wrong ring for {where}: got {fmt(got)}, expected {fmt(expected)} (mm)")
-
 
 
 def _targets(rng, n=5):
@@ -170,17 +211,26 @@ def check_two_link_ik(args, output):
     if all(good) and np.sign(rows[0][1]) != np.sign(rows[1][1]):
         return
     if all(good):
-        raise Partial(f"both rows are the same answer for {where}: {fmt(rows)} (deg). Hint: the elbow "
-                      f"can bend either way: elbow-up and elbow-down have elbow angles of opposite sign", 2)
+        raise Partial(
+            f"both rows are the same answer for {where}: {fmt(rows)} (deg). Hint: the elbow "
+            f"can bend either way: elbow-up and elbow-down have elbow angles of opposite sign",
+            2,
+        )
     if any(good):
-        raise Partial(f"one of the two answers is right for {where}: {fmt(rows)} (deg); the other does not "
-                      f"reach the point. Hint: for the second answer use -e, and the shoulder "
-                      f"atan2(y, x) - atan2(b sin(-e), a + b cos(-e))", 2)
+        raise Partial(
+            f"one of the two answers is right for {where}: {fmt(rows)} (deg); the other does not "
+            f"reach the point. Hint: for the second answer use -e, and the shoulder "
+            f"atan2(y, x) - atan2(b sin(-e), a + b cos(-e))",
+            2,
+        )
     if all(_branch_reaches(np.degrees(row), x, y, a, b) for row in rows):
-        raise Failure(f"the answers for {where} are in radians: {fmt(rows)}. Hint: return degrees "
-                      f"(np.degrees)")
-    raise Failure(f"neither answer reaches {where}: got {fmt(rows)} (deg). Hint: the law of cosines gives "
-                  f"the elbow: x^2 + y^2 = a^2 + b^2 + 2ab cos(e)")
+        raise Failure(
+            f"the answers for {where} are in radians: {fmt(rows)}. Hint: return degrees (np.degrees)"
+        )
+    raise Failure(
+        f"neither answer reaches {where}: got {fmt(rows)} (deg). Hint: the law of cosines gives "
+        f"the elbow: x^2 + y^2 = a^2 + b^2 + 2ab cos(e)"
+    )
 
 
 def _reach_cases(rng, n=8):
@@ -205,9 +255,11 @@ def check_can_reach(args, output):
     if not isinstance(output, (bool, np.bool_)) and output not in (0, 1):
         raise Failure(f"can_reach should return True or False, got {output!r}")
     if bool(output) != expected:
-        raise Failure(f"wrong for the point ({x:.1f}, {y:.1f}) mm, {np.hypot(x, y):.1f} mm from the shoulder, "
-                      f"with a = {a:.1f}, b = {b:.1f} mm: got {bool(output)}, expected {expected}. Hint: "
-                      f"the hand reaches every distance from |a - b| to a + b")
+        raise Failure(
+            f"wrong for the point ({x:.1f}, {y:.1f}) mm, {np.hypot(x, y):.1f} mm from the shoulder, "
+            f"with a = {a:.1f}, b = {b:.1f} mm: got {bool(output)}, expected {expected}. Hint: "
+            f"the hand reaches every distance from |a - b| to a + b"
+        )
 
 
 def _wrist_targets(rng, n=5):
@@ -224,15 +276,21 @@ def check_shoulder_elbow(args, output):
     if np.all(np.abs(wrist_reference(q2, q3) - [y, z]) <= 1e-5):
         if limits[2][0] <= q3 <= limits[2][1]:
             return
-        raise Partial(f"(q2, q3) = ({q2:.3f}, {q3:.3f}) deg reaches {where}, but q3 is outside its limits "
-                      f"{limits[2][0]:.1f} to {limits[2][1]:.1f} deg. Hint: the kit's elbow bends one way "
-                      f"only, q3 < 0: take the other answer", 2)
+        raise Partial(
+            f"(q2, q3) = ({q2:.3f}, {q3:.3f}) deg reaches {where}, but q3 is outside its limits "
+            f"{limits[2][0]:.1f} to {limits[2][1]:.1f} deg. Hint: the kit's elbow bends one way "
+            f"only, q3 < 0: take the other answer",
+            2,
+        )
     a, b, h = _lengths()
-    e = -np.degrees(np.arccos(np.clip((y ** 2 + (z - h) ** 2 - a ** 2 - b ** 2) / (2 * a * b), -1, 1)))
+    e = -np.degrees(np.arccos(np.clip((y**2 + (z - h) ** 2 - a**2 - b**2) / (2 * a * b), -1, 1)))
     if abs(q3 - e) <= 1e-5:
-        raise Partial(f"q3 = {q3:.3f} deg is right but q2 = {q2:.3f} deg is wrong for {where}. Hint: measure "
-                      f"from the shoulder, {h:.1f} mm above the table: use z - {h:.1f}", 1)
-    raise Failure(f"(q2, q3) = ({q2:.3f}, {q3:.3f}) deg does not reach {where}. Hint: the law of cosines "
-                  f"with the distance from the shoulder gives q3 (negative)")
-
-
+        raise Partial(
+            f"q3 = {q3:.3f} deg is right but q2 = {q2:.3f} deg is wrong for {where}. Hint: measure "
+            f"from the shoulder, {h:.1f} mm above the table: use z - {h:.1f}",
+            1,
+        )
+    raise Failure(
+        f"(q2, q3) = ({q2:.3f}, {q3:.3f}) deg does not reach {where}. Hint: the law of cosines "
+        f"with the distance from the shoulder gives q3 (negative)"
+    )

@@ -26,9 +26,11 @@ def check_jacobian(args, output):
     if len(wrong):
         row, column = wrong[0]
         part = "v" if row < 3 else "w"
-        raise Failure(f"wrong column {column + 1} (joint {column + 1}) at {where_q(q)}: "
-                      f"got {fmt(J[:, column])}, expected {fmt(expected[:, column])} "
-                      f"(first wrong entry in the {part} rows)")
+        raise Failure(
+            f"wrong column {column + 1} (joint {column + 1}) at {where_q(q)}: "
+            f"got {fmt(J[:, column])}, expected {fmt(expected[:, column])} "
+            f"(first wrong entry in the {part} rows)"
+        )
 
 
 def _away_from_singularities(rng, n=6):
@@ -47,8 +49,10 @@ def check_joint_rates(args, output):
     qd = as_array(output, (6,), f"joint_rates at {where_q(q)}")
     expected = np.linalg.solve(reference.jacobian(q), twist)
     if not np.allclose(qd, expected, atol=TOL, rtol=1e-6):
-        raise Failure(f"wrong joint rates at {where_q(q)} for [v; w] = {fmt(twist)}: got "
-                      f"{fmt(qd)}, expected {fmt(expected)} (rad/s)")
+        raise Failure(
+            f"wrong joint rates at {where_q(q)} for [v; w] = {fmt(twist)}: got "
+            f"{fmt(qd)}, expected {fmt(expected)} (rad/s)"
+        )
 
 
 @check(2, configurations)

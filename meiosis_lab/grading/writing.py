@@ -18,8 +18,13 @@ from ..model import default_model
 from .core import Failure, as_array, check, fmt, judge_number
 from .rotations import judge_rotation
 
-__all__ = ["check_place_on_sheet", "check_azimuth", "check_marker_orientation", "check_tool_point",
-           "check_stroke_time"]
+__all__ = [
+    "check_place_on_sheet",
+    "check_azimuth",
+    "check_marker_orientation",
+    "check_tool_point",
+    "check_stroke_time",
+]
 
 POSITION_TOL = 1e-9  # [m]
 ANGLE_TOL = 1e-9  # [rad]
@@ -59,15 +64,16 @@ def place_reference(points, height, origin, z):
 
 @check(2, _letters)
 def check_place_on_sheet(args, output):
-    points, height, origin, z = args
+    points, height, origin, _z = args
     expected = place_reference(*args)
     where = f"a letter of {len(points)} points, height {height * 1000:.1f} mm, origin {fmt(origin, 1000)} mm"
     got = as_array(output, expected.shape, f"place_on_sheet for {where}")
     wrong = np.flatnonzero(np.linalg.norm(got - expected, axis=1) > POSITION_TOL)
     if len(wrong):
         k = wrong[0]
-        raise Failure(f"wrong point {k} for {where}: got {fmt(got[k], 1000)}, expected "
-                      f"{fmt(expected[k], 1000)} (mm)")
+        raise Failure(
+            f"wrong point {k} for {where}: got {fmt(got[k], 1000)}, expected {fmt(expected[k], 1000)} (mm)"
+        )
 
 
 def _points(rng, n=6):
@@ -80,8 +86,10 @@ def check_azimuth(args, output):
     expected = float(np.arctan2(-p[0], p[1]))
     value = float(as_array(output, (), f"azimuth at {_where(p)}"))
     if abs(np.angle(np.exp(1j * (value - expected)))) > ANGLE_TOL:
-        raise Failure(f"wrong azimuth at {_where(p)}: got {np.degrees(value):.4f} deg, expected "
-                      f"{np.degrees(expected) + 0.0:.4f} deg")
+        raise Failure(
+            f"wrong azimuth at {_where(p)}: got {np.degrees(value):.4f} deg, expected "
+            f"{np.degrees(expected) + 0.0:.4f} deg"
+        )
 
 
 @check(2, _points)
@@ -100,8 +108,10 @@ def check_tool_point(args, output):
     expected = tip - R @ default_model().marker_tip
     got = as_array(output, (3,), f"tool_point for the tip at {_where(tip)}")
     if np.linalg.norm(got - expected) > POSITION_TOL:
-        raise Failure(f"wrong tool point for the tip at {_where(tip)}: got {fmt(got, 1000)}, "
-                      f"expected {fmt(expected, 1000)} (mm)")
+        raise Failure(
+            f"wrong tool point for the tip at {_where(tip)}: got {fmt(got, 1000)}, "
+            f"expected {fmt(expected, 1000)} (mm)"
+        )
 
 
 def _strokes(rng, n=5):
@@ -113,6 +123,12 @@ def _strokes(rng, n=5):
 def check_stroke_time(args, output):
     points, speed = args
     expected = float(np.sum(np.linalg.norm(np.diff(points, axis=0), axis=1)) / speed)
-    judge_number(output, expected, "stroke_time",
-                 f"wrong time for a stroke of {len(points)} points at {speed * 1000:.1f} mm/s",
-                 rel=1e-9, atol=1e-9, unit=" s")
+    judge_number(
+        output,
+        expected,
+        "stroke_time",
+        f"wrong time for a stroke of {len(points)} points at {speed * 1000:.1f} mm/s",
+        rel=1e-9,
+        atol=1e-9,
+        unit=" s",
+    )

@@ -1,9 +1,9 @@
 """``meiosis-lab hw scan | set-id | calibrate | emulate``: bring up the real arm.
 
-    meiosis-lab hw emulate                       # prints "port: /dev/pts/N", serves until Ctrl-C
-    meiosis-lab hw scan /dev/ttyUSB0             # every ID at every bus speed
-    meiosis-lab hw set-id /dev/ttyUSB0 1 4       # the servo at ID 1 becomes ID 4
-    meiosis-lab hw calibrate /dev/ttyUSB0 calibration.toml
+meiosis-lab hw emulate                       # prints "port: /dev/pts/N", serves until Ctrl-C
+meiosis-lab hw scan /dev/ttyUSB0             # every ID at every bus speed
+meiosis-lab hw set-id /dev/ttyUSB0 1 4       # the servo at ID 1 becomes ID 4
+meiosis-lab hw calibrate /dev/ttyUSB0 calibration.toml
 """
 
 from __future__ import annotations
@@ -18,9 +18,15 @@ def add_arguments(parser) -> None:
     """The sub-commands and options of ``meiosis-lab hw``."""
     hw = parser.add_subparsers(dest="hw", required=True, metavar="ACTION")
     scan = hw.add_parser("scan", help="ping IDs 0-253 at every bus speed")
-    scan.add_argument("port", help="serial device: /dev/ttyUSB0 (Linux), COM3 (Windows), /dev/tty.usbserial-* (macOS)")
-    scan.add_argument("--baudrate", type=int, action="append",
-                      help="bus speed to try [bit/s] (repeatable; default: all an AX-12A has)")
+    scan.add_argument(
+        "port", help="serial device: /dev/ttyUSB0 (Linux), COM3 (Windows), /dev/tty.usbserial-* (macOS)"
+    )
+    scan.add_argument(
+        "--baudrate",
+        type=int,
+        action="append",
+        help="bus speed to try [bit/s] (repeatable; default: all an AX-12A has)",
+    )
     set_id = hw.add_parser("set-id", help="give one servo a new ID (plug in that servo alone)")
     set_id.add_argument("port")
     set_id.add_argument("old", type=int)
@@ -39,8 +45,7 @@ def add_arguments(parser) -> None:
 
 def run(args) -> int:
     """Carry out one ``hw`` action; returns the exit status."""
-    return {"scan": _scan, "set-id": _set_id, "calibrate": _calibrate,
-            "emulate": _emulate}[args.hw](args)
+    return {"scan": _scan, "set-id": _set_id, "calibrate": _calibrate, "emulate": _emulate}[args.hw](args)
 
 
 def _scan(args) -> int:
@@ -48,14 +53,15 @@ def _scan(args) -> int:
 
     def progress(p):
         if p.id == 253 or p.done == p.total:
-            print(f"  {p.baudrate:>8} bit/s: scanned, {len(p.found)} found so far",
-                  file=sys.stderr)
+            print(f"  {p.baudrate:>8} bit/s: scanned, {len(p.found)} found so far", file=sys.stderr)
 
     hits = scan(args.port, baudrates=args.baudrate, progress=progress)
     for hit in hits:
         model = "AX-12A" if hit.model_number == 12 else f"model {hit.model_number}"
-        print(f"ID {hit.id:3d}  {hit.baudrate:>8} bit/s  {model}"
-              + (f"  PROBLEM: {hit.problem}" if hit.problem else ""))
+        print(
+            f"ID {hit.id:3d}  {hit.baudrate:>8} bit/s  {model}"
+            + (f"  PROBLEM: {hit.problem}" if hit.problem else "")
+        )
     if not hits:
         print("no servo answered: check power (9-12 V), the cable, and the port.")
     return 0 if hits else 1

@@ -15,8 +15,7 @@ __all__ = ["grip", "ink", "pick_place", "write_sim", "writing"]
 def __getattr__(name: str):
     if name in __all__:
         return importlib.import_module(f"{__name__}.{name}")
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}; its modules are "
-                         f"{__all__}")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}; its modules are {__all__}")
 
 
 def __dir__():

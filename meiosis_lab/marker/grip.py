@@ -31,11 +31,11 @@ REQUIRED_MOMENT = 0.004  # [N m] report 4.3.8.a
 class GripBudget:
     """The moment writing needs and the moment the gripper holds [N m], with their inputs."""
 
-    writing_moment: float      # mu_paper m g L [N m]
-    lever: float               # L, pads to marker tip [m]
-    clamp_force: float         # N per pad [N]
-    pad_length: float          # l, contact line along the barrel [m]
-    grip_moment: float         # mu_pad N l / 2 [N m]
+    writing_moment: float  # mu_paper m g L [N m]
+    lever: float  # L, pads to marker tip [m]
+    clamp_force: float  # N per pad [N]
+    pad_length: float  # l, contact line along the barrel [m]
+    grip_moment: float  # mu_pad N l / 2 [N m]
     required: float = REQUIRED_MOMENT
 
     @property
@@ -44,8 +44,13 @@ class GripBudget:
         return self.grip_moment / max(self.writing_moment, self.required)
 
 
-def grip_budget(mu_paper: float = 0.25, mu_pad: float = 0.8, load_fraction: float = 0.2,
-                marker_mass: float | None = None, model: ArmModel | None = None) -> GripBudget:
+def grip_budget(
+    mu_paper: float = 0.25,
+    mu_pad: float = 0.8,
+    load_fraction: float = 0.2,
+    marker_mass: float | None = None,
+    model: ArmModel | None = None,
+) -> GripBudget:
     """The grip budget of 4.3.8.a from the model's gripper and marker.
 
     Args:
@@ -57,15 +62,17 @@ def grip_budget(mu_paper: float = 0.25, mu_pad: float = 0.8, load_fraction: floa
     """
     mu_paper = as_number("mu_paper", mu_paper, "a friction coefficient", 0.0, 10.0)
     mu_pad = as_number("mu_pad", mu_pad, "a friction coefficient", 0.0, 10.0)
-    load_fraction = as_number("load_fraction", load_fraction, "a share of the stall torque",
-                              0.0, 1.0, above=True)
-    model = as_instance("model", model, ArmModel, "an ArmModel (ml.load_model())",
-                        allow_none=True) or default_model()
+    load_fraction = as_number(
+        "load_fraction", load_fraction, "a share of the stall torque", 0.0, 1.0, above=True
+    )
+    model = (
+        as_instance("model", model, ArmModel, "an ArmModel (ml.load_model())", allow_none=True)
+        or default_model()
+    )
     mj = model.mj_model
     if marker_mass is None:
         marker_mass = _marker_mass()
-    marker_mass = as_number("marker_mass", marker_mass, "a marker's mass [kg]", 0.0, 10.0,
-                            above=True)
+    marker_mass = as_number("marker_mass", marker_mass, "a marker's mass [kg]", 0.0, 10.0, above=True)
     lever = float(np.linalg.norm(model.marker_tip))  # the tool point sits between the pads
     pad = mj.geom(_pad_geom(mj)).size
     pad_length = 2 * float(pad[1])  # the pad's extent along the marker (tool y)
@@ -73,8 +80,13 @@ def grip_budget(mu_paper: float = 0.25, mu_pad: float = 0.8, load_fraction: floa
     radius = model.numeric("gripper_pinion_radius")  # [m of finger travel per rad]
     clamp = torque / (2 * radius)
     g = float(np.linalg.norm(mj.opt.gravity))  # [m/s^2] the model's gravity
-    return GripBudget(writing_moment=mu_paper * marker_mass * g * lever, lever=lever,
-                      clamp_force=clamp, pad_length=pad_length, grip_moment=mu_pad * clamp * pad_length / 2)
+    return GripBudget(
+        writing_moment=mu_paper * marker_mass * g * lever,
+        lever=lever,
+        clamp_force=clamp,
+        pad_length=pad_length,
+        grip_moment=mu_pad * clamp * pad_length / 2,
+    )
 
 
 def _pad_geom(mj):
@@ -82,7 +94,11 @@ def _pad_geom(mj):
 
     body = mj.body("finger_left").id
     for g in range(mj.ngeom):
-        if mj.geom_bodyid[g] == body and mj.geom_priority[g] > 0 and mj.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX:
+        if (
+            mj.geom_bodyid[g] == body
+            and mj.geom_priority[g] > 0
+            and mj.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX
+        ):
             return g
     raise LookupError("finger_left has no pad geom (a box with contact priority)")
 

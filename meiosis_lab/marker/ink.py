@@ -33,8 +33,10 @@ def _geom(model, label: str, name) -> int:
     try:
         return model.geom(name).id
     except KeyError:
-        raise InputError(f"{label} = {name!r} is not a geom of this model; the scene's marker "
-                         f"nib is 'marker_nib' and its paper 'sheet' (SimArm(scene=True)).") from None
+        raise InputError(
+            f"{label} = {name!r} is not a geom of this model; the scene's marker "
+            f"nib is 'marker_nib' and its paper 'sheet' (SimArm(scene=True))."
+        ) from None
 
 
 def hold_marker(model, data, arm, width: float = 0.018) -> None:
@@ -60,8 +62,10 @@ def hold_marker(model, data, arm, width: float = 0.018) -> None:
     width = as_number("width", width, "the marker's diameter [m]", lo, hi)
     for kind, name in (("site", "tool"), ("site", "marker_grasp"), ("joint", "marker")):
         if mujoco.mj_name2id(model, getattr(mujoco.mjtObj, f"mjOBJ_{kind.upper()}"), name) < 0:
-            raise InputError(f"this model has no {kind} {name!r}: hold_marker needs the scene "
-                             f"with its marker (SimArm(scene=True)).")
+            raise InputError(
+                f"this model has no {kind} {name!r}: hold_marker needs the scene "
+                f"with its marker (SimArm(scene=True))."
+            )
 
     mujoco.mj_kinematics(model, data)
     tool = data.site("tool")
@@ -72,8 +76,8 @@ def hold_marker(model, data, arm, width: float = 0.018) -> None:
     for name in ("finger_left", "finger_right"):
         data.qpos[model.joint(name).qposadr[0]] = arm.width_to_finger(width)
     joint = model.joint("marker")
-    data.qpos[joint.qposadr[0]:joint.qposadr[0] + 7] = np.concatenate([centre, quat])
-    data.qvel[joint.dofadr[0]:joint.dofadr[0] + 6] = 0.0
+    data.qpos[joint.qposadr[0] : joint.qposadr[0] + 7] = np.concatenate([centre, quat])
+    data.qvel[joint.dofadr[0] : joint.dofadr[0] + 6] = 0.0
     mujoco.mj_forward(model, data)
 
 
@@ -101,17 +105,18 @@ class InkRecorder:
     def __init__(self, model, nib: str = "marker_nib", sheet: str = "sheet"):
         _mujoco_pair(model)
         self.nib, self.sheet = _geom(model, "nib", nib), _geom(model, "sheet", sheet)
-        self.points: list = []   # ink points on the sheet [m]
+        self.points: list = []  # ink points on the sheet [m]
         self.centres: list = []  # contact centres [m]
-        self.times: list = []    # [s]
+        self.times: list = []  # [s]
 
     def sample(self, data) -> None:
         """Record the nib's contacts with the sheet in ``data`` (call after each ``mj_step``)."""
         import mujoco
 
         as_instance("data", data, mujoco.MjData, "a mujoco.MjData (SimArm().data)")
-        touching = [c.pos.copy() for c in data.contact[:data.ncon]
-                    if {c.geom1, c.geom2} == {self.nib, self.sheet}]
+        touching = [
+            c.pos.copy() for c in data.contact[: data.ncon] if {c.geom1, c.geom2} == {self.nib, self.sheet}
+        ]
         if touching:
             self.points.extend(touching)
             self.centres.append(np.mean(touching, axis=0))
@@ -138,15 +143,20 @@ def distance_to_strokes(points, strokes) -> np.ndarray:
     if points.shape[1] not in (2, 3):
         raise InputError(f"points must have shape (n, 2) or (n, 3) [m], got {points.shape}.")
     points = points[:, :2]
-    lines = [as_array(f"strokes[{k}]", s, (None, None), "a polyline [m]") for k, s in
-             enumerate(as_items("strokes", strokes, 10_000, "a list of polylines (k, 2 or 3)"))]
+    lines = [
+        as_array(f"strokes[{k}]", s, (None, None), "a polyline [m]")
+        for k, s in enumerate(as_items("strokes", strokes, 10_000, "a list of polylines (k, 2 or 3)"))
+    ]
     if not any(len(s) > 1 and s.shape[1] in (2, 3) for s in lines):
-        raise InputError("strokes must hold at least one polyline of two points or more, "
-                         "shape (k, 2) or (k, 3) [m].")
+        raise InputError(
+            "strokes must hold at least one polyline of two points or more, shape (k, 2) or (k, 3) [m]."
+        )
     segments = [(s[:-1, :2], s[1:, :2]) for s in lines if len(s) > 1 and s.shape[1] in (2, 3)]
     a = np.concatenate([s[0] for s in segments])
     b = np.concatenate([s[1] for s in segments])
     ab = b - a
-    t = np.einsum("nkd,kd->nk", points[:, None, :] - a[None], ab) / np.maximum(np.einsum("kd,kd->k", ab, ab), 1e-300)
+    t = np.einsum("nkd,kd->nk", points[:, None, :] - a[None], ab) / np.maximum(
+        np.einsum("kd,kd->k", ab, ab), 1e-300
+    )
     closest = a[None] + np.clip(t, 0.0, 1.0)[..., None] * ab[None]
     return np.linalg.norm(points[:, None, :] - closest, axis=-1).min(axis=1)

@@ -21,10 +21,10 @@ from .writing import marker_orientation
 
 __all__ = ["Step", "plan_pick_place", "run_plan", "scene_places"]
 
-HOLD_WIDTH = 14.0    # [mm] command below the 18 mm barrel: the servo squeezes it
-OPEN_WIDTH = 40.0    # [mm] clears the barrel with 11 mm a side
-CLEARANCE = 0.08     # [m] approach and carry height above the grasp point
-SAFE_HEIGHT = 0.22   # [m] the tool rises to this height above the table before it travels
+HOLD_WIDTH = 14.0  # [mm] command below the 18 mm barrel: the servo squeezes it
+OPEN_WIDTH = 40.0  # [mm] clears the barrel with 11 mm a side
+CLEARANCE = 0.08  # [m] approach and carry height above the grasp point
+SAFE_HEIGHT = 0.22  # [m] the tool rises to this height above the table before it travels
 
 
 @dataclasses.dataclass(frozen=True)
@@ -45,9 +45,13 @@ def scene_places(scene=None):
     """
     import mujoco
 
-    scene = as_instance("scene", scene, ArmModel, "the scene's ArmModel "
-                        "(load_model(model_path('scene.xml'))) or None",
-                        allow_none=True) or load_model(model_path("scene.xml"))
+    scene = as_instance(
+        "scene",
+        scene,
+        ArmModel,
+        "the scene's ArmModel (load_model(model_path('scene.xml'))) or None",
+        allow_none=True,
+    ) or load_model(model_path("scene.xml"))
     m, d = scene.mj_model, None
     d = mujoco.MjData(m)
     mujoco.mj_forward(m, d)
@@ -65,8 +69,7 @@ def plan_pick_place(q_start, grasp=None, place=None, model=None) -> list:
     """
     q_start = check_q(q_start, "q_start")
     if q_start.shape != (6,):
-        raise InputError(f"q_start must be one configuration, shape (6,); got "
-                         f"{q_start.shape}.")
+        raise InputError(f"q_start must be one configuration, shape (6,); got {q_start.shape}.")
     if grasp is not None:
         grasp = as_array("grasp", grasp, (3,), "a tool point [m]")
     if place is not None:
@@ -78,34 +81,43 @@ def plan_pick_place(q_start, grasp=None, place=None, model=None) -> list:
     up = np.array([0.0, 0.0, CLEARANCE])
     start, _ = fk(q_start, model=model)
     risen = np.array([start[0], start[1], max(start[2], SAFE_HEIGHT)])
-    waypoints = [("risen from the start", risen), ("above the marker", grasp + up), ("at the marker", grasp),
-                 ("lifted", grasp + up), ("above the holder", place + up), ("in the holder", place),
-                 ("clear of the holder", place + up)]
+    waypoints = [
+        ("risen from the start", risen),
+        ("above the marker", grasp + up),
+        ("at the marker", grasp),
+        ("lifted", grasp + up),
+        ("above the holder", place + up),
+        ("in the holder", place),
+        ("clear of the holder", place + up),
+    ]
     q, solved = np.asarray(q_start, float), {}
     for name, point in waypoints:
         try:
             q = ik_nearest(point, marker_orientation(point), q, model=model)
         except MeiosisError as exc:
-            raise type(exc)(f"pick and place: the waypoint {name} at {np.round(point * 1e3)} mm: {exc}") from None
+            raise type(exc)(
+                f"pick and place: the waypoint {name} at {np.round(point * 1e3)} mm: {exc}"
+            ) from None
         solved[name] = q
-    return [Step("move", solved["risen from the start"], note="rise clear of the table"),
-            Step("grip", OPEN_WIDTH, note="open"),
-            Step("move", solved["above the marker"], note="approach"),
-            Step("move", solved["at the marker"], 2.0, "descend"),
-            Step("grip", HOLD_WIDTH, note="close on the barrel"),
-            Step("move", solved["lifted"], 2.0, "lift"),
-            Step("move", solved["above the holder"], note="carry"),
-            Step("move", solved["in the holder"], 2.0, "lower"),
-            Step("grip", OPEN_WIDTH, note="release"),
-            Step("move", solved["clear of the holder"], 2.0, "retreat")]
+    return [
+        Step("move", solved["risen from the start"], note="rise clear of the table"),
+        Step("grip", OPEN_WIDTH, note="open"),
+        Step("move", solved["above the marker"], note="approach"),
+        Step("move", solved["at the marker"], 2.0, "descend"),
+        Step("grip", HOLD_WIDTH, note="close on the barrel"),
+        Step("move", solved["lifted"], 2.0, "lift"),
+        Step("move", solved["above the holder"], note="carry"),
+        Step("move", solved["in the holder"], 2.0, "lower"),
+        Step("grip", OPEN_WIDTH, note="release"),
+        Step("move", solved["clear of the holder"], 2.0, "retreat"),
+    ]
 
 
 def run_plan(arm, steps) -> None:
     """Carry out ``steps`` on an ``Arm`` (simulated or real)."""
     arm = as_instance("arm", arm, Arm, "an Arm (SimArm or RealArm)")
     if not isinstance(steps, (list, tuple)) or not all(isinstance(s, Step) for s in steps):
-        raise InputError(f"steps must be the list of Step that plan_pick_place returns, got "
-                         f"{steps!r:.60}.")
+        raise InputError(f"steps must be the list of Step that plan_pick_place returns, got {steps!r:.60}.")
     for step in steps:
         if step.kind == "grip":
             arm.grip(step.value)

@@ -15,10 +15,10 @@ import itertools
 import numpy as np
 
 from ..checks import as_instance
-from .ink import InkRecorder, distance_to_strokes, hold_marker
-from .pick_place import HOLD_WIDTH
 from ..sim import SimArm
 from ..trajectory import Trajectory
+from .ink import InkRecorder, distance_to_strokes, hold_marker
+from .pick_place import HOLD_WIDTH
 from .writing import WritingPlan
 
 __all__ = ["WritingResult", "simulate_writing", "plot_ink"]
@@ -28,21 +28,23 @@ __all__ = ["WritingResult", "simulate_writing", "plot_ink"]
 class WritingResult:
     """The ink [m] (n, 3), the target strokes, and the distances between them [mm]."""
 
-    ink: np.ndarray            # the middle of the inked line, one point per step in contact [m]
-    band: np.ndarray           # every contact of the chisel nib with the paper [m]
+    ink: np.ndarray  # the middle of the inked line, one point per step in contact [m]
+    band: np.ndarray  # every contact of the chisel nib with the paper [m]
     strokes: list
-    ink_error: np.ndarray      # each ink point to the nearest target stroke [mm]
-    missed: np.ndarray         # each target sample to the nearest ink point [mm]
-    ink_times: np.ndarray      # when each ink point was made [s]
-    q: np.ndarray              # the simulated joint angles [rad], one row per step
-    t: np.ndarray              # [s]
+    ink_error: np.ndarray  # each ink point to the nearest target stroke [mm]
+    missed: np.ndarray  # each target sample to the nearest ink point [mm]
+    ink_times: np.ndarray  # when each ink point was made [s]
+    q: np.ndarray  # the simulated joint angles [rad], one row per step
+    t: np.ndarray  # [s]
 
     def summary(self) -> str:
         """One line: mean and max ink error, and how much of the strokes got ink (within 2 mm)."""
         covered = float(np.mean(self.missed < 2.0)) if self.missed.size else 0.0
-        return (f"ink points {len(self.ink)}; distance to the target strokes: mean "
-                f"{self.ink_error.mean():.2f} mm, max {self.ink_error.max():.2f} mm; "
-                f"{covered:.0%} of the strokes inked within 2 mm")
+        return (
+            f"ink points {len(self.ink)}; distance to the target strokes: mean "
+            f"{self.ink_error.mean():.2f} mm, max {self.ink_error.max():.2f} mm; "
+            f"{covered:.0%} of the strokes inked within 2 mm"
+        )
 
 
 def _resampled(plan, dt):
@@ -60,8 +62,9 @@ def simulate_writing(plan, sim: SimArm | None = None) -> WritingResult:
         sim: a ``SimArm`` on the scene (default: a new one with gravity offsets).
     """
     plan = as_instance("plan", plan, WritingPlan, "a WritingPlan (from plan_writing)")
-    sim = as_instance("sim", sim, SimArm, "a SimArm on the scene, or None",
-                      allow_none=True) or SimArm(compensation="offset", settle=0.2)
+    sim = as_instance("sim", sim, SimArm, "a SimArm on the scene, or None", allow_none=True) or SimArm(
+        compensation="offset", settle=0.2
+    )
     sim.move_joints(plan.q[0])
     hold_marker(sim.mj_model, sim.data, sim.arm)
     sim.data.ctrl[sim.mj_model.actuator("gripper").id] = sim.arm.width_to_finger(HOLD_WIDTH * 1e-3)
@@ -76,11 +79,22 @@ def simulate_writing(plan, sim: SimArm | None = None) -> WritingResult:
     targets = [s.points for s in plan.strokes]
     samples = np.concatenate([_densify(s.points[:, :2], 5e-4) for s in plan.strokes])
     ink_error = distance_to_strokes(ink, targets) * 1e3 if len(ink) else np.array([np.inf])
-    missed = (np.min(np.linalg.norm(samples[:, None] - ink[None, :, :2], axis=-1), axis=1) * 1e3
-              if len(ink) else np.full(len(samples), np.inf))
+    missed = (
+        np.min(np.linalg.norm(samples[:, None] - ink[None, :, :2], axis=-1), axis=1) * 1e3
+        if len(ink)
+        else np.full(len(samples), np.inf)
+    )
     t, q, _ = sim.record.arrays() if sim.record is not None else (np.zeros(0), np.zeros((0, 6)), None)
-    return WritingResult(ink=ink, band=recorder.band(), ink_times=np.array(recorder.times), strokes=targets, ink_error=ink_error, missed=missed,
-                         q=q[start:], t=t[start:])
+    return WritingResult(
+        ink=ink,
+        band=recorder.band(),
+        ink_times=np.array(recorder.times),
+        strokes=targets,
+        ink_error=ink_error,
+        missed=missed,
+        q=q[start:],
+        t=t[start:],
+    )
 
 
 def _densify(points, step):
@@ -95,16 +109,22 @@ def plot_ink(result: WritingResult, ax=None):
     """Target strokes (grey) and the simulated ink (blue) on the sheet, in millimetres."""
     import matplotlib.pyplot as plt
 
-    result = as_instance("result", result, WritingResult, "a WritingResult (from "
-                         "simulate_writing)")
+    result = as_instance("result", result, WritingResult, "a WritingResult (from simulate_writing)")
     if ax is None:
         _, ax = plt.subplots(figsize=(8, 3))
     for s in result.strokes:
         ax.plot(s[:, 0] * 1e3, s[:, 1] * 1e3, color="0.6", lw=3, solid_capstyle="round", zorder=1)
-    ax.scatter(result.band[:, 0] * 1e3, result.band[:, 1] * 1e3, s=1, color="#8fa0e0", zorder=2,
-               label="chisel band")
-    ax.scatter(result.ink[:, 0] * 1e3, result.ink[:, 1] * 1e3, s=1, color="#1a2a80", zorder=3,
-               label="ink (line centre)")
+    ax.scatter(
+        result.band[:, 0] * 1e3, result.band[:, 1] * 1e3, s=1, color="#8fa0e0", zorder=2, label="chisel band"
+    )
+    ax.scatter(
+        result.ink[:, 0] * 1e3,
+        result.ink[:, 1] * 1e3,
+        s=1,
+        color="#1a2a80",
+        zorder=3,
+        label="ink (line centre)",
+    )
     ax.set_aspect("equal")
     ax.set_xlabel("x [mm]")
     ax.set_ylabel("y [mm]")

@@ -22,7 +22,15 @@ from ..kinematics import check_q, ik_nearest, kinematics_for
 from ..model import ArmModel, load_model, model_path
 from ..rotations import rotx, rotz
 
-__all__ = ["Sheet", "Stroke", "WritingPlan", "text_strokes", "plan_writing", "plan_drawing", "marker_orientation"]
+__all__ = [
+    "Sheet",
+    "Stroke",
+    "WritingPlan",
+    "text_strokes",
+    "plan_writing",
+    "plan_drawing",
+    "marker_orientation",
+]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -33,7 +41,7 @@ class Sheet:
     size: np.ndarray
 
     @classmethod
-    def from_model(cls, scene: ArmModel | None = None) -> "Sheet":
+    def from_model(cls, scene: ArmModel | None = None) -> Sheet:
         """The sheet of the scene model (body and geom ``sheet``, site ``sheet_centre``)."""
         import mujoco
 
@@ -75,8 +83,7 @@ def text_strokes(text: str, height: float = 0.025, font: str = "futural") -> lis
     font = as_text("font", font, "the name of a Hershey font ('futural')")
     hershey = HersheyFonts()
     if font not in hershey.default_font_names:
-        raise InputError(f"font must be one of {sorted(hershey.default_font_names)}, got "
-                         f"{font!r}.")
+        raise InputError(f"font must be one of {sorted(hershey.default_font_names)}, got {font!r}.")
     hershey.load_default_font(font)
     hershey.normalize_rendering(1.0)
     strokes, cursor = [], 0.0
@@ -90,8 +97,10 @@ def text_strokes(text: str, height: float = 0.025, font: str = "futural") -> lis
             strokes.append(((s + [cursor, 0.0]) * height, index, char))
         cursor += max(width, 0.4)
     if not strokes:
-        raise InputError(f"text {text!r:.40} has no letter the font {font!r} can draw; write "
-                         f"letters, digits or punctuation.")
+        raise InputError(
+            f"text {text!r:.40} has no letter the font {font!r} can draw; write "
+            f"letters, digits or punctuation."
+        )
     return strokes
 
 
@@ -136,9 +145,19 @@ def _path(strokes, lift, press, start):
     return np.array(points), np.array(down), owners
 
 
-def plan_writing(text: str, origin=None, height: float = 0.025, speed: float = 0.03, lift: float = 0.01,
-                 dt: float = 0.01, sheet: Sheet | None = None, model: ArmModel | None = None,
-                 q_start=None, margin: float = 0.005, press: float = 0.0) -> WritingPlan:
+def plan_writing(
+    text: str,
+    origin=None,
+    height: float = 0.025,
+    speed: float = 0.03,
+    lift: float = 0.01,
+    dt: float = 0.01,
+    sheet: Sheet | None = None,
+    model: ArmModel | None = None,
+    q_start=None,
+    margin: float = 0.005,
+    press: float = 0.0,
+) -> WritingPlan:
     """Plan writing ``text`` on the sheet with the marker tip.
 
     Args:
@@ -153,20 +172,32 @@ def plan_writing(text: str, origin=None, height: float = 0.025, speed: float = 0
     Raises:
         MeiosisError: a letter leaves the sheet or the reach of the arm; says which and how far.
     """
-    sheet = as_instance("sheet", sheet, Sheet, "a Sheet (Sheet.from_model())",
-                        allow_none=True) or Sheet.from_model()
+    sheet = (
+        as_instance("sheet", sheet, Sheet, "a Sheet (Sheet.from_model())", allow_none=True)
+        or Sheet.from_model()
+    )
     flat = text_strokes(text, height)
     extent = np.concatenate([p for p, _, _ in flat])
     if origin is None:
         origin = sheet.centre[:2] - (extent.min(0) + extent.max(0)) / 2
     origin = as_array("origin", origin, (2,), "the start of the baseline on the sheet [m]")
-    strokes = [Stroke(np.column_stack([p + origin, np.full(len(p), sheet.centre[2])]), i, c) for p, i, c in flat]
+    strokes = [
+        Stroke(np.column_stack([p + origin, np.full(len(p), sheet.centre[2])]), i, c) for p, i, c in flat
+    ]
     return _plan_strokes(strokes, text, speed, lift, dt, sheet, model, q_start, margin, press)
 
 
-def plan_drawing(lines, speed: float = 0.03, lift: float = 0.01, dt: float = 0.01, sheet: Sheet | None = None,
-                 model: ArmModel | None = None, q_start=None, margin: float = 0.005,
-                 press: float = 0.0) -> WritingPlan:
+def plan_drawing(
+    lines,
+    speed: float = 0.03,
+    lift: float = 0.01,
+    dt: float = 0.01,
+    sheet: Sheet | None = None,
+    model: ArmModel | None = None,
+    q_start=None,
+    margin: float = 0.005,
+    press: float = 0.0,
+) -> WritingPlan:
     """Plan drawing polylines on the sheet with the marker tip, as ``plan_writing`` writes letters.
 
     Args:
@@ -176,17 +207,23 @@ def plan_drawing(lines, speed: float = 0.03, lift: float = 0.01, dt: float = 0.0
     Raises:
         MeiosisError: a line leaves the sheet or the reach of the arm; says which and how far.
     """
-    sheet = as_instance("sheet", sheet, Sheet, "a Sheet (Sheet.from_model())",
-                        allow_none=True) or Sheet.from_model()
+    sheet = (
+        as_instance("sheet", sheet, Sheet, "a Sheet (Sheet.from_model())", allow_none=True)
+        or Sheet.from_model()
+    )
     if isinstance(lines, (str, bytes)) or not hasattr(lines, "__len__") or getattr(lines, "ndim", 1) == 0:
-        raise InputError(f"lines must be a list of polylines, each (n, 2) tip points [m]; got "
-                         f"{type(lines).__name__}. Give them as [[[x, y], ...], ...].")
+        raise InputError(
+            f"lines must be a list of polylines, each (n, 2) tip points [m]; got "
+            f"{type(lines).__name__}. Give them as [[[x, y], ...], ...]."
+        )
     strokes = []
     for k, line in enumerate(lines):
         xy = as_array(f"line {k + 1}", line, None, "tip points [m] of shape (n, 2), n >= 2")
         if xy.ndim != 2 or xy.shape[1] != 2 or len(xy) < 2:
-            raise InputError(f"line {k + 1} must be finite tip points of shape (n, 2), n >= 2, in "
-                             f"metres; got shape {xy.shape}. Give each line as [[x, y], ...].")
+            raise InputError(
+                f"line {k + 1} must be finite tip points of shape (n, 2), n >= 2, in "
+                f"metres; got shape {xy.shape}. Give each line as [[x, y], ...]."
+            )
         strokes.append(Stroke(np.column_stack([xy, np.full(len(xy), sheet.centre[2])]), k, ""))
     if not strokes:
         raise InputError("nothing to draw: give at least one line of (n, 2) points [m].")
@@ -202,14 +239,20 @@ def _plan_strokes(strokes, text, speed, lift, dt, sheet, model, q_start, margin,
     margin = as_number("margin", margin, "a margin to the sheet's edges [m]", 0.0, 0.1)
     press = as_number("press", press, "a press depth below the paper [m]", 0.0, 0.02)
     for s in strokes:
-        over = float(np.max(sheet.outside(s.points[:, :2]) + np.any(
-            np.abs(s.points[:, :2] - sheet.centre[:2]) > sheet.size / 2 - margin, axis=-1) * margin))
+        over = float(
+            np.max(
+                sheet.outside(s.points[:, :2])
+                + np.any(np.abs(s.points[:, :2] - sheet.centre[:2]) > sheet.size / 2 - margin, axis=-1)
+                * margin
+            )
+        )
         if over > 0:
-            raise MeiosisError(f"{_label(s, text)} leaves the sheet: "
-                               f"it comes {over * 1e3:.1f} mm too close to or beyond the edge (margin "
-                               f"{margin * 1e3:.0f} mm). Write smaller or move the origin.")
-    q0 = kin.model.home if q_start is None else check_q(q_start, "q_start",
-                                                                 limits=kin.limits)
+            raise MeiosisError(
+                f"{_label(s, text)} leaves the sheet: "
+                f"it comes {over * 1e3:.1f} mm too close to or beyond the edge (margin "
+                f"{margin * 1e3:.0f} mm). Write smaller or move the origin."
+            )
+    q0 = kin.model.home if q_start is None else check_q(q_start, "q_start", limits=kin.limits)
     if q0.shape != (6,):
         raise InputError(f"q_start must be one configuration, shape (6,); got {q0.shape}.")
     start_tip = _tip(kin, q0)
@@ -229,8 +272,7 @@ def _plan_strokes(strokes, text, speed, lift, dt, sheet, model, q_start, margin,
                 name = f"letter {s.char!r} (number {s.letter + 1}) of {text!r} cannot be written"
             else:
                 name = f"{_label(s, text)} cannot be drawn"
-            raise type(exc)(f"{name} at ({tip[0] * 1e3:.0f}, "
-                            f"{tip[1] * 1e3:.0f}) mm: {exc}") from None
+            raise type(exc)(f"{name} at ({tip[0] * 1e3:.0f}, {tip[1] * 1e3:.0f}) mm: {exc}") from None
     t = np.arange(len(tips)) * dt
     check_path(t, q, kin.limits, kin.model.joint_speed_limit)
     return WritingPlan(t=t, q=q, tip=tips, pen_down=down, strokes=strokes)

@@ -10,12 +10,28 @@ from .identify import Identification, identify
 from .motor import JointServo, ServoParams
 from .mujoco_map import apply_servos, servo_model
 from .samples import DataError, StepData, check_samples
-from .step import (StepMetrics, overshoot_from_zeta, step_metrics, step_response,
-                   zeta_from_overshoot)
+from .step import StepMetrics, overshoot_from_zeta, step_metrics, step_response, zeta_from_overshoot
 
 __all__ = [
-    "COLUMNS", "DataError", "Identification", "JointServo", "ServoParams", "StepData", "StepFit",
-    "StepMetrics", "apply_servos", "check_samples", "compliance_kp", "compliance_torque",
-    "fit_step", "identify", "overshoot_from_zeta", "read_csv", "step_metrics", "step_response",
-    "servo_model", "write_csv", "zeta_from_overshoot",
+    "COLUMNS",
+    "DataError",
+    "Identification",
+    "JointServo",
+    "ServoParams",
+    "StepData",
+    "StepFit",
+    "StepMetrics",
+    "apply_servos",
+    "check_samples",
+    "compliance_kp",
+    "compliance_torque",
+    "fit_step",
+    "identify",
+    "overshoot_from_zeta",
+    "read_csv",
+    "step_metrics",
+    "step_response",
+    "servo_model",
+    "write_csv",
+    "zeta_from_overshoot",
 ]

@@ -25,13 +25,17 @@ __all__ = ["compliance_torque", "compliance_kp", "compliance_ramp"]
 
 def _check(margin, slope, punch):
     """margin, slope, punch as numbers, or ``InputError`` naming the control table's range."""
-    values = [as_number(n, v, f"a compliance {n}") for n, v in
-              (("margin", margin), ("slope", slope), ("punch", punch))]
+    values = [
+        as_number(n, v, f"a compliance {n}")
+        for n, v in (("margin", margin), ("slope", slope), ("punch", punch))
+    ]
     margin, slope, punch = values
     if not (0 <= margin <= 254 and 1 <= slope <= 254 and 0 <= punch <= 1023):
-        raise InputError(f"compliance margin {margin} (0-254 ticks), slope {slope} (1-254 "
-                         f"ticks) and punch {punch} (0-1023) are outside the control table's "
-                         f"ranges (addresses 26-29, 48).")
+        raise InputError(
+            f"compliance margin {margin} (0-254 ticks), slope {slope} (1-254 "
+            f"ticks) and punch {punch} (0-1023) are outside the control table's "
+            f"ranges (addresses 26-29, 48)."
+        )
     return values
 
 
@@ -39,8 +43,14 @@ def _positive(name, value, expects):
     return as_number(name, value, expects, 0.0, above=True)
 
 
-def compliance_torque(error_ticks, stall_torque: float, margin: float = 1, slope: float = 32,
-                      punch: float = 32, torque_limit: float = 1023):
+def compliance_torque(
+    error_ticks,
+    stall_torque: float,
+    margin: float = 1,
+    slope: float = 32,
+    punch: float = 32,
+    torque_limit: float = 1023,
+):
     """Torque [N m] at the horn for a position error ``goal - present`` [ticks] (array or float).
 
     Args:
@@ -81,6 +91,5 @@ def compliance_kp(stall_torque: float, resolution: float, slope: float = 32) -> 
     """
     slope = _check(0, slope, 0)[1]
     stall_torque = _positive("stall_torque", stall_torque, "a stall torque [N m]")
-    resolution = as_number("resolution", resolution, "an encoder resolution [rad/tick]", 1e-9,
-                           1.0)
+    resolution = as_number("resolution", resolution, "an encoder resolution [rad/tick]", 1e-9, 1.0)
     return stall_torque / (slope * resolution)

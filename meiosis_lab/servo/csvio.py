@@ -40,9 +40,11 @@ def write_csv(path, time, goal, position, load=None, comment: str = "") -> pathl
         load = np.full(time.shape, np.nan)
     load = _column("load", load)  # NaN (unknown) allowed; text, complex, 1e300 are not
     if load.shape != time.shape or np.isinf(load).any():
-        raise DataError(f"load must be one finite torque [N m] (or NaN, unknown) a sample, "
-                        f"shape {time.shape}; got shape {load.shape}"
-                        f"{' with infinite values' if load.shape == time.shape else ''}.")
+        raise DataError(
+            f"load must be one finite torque [N m] (or NaN, unknown) a sample, "
+            f"shape {time.shape}; got shape {load.shape}"
+            f"{' with infinite values' if load.shape == time.shape else ''}."
+        )
     data = StepData(time, goal, position, load)
     lines = [f"# {line}" for line in comment.splitlines()]
     lines.append("# units: s, rad, rad, N m")
@@ -52,8 +54,9 @@ def write_csv(path, time, goal, position, load=None, comment: str = "") -> pathl
     try:
         path.write_text("\n".join(lines) + "\n")
     except OSError as exc:
-        raise DataError(f"{path} cannot be written ({exc}); give a path in a folder you can "
-                        f"write to.") from None
+        raise DataError(
+            f"{path} cannot be written ({exc}); give a path in a folder you can write to."
+        ) from None
     return path
 
 
@@ -68,13 +71,17 @@ def read_csv(path) -> StepData:
     try:
         text = path.read_text()
     except (OSError, UnicodeDecodeError) as exc:
-        raise DataError(f"{path} cannot be read as a servo record ({exc}); give the path of a "
-                        f"CSV file written by write_csv.") from None
+        raise DataError(
+            f"{path} cannot be read as a servo record ({exc}); give the path of a "
+            f"CSV file written by write_csv."
+        ) from None
     rows = [ln.strip() for ln in text.splitlines()]
     rows = [ln for ln in rows if ln and not ln.startswith("#")]
     if not rows or tuple(c.strip() for c in rows[0].split(",")) != COLUMNS:
-        raise DataError(f"{path}: the first row must be the header {','.join(COLUMNS)}, got "
-                        f"{rows[0] if rows else 'an empty file'!r}.")
+        raise DataError(
+            f"{path}: the first row must be the header {','.join(COLUMNS)}, got "
+            f"{rows[0] if rows else 'an empty file'!r}."
+        )
     values = []
     for number, line in enumerate(rows[1:], start=2):
         cells = line.split(",")

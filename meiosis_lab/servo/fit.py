@@ -86,10 +86,16 @@ def fit_step(t, position, goal=None) -> StepFit:
         return (step_response(t, x[0], x[1], x[2], x[3], t0) - position) / scale
 
     x0 = [min(guess.zeta, 0.95), guess.wn, guess.start, guess.final]
-    out = least_squares(residual, x0, bounds=([1e-4, 1e-6, -np.inf, -np.inf],
-                                              [0.9999, np.inf, np.inf, np.inf]),
-                        x_scale=[0.1, guess.wn, scale, scale], xtol=1e-14, ftol=1e-14,
-                        gtol=1e-14, max_nfev=2000)
+    out = least_squares(
+        residual,
+        x0,
+        bounds=([1e-4, 1e-6, -np.inf, -np.inf], [0.9999, np.inf, np.inf, np.inf]),
+        x_scale=[0.1, guess.wn, scale, scale],
+        xtol=1e-14,
+        ftol=1e-14,
+        gtol=1e-14,
+        max_nfev=2000,
+    )
     if not out.success:
         raise DataError(f"the step fit did not converge ({out.message}); check the data.")
     J = out.jac * scale
@@ -99,5 +105,12 @@ def fit_step(t, position, goal=None) -> StepFit:
         cov = np.linalg.inv(J.T @ J) * s2
     except np.linalg.LinAlgError as exc:
         raise DataError("the step fit is degenerate: the samples do not show the step.") from exc
-    return StepFit(zeta=float(out.x[0]), wn=float(out.x[1]), start=float(out.x[2]),
-                   final=float(out.x[3]), t0=float(t0), cov=cov, rms=float(np.sqrt(s2)))
+    return StepFit(
+        zeta=float(out.x[0]),
+        wn=float(out.x[1]),
+        start=float(out.x[2]),
+        final=float(out.x[3]),
+        t0=float(t0),
+        cov=cov,
+        rms=float(np.sqrt(s2)),
+    )

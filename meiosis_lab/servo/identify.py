@@ -67,9 +67,9 @@ class Identification:
         e, K, R, N = known.efficiency, known.torque_constant, known.resistance, known.gear_ratio
         D = np.diag([1 / (e * N**2), 1 / (e * N**2), R / (e * N * K)])
         a, c, k = D @ self.x
-        params = known.replace(rotor_inertia=float(a),
-                               rotor_damping=float(c - K**2 / R - K * known.kd / (R * N)),
-                               kp=float(k))
+        params = known.replace(
+            rotor_inertia=float(a), rotor_damping=float(c - K**2 / R - K * known.kd / (R * N)), kp=float(k)
+        )
         se = np.sqrt(np.diag(D @ self.cov @ D.T))
         return params, dict(zip(("rotor_inertia", "rotor_damping", "kp"), se.tolist()))
 
@@ -99,27 +99,36 @@ def identify(loads, fits) -> Identification:
     """
     loads = as_array("loads", loads, (None,), "inertial loads [kg m^2]", largest=1e3)
     if not isinstance(fits, (list, tuple)):
-        raise DataError(f"fits must be a list of StepFit (from fit_step) or (alpha, beta) "
-                        f"pairs, one a load; got {type(fits).__name__}.")
+        raise DataError(
+            f"fits must be a list of StepFit (from fit_step) or (alpha, beta) "
+            f"pairs, one a load; got {type(fits).__name__}."
+        )
     if len(loads) != len(fits):
         raise DataError(f"give one load a step response: {loads.size} loads, {len(fits)} fits.")
     if len(np.unique(loads)) < 2 or not np.all(np.isfinite(loads)) or np.any(loads < 0):
-        raise DataError(f"eq. 10 needs at least 2 distinct, finite, non-negative loads "
-                        f"[kg m^2] to separate the rotor's inertia from the load's; got {loads}.")
+        raise DataError(
+            f"eq. 10 needs at least 2 distinct, finite, non-negative loads "
+            f"[kg m^2] to separate the rotor's inertia from the load's; got {loads}."
+        )
     weighted = all(isinstance(f, StepFit) for f in fits)
-    ab = as_array("fits", [f.alpha_beta if isinstance(f, StepFit) else f for f in fits],
-                  (None, 2), "StepFit results or (alpha [1/s], beta [1/s^2]) pairs",
-                  largest=1e12)
+    ab = as_array(
+        "fits",
+        [f.alpha_beta if isinstance(f, StepFit) else f for f in fits],
+        (None, 2),
+        "StepFit results or (alpha [1/s], beta [1/s^2]) pairs",
+        largest=1e12,
+    )
     if not np.all(ab > 0):
-        raise DataError(f"every (alpha, beta) must be positive (a damped, stable step); got "
-                        f"{ab.tolist()}.")
+        raise DataError(f"every (alpha, beta) must be positive (a damped, stable step); got {ab.tolist()}.")
     try:
         with np.errstate(divide="raise", over="raise", invalid="raise", under="ignore"):
             return _solve(ab, loads, fits, weighted)
     except (FloatingPointError, np.linalg.LinAlgError) as exc:
-        raise DataError(f"the loads {loads.tolist()} [kg m^2] and the measured (alpha, beta) "
-                        f"give no solution of eq. 10 ({exc}); use loads that differ by at "
-                        f"least the rotor's reflected inertia.") from None
+        raise DataError(
+            f"the loads {loads.tolist()} [kg m^2] and the measured (alpha, beta) "
+            f"give no solution of eq. 10 ({exc}); use loads that differ by at "
+            f"least the rotor's reflected inertia."
+        ) from None
 
 
 def _solve(ab, loads, fits, weighted) -> Identification:
@@ -132,7 +141,7 @@ def _solve(ab, loads, fits, weighted) -> Identification:
         W = np.zeros((len(y), len(y)))
         for m, S in enumerate(blocks):
             floor = 1e-24 * np.eye(2) * max(1.0, np.abs(S).max())
-            W[2 * m:2 * m + 2, 2 * m:2 * m + 2] = np.linalg.inv(S + floor)
+            W[2 * m : 2 * m + 2, 2 * m : 2 * m + 2] = np.linalg.inv(S + floor)
         x = np.linalg.solve(A.T @ W @ A, A.T @ W @ y)
     r = A @ x - y
     chi2 = float(r @ W @ r)

@@ -104,7 +104,7 @@ class ServoParams:
             raise InputError(f"efficiency {self.efficiency} must be in (0, 1].")
 
     @classmethod
-    def from_model(cls, model=None, joint: str = "joint1") -> "ServoParams":
+    def from_model(cls, model=None, joint: str = "joint1") -> ServoParams:
         """The AX-12A defaults of the model's ``<custom>`` block (README "AX-12A numbers").
 
         ``kp = V / (slope * resolution)``: the compliance slope's full voltage ``slope`` ticks
@@ -124,11 +124,18 @@ class ServoParams:
         slope = custom_number(mj, "ax12a_compliance_slope")
         n = model.reductions[JOINTS.index(joint)]
         friction = mj.dof_frictionloss[mj.joint(joint).dofadr[0]] / n
-        return cls(rotor_inertia=ax["rotor_inertia"], rotor_damping=0.0,
-                   torque_constant=ax["torque_constant"], resistance=ax["resistance"],
-                   efficiency=ax["efficiency"], gear_ratio=ax["gear_ratio"],
-                   kp=voltage / (slope * ax["resolution"]), kd=0.0, voltage=voltage,
-                   friction=float(friction))
+        return cls(
+            rotor_inertia=ax["rotor_inertia"],
+            rotor_damping=0.0,
+            torque_constant=ax["torque_constant"],
+            resistance=ax["resistance"],
+            efficiency=ax["efficiency"],
+            gear_ratio=ax["gear_ratio"],
+            kp=voltage / (slope * ax["resolution"]),
+            kd=0.0,
+            voltage=voltage,
+            friction=float(friction),
+        )
 
     def at_joint(self, reduction: float = 1.0) -> JointServo:
         """The coefficients of eq. 7 at a joint behind a belt of ``reduction`` n (1: the horn)."""
@@ -136,15 +143,19 @@ class ServoParams:
             raise InputError(f"reduction {reduction} must be a positive servo/joint ratio.")
         e, K, R, n = self.efficiency, self.torque_constant, self.resistance, reduction
         N = self.gear_ratio * n
-        return JointServo(armature=e * N**2 * self.rotor_inertia,
-                          damping=e * N**2 * (self.rotor_damping + K**2 / R),
-                          kv=e * N * n * K * self.kd / R, kp=e * N * n * K * self.kp / R,
-                          force_limit=e * N * K * self.voltage / R, friction=self.friction * n)
+        return JointServo(
+            armature=e * N**2 * self.rotor_inertia,
+            damping=e * N**2 * (self.rotor_damping + K**2 / R),
+            kv=e * N * n * K * self.kd / R,
+            kp=e * N * n * K * self.kp / R,
+            force_limit=e * N * K * self.voltage / R,
+            friction=self.friction * n,
+        )
 
     def zeta_wn(self, load_inertia: float = 0.0, reduction: float = 1.0):
         """``(zeta, omega_n [rad/s])`` under a load [kg m^2] at the joint (eqs. 8-9)."""
         return self.at_joint(reduction).zeta_wn(load_inertia)
 
-    def replace(self, **changes) -> "ServoParams":
+    def replace(self, **changes) -> ServoParams:
         """A copy with some parameters changed (``dataclasses.replace``)."""
         return dataclasses.replace(self, **changes)

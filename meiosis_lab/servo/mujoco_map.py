@@ -42,15 +42,19 @@ def apply_servos(model, servos, joints=JOINTS):
     """
     model = as_instance("model", model, ArmModel, "an ArmModel (ml.load_model())")
     if isinstance(servos, ServoParams):
-        if isinstance(joints, str) or not isinstance(joints, (list, tuple)) or \
-                not all(isinstance(j, str) for j in joints):
-            raise InputError(f"joints must be a list of joint names from {JOINTS}, got "
-                             f"{joints!r}.")
-        servos = {name: servos for name in joints}
+        if (
+            isinstance(joints, str)
+            or not isinstance(joints, (list, tuple))
+            or not all(isinstance(j, str) for j in joints)
+        ):
+            raise InputError(f"joints must be a list of joint names from {JOINTS}, got {joints!r}.")
+        servos = dict.fromkeys(joints, servos)
     if not isinstance(servos, dict) or not all(
-            isinstance(k, str) and isinstance(v, ServoParams) for k, v in servos.items()):
-        raise InputError(f"servos must be a ServoParams or a dict joint name -> ServoParams, "
-                         f"got {servos!r:.60}.")
+        isinstance(k, str) and isinstance(v, ServoParams) for k, v in servos.items()
+    ):
+        raise InputError(
+            f"servos must be a ServoParams or a dict joint name -> ServoParams, got {servos!r:.60}."
+        )
     unknown = set(servos) - set(JOINTS)
     if unknown:
         raise InputError(f"no joint named {sorted(unknown)}; the arm's joints are {JOINTS}.")

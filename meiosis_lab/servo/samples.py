@@ -12,7 +12,7 @@ from ..errors import InputError
 __all__ = ["DataError", "StepData", "check_samples", "MIN_SAMPLES"]
 
 MIN_SAMPLES = 20  # fewest samples a step response may have: a peak and a settled tail
-MIN_STEP = 1e-9   # [s] shortest time between samples accepted: no recorder samples faster
+MIN_STEP = 1e-9  # [s] shortest time between samples accepted: no recorder samples faster
 
 
 class DataError(InputError):
@@ -38,8 +38,9 @@ class StepData:
     def __post_init__(self):
         check_samples(self.time, self.position, self.goal)
         if np.shape(self.load) != np.shape(self.time):
-            raise DataError(f"load has shape {np.shape(self.load)}, time has "
-                            f"{np.shape(self.time)}: one value a sample.")
+            raise DataError(
+                f"load has shape {np.shape(self.load)}, time has {np.shape(self.time)}: one value a sample."
+            )
 
 
 def check_samples(t, *columns, minimum: int = MIN_SAMPLES, names=("position", "goal", "load")):
@@ -56,10 +57,15 @@ def check_samples(t, *columns, minimum: int = MIN_SAMPLES, names=("position", "g
     if t.ndim != 1:
         raise DataError(f"time must be one column of samples, got shape {t.shape}.")
     if len(t) < minimum:
-        raise DataError(f"too few samples: {len(t)}, at least {minimum} are needed to see a "
-                        f"step response's rise, peak and settling; record longer or faster.")
-    if isinstance(names, str) or not isinstance(names, (tuple, list)) or \
-            not all(isinstance(n, str) for n in names):
+        raise DataError(
+            f"too few samples: {len(t)}, at least {minimum} are needed to see a "
+            f"step response's rise, peak and settling; record longer or faster."
+        )
+    if (
+        isinstance(names, str)
+        or not isinstance(names, (tuple, list))
+        or not all(isinstance(n, str) for n in names)
+    ):
         raise DataError(f"names must be a list of the columns' names (texts), got {names!r:.80}.")
     names = tuple(names) + tuple(f"column {k + 1}" for k in range(len(names), len(columns)))
     arrays = [_column(name, c) for name, c in zip(names, columns)]
@@ -68,16 +74,22 @@ def check_samples(t, *columns, minimum: int = MIN_SAMPLES, names=("position", "g
             raise DataError(f"{name} has shape {a.shape}, time has {t.shape}: one value a sample.")
         bad = np.flatnonzero(~np.isfinite(a))
         if bad.size:
-            raise DataError(f"{name} has NaN or infinite values at samples {bad[:5].tolist()} "
-                            f"(of {len(a)}); drop or re-record them.")
+            raise DataError(
+                f"{name} has NaN or infinite values at samples {bad[:5].tolist()} "
+                f"(of {len(a)}); drop or re-record them."
+            )
     steps = np.diff(t)
     if np.any(steps <= 0):
         k = int(np.flatnonzero(steps <= 0)[0])
-        raise DataError(f"time is not strictly increasing: sample {k + 1} at {t[k + 1]:.6g} s "
-                        f"follows {t[k]:.6g} s; sort the samples and remove duplicates.")
+        raise DataError(
+            f"time is not strictly increasing: sample {k + 1} at {t[k + 1]:.6g} s "
+            f"follows {t[k]:.6g} s; sort the samples and remove duplicates."
+        )
     if np.min(steps) < MIN_STEP:
-        raise DataError(f"samples {np.min(steps):.3g} s apart are closer than {MIN_STEP:g} s, "
-                        f"faster than any recorder: time must be in seconds.")
+        raise DataError(
+            f"samples {np.min(steps):.3g} s apart are closer than {MIN_STEP:g} s, "
+            f"faster than any recorder: time must be in seconds."
+        )
     return (t, *arrays)
 
 

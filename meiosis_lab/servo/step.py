@@ -22,8 +22,7 @@ from ..checks import as_array, as_number
 from ..errors import InputError
 from .samples import DataError, check_samples
 
-__all__ = ["StepMetrics", "step_metrics", "step_response", "zeta_from_overshoot",
-           "overshoot_from_zeta"]
+__all__ = ["StepMetrics", "step_metrics", "step_response", "zeta_from_overshoot", "overshoot_from_zeta"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -52,8 +51,10 @@ def zeta_from_overshoot(percent: float) -> float:
     """Damping ratio of a second-order step with ``percent`` overshoot [%], 0 < % < 100."""
     percent = as_number("percent", percent, "a percent overshoot [%]", 0.0, 100.0, above=True)
     if percent == 100.0:
-        raise InputError("percent must be below 100 %: 100 % overshoot means zeta = 0, an "
-                         "undamped oscillation that never settles; got 100.")
+        raise InputError(
+            "percent must be below 100 %: 100 % overshoot means zeta = 0, an "
+            "undamped oscillation that never settles; got 100."
+        )
     x = math.log(percent / 100.0)
     return -x / math.sqrt(math.pi**2 + x * x)
 
@@ -62,13 +63,13 @@ def overshoot_from_zeta(zeta: float) -> float:
     """Percent overshoot [%] of an underdamped (0 <= zeta < 1) second-order step."""
     zeta = as_number("zeta", zeta, "a damping ratio [-] of an underdamped step", 0.0, 1.0)
     if zeta == 1.0:
-        raise InputError("zeta must be below 1: a critically damped step (zeta = 1) has no "
-                         "overshoot; got 1.")
+        raise InputError("zeta must be below 1: a critically damped step (zeta = 1) has no overshoot; got 1.")
     return 100.0 * math.exp(-math.pi * zeta / math.sqrt(1.0 - zeta * zeta))
 
 
-def step_response(t, zeta: float, wn: float, start: float = 0.0, final: float = 1.0,
-                  t0: float = 0.0) -> np.ndarray:
+def step_response(
+    t, zeta: float, wn: float, start: float = 0.0, final: float = 1.0, t0: float = 0.0
+) -> np.ndarray:
     """The exact step response [rad] of the second-order system at times ``t`` [s].
 
     ``theta = theta_0 + A (1 - e^{-zeta w t}(cos w_d t + zeta / sqrt(1 - zeta^2) sin w_d t))``
@@ -113,7 +114,7 @@ def _peak(t, y, sign):
         last += 1
     if last > top or top == 0 or top == len(z) - 1:
         return 0.5 * (t[top] + t[last]), z[top]
-    (ta, tb, tc), (za, zb, zc) = t[top - 1:top + 2], z[top - 1:top + 2]
+    (ta, tb, tc), (za, zb, zc) = t[top - 1 : top + 2], z[top - 1 : top + 2]
     den = (ta - tb) * (ta - tc) * (tb - tc)
     A = (tc * (zb - za) + tb * (za - zc) + ta * (zc - zb)) / den
     B = (tc**2 * (za - zb) + tb**2 * (zc - za) + ta**2 * (zb - zc)) / den
@@ -146,20 +147,32 @@ def step_metrics(t, position, goal=None, tail: float = 0.1) -> StepMetrics:
     final = float(np.mean(position[-n_tail:]))
     size = final - start
     if abs(size) < 1e-12 or np.ptp(position[-n_tail:]) > 0.1 * abs(size):
-        raise DataError(f"no settled step: the response moves {size:.3g} rad and its last "
-                        f"{n_tail} samples still spread {np.ptp(position[-n_tail:]):.3g} rad; "
-                        f"record until it settles.")
+        raise DataError(
+            f"no settled step: the response moves {size:.3g} rad and its last "
+            f"{n_tail} samples still spread {np.ptp(position[-n_tail:]):.3g} rad; "
+            f"record until it settles."
+        )
     sign = math.copysign(1.0, size)
     tp, zmax = _peak(t[k0:], position[k0:], sign)
     peak = sign * zmax
     overshoot = 100.0 * (peak - final) / size
     if overshoot <= max(0.1, 100.0 * np.ptp(position[-n_tail:]) / abs(size)):
-        raise DataError(f"the response has no overshoot (peak {peak:.4g} rad, final "
-                        f"{final:.4g} rad, {overshoot:.2g} % is within the tail's noise): "
-                        f"zeta >= 1 or too noisy; eq. 8 needs an underdamped step.")
+        raise DataError(
+            f"the response has no overshoot (peak {peak:.4g} rad, final "
+            f"{final:.4g} rad, {overshoot:.2g} % is within the tail's noise): "
+            f"zeta >= 1 or too noisy; eq. 8 needs an underdamped step."
+        )
     zeta = zeta_from_overshoot(overshoot)
     outside = np.flatnonzero(np.abs(position - final) > 0.02 * abs(size))
     settle = t[min(outside[-1] + 1, len(t) - 1)] - t0 if outside.size else 0.0
-    return StepMetrics(overshoot=overshoot, peak_time=tp - t0, settling_time=float(settle),
-                       zeta=zeta, wn=math.pi / ((tp - t0) * math.sqrt(1 - zeta**2)),
-                       start=start, final=final, peak=peak, t0=float(t0))
+    return StepMetrics(
+        overshoot=overshoot,
+        peak_time=tp - t0,
+        settling_time=float(settle),
+        zeta=zeta,
+        wn=math.pi / ((tp - t0) * math.sqrt(1 - zeta**2)),
+        start=start,
+        final=final,
+        peak=peak,
+        t0=float(t0),
+    )

@@ -4,9 +4,9 @@ Every function keeps symbols for the arm's numbers; ``meiosis_lab.kinematics`` s
 MuJoCo model's values and turns the result into cached numeric code.
 """
 
-from .chain import Chain, chain, jacobian, joint_symbols, length_symbols, kinematics_program
-from .inverse import InverseKinematics, inverse_kinematics, ik_program, wrist_matrix
 from . import dynamics as dynamics  # the equations of motion (report 5.5): meiosis_lab.symbolic.dynamics
+from .chain import Chain, chain, jacobian, joint_symbols, kinematics_program, length_symbols
+from .inverse import InverseKinematics, ik_program, inverse_kinematics, wrist_matrix
 
 __all__ = [
     "Chain",

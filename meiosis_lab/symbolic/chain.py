@@ -97,12 +97,17 @@ def length_numbers(numbers) -> dict:
     are among ``lb, l1 .. l5`` and whose values are finite numbers [m] (None: no numbers)."""
     from ..checks import as_choice, as_instance, as_number
 
-    numbers = as_instance("numbers", numbers, dict, "a dict {'lb': 0.05, 'l1': ...} [m], or None",
-                          allow_none=True) or {}
+    numbers = (
+        as_instance("numbers", numbers, dict, "a dict {'lb': 0.05, 'l1': ...} [m], or None", allow_none=True)
+        or {}
+    )
     names = tuple(length_symbols())
-    return {as_choice("a key of numbers", k, names): as_number(f"numbers[{k!r}]", v, "a length [m]",
-                                                               -100.0, 100.0)
-            for k, v in numbers.items()}
+    return {
+        as_choice("a key of numbers", k, names): as_number(
+            f"numbers[{k!r}]", v, "a length [m]", -100.0, 100.0
+        )
+        for k, v in numbers.items()
+    }
 
 
 def kinematics_program(numbers: dict | None = None):
@@ -134,8 +139,12 @@ def kinematics_program(numbers: dict | None = None):
     jac = []
     for a, o in zip(axes, origins):
         jac.append(prog.let_matrix(a.cross(tool - o), "Jv"))
-    outputs = list(tool) + list(frame) + [jv[i] for i in range(3) for jv in jac] + \
-        [a[i] for i in range(3) for a in axes]
+    outputs = (
+        list(tool)
+        + list(frame)
+        + [jv[i] for i in range(3) for jv in jac]
+        + [a[i] for i in range(3) for a in axes]
+    )
     # r1..r6 then T1..T6 (row-major), for drawing the arm and for the workspace analyses
     prog.frame_outputs = [e for point in r for e in point] + [e for T in frames for e in T]
     return prog, outputs

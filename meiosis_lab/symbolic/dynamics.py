@@ -28,10 +28,24 @@ import sympy
 
 from .chain import AXES, LINKS, _elementary, chain, joint_symbols, length_symbols
 
-__all__ = ["velocity_symbols", "body_symbols", "body_jacobians", "body_inertia_matrix",
-           "mass_matrix", "textbook_mass_matrix", "symbol_values", "potential_energy",
-           "gravity_vector", "coriolis_vector", "kinetic_energy", "friction_torques", "mass_matrix_program",
-           "bias_program", "potential_program", "solve_program"]
+__all__ = [
+    "velocity_symbols",
+    "body_symbols",
+    "body_jacobians",
+    "body_inertia_matrix",
+    "mass_matrix",
+    "textbook_mass_matrix",
+    "symbol_values",
+    "potential_energy",
+    "gravity_vector",
+    "coriolis_vector",
+    "kinetic_energy",
+    "friction_torques",
+    "mass_matrix_program",
+    "bias_program",
+    "potential_program",
+    "solve_program",
+]
 
 _INERTIA = ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")
 
@@ -52,11 +66,14 @@ def body_symbols():
     bodies = []
     for i in range(1, 7):
         xx, yy, zz, xy, xz, yz = sympy.symbols([f"{n}{i}" for n in _INERTIA], real=True)
-        bodies.append(dict(
-            m=sympy.Symbol(f"m{i}", positive=True),
-            c=sympy.Matrix(sympy.symbols(f"cx{i} cy{i} cz{i}", real=True)),
-            I=sympy.Matrix([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]]),
-            **{k: sympy.Symbol(f"{k}{i}", nonnegative=True) for k in "abf"}))
+        bodies.append(
+            dict(
+                m=sympy.Symbol(f"m{i}", positive=True),
+                c=sympy.Matrix(sympy.symbols(f"cx{i} cy{i} cz{i}", real=True)),
+                I=sympy.Matrix([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]]),
+                **{k: sympy.Symbol(f"{k}{i}", nonnegative=True) for k in "abf"},
+            )
+        )
     return bodies, sympy.Symbol("g", positive=True)
 
 
@@ -82,9 +99,16 @@ def body_jacobians(c=None):
     out = []
     for T, r in _body_frames(c):
         dT = [T.diff(q) for q in c.q]
-        out.append(sympy.Matrix.hstack(*[sympy.Matrix(
-            [T[:, 2].dot(d[:, 1]), T[:, 0].dot(d[:, 2]), T[:, 1].dot(d[:, 0])] + list(r.diff(q)))
-            for d, q in zip(dT, c.q)]))
+        out.append(
+            sympy.Matrix.hstack(
+                *[
+                    sympy.Matrix(
+                        [T[:, 2].dot(d[:, 1]), T[:, 0].dot(d[:, 2]), T[:, 1].dot(d[:, 0])] + list(r.diff(q))
+                    )
+                    for d, q in zip(dT, c.q)
+                ]
+            )
+        )
     return out
 
 
@@ -130,8 +154,9 @@ def coriolis_vector(c=None, values=None):
     c, qd, d = c or chain(), sympy.Matrix(velocity_symbols()), sympy.zeros(6, 1)
     for body, J, (T, _) in zip(body_symbols()[0], body_jacobians(c), _body_frames(c)):
         Jdot = sum((J.diff(q) * v for q, v in zip(c.q, qd)), sympy.zeros(6, 6))
-        J, Jdot, T, M, h, Jo, v = _at(values, J, Jdot, T, body_inertia_matrix(body, T),
-                                      *_origin_inertia(body)[1:], qd)
+        J, Jdot, T, M, h, Jo, v = _at(
+            values, J, Jdot, T, body_inertia_matrix(body, T), *_origin_inertia(body)[1:], qd
+        )
         w = J[:3, :] * v
         d += J.T * (M * Jdot * v + sympy.Matrix.vstack(w.cross(Jo * w), T * w.cross(w.cross(h))))
     return d
@@ -141,8 +166,7 @@ def potential_energy(c=None):
     """``U = Σ_B [0 0 g] (m_B r_B + T_B Γ_B)`` [J] (report, the equation after 3)."""
     c = c or chain()
     bodies, g = body_symbols()
-    return sum(g * (b["m"] * r[2] + (T * b["m"] * b["c"])[2])
-               for b, (T, r) in zip(bodies, _body_frames(c)))
+    return sum(g * (b["m"] * r[2] + (T * b["m"] * b["c"])[2]) for b, (T, r) in zip(bodies, _body_frames(c)))
 
 
 def gravity_vector(c=None):
@@ -161,8 +185,10 @@ def friction_torques():
     """Eq. 1's viscous ``B γ̇`` and Coulomb ``C sgn(γ̇)`` [N m], B = diag(b), C = diag(f)."""
     bodies, _ = body_symbols()
     qd = velocity_symbols()
-    return (sympy.Matrix([b["b"] * v for b, v in zip(bodies, qd)]),
-            sympy.Matrix([b["f"] * sympy.sign(v) for b, v in zip(bodies, qd)]))
+    return (
+        sympy.Matrix([b["b"] * v for b, v in zip(bodies, qd)]),
+        sympy.Matrix([b["f"] * sympy.sign(v) for b, v in zip(bodies, qd)]),
+    )
 
 
 def symbol_values(numbers, q=None, qd=None):
@@ -186,10 +212,14 @@ def _setup(numbers, inputs):
     (bodies, g), lengths, q = body_symbols(), length_symbols(), joint_symbols()
     values = symbol_values(numbers)
     prog = Program(inputs)
-    R = [_elementary(AXES[k], prog.let(sympy.cos(q[k]), f"c{k + 1}"),
-                     prog.let(sympy.sin(q[k]), f"s{k + 1}")) for k in range(6)]
-    p = [sympy.Matrix([lengths[e] if isinstance(e, str) else e for e in LINKS[k]]).xreplace(values)
-         for k in range(5)] + [sympy.zeros(3, 1)]
+    R = [
+        _elementary(AXES[k], prog.let(sympy.cos(q[k]), f"c{k + 1}"), prog.let(sympy.sin(q[k]), f"s{k + 1}"))
+        for k in range(6)
+    ]
+    p = [
+        sympy.Matrix([lengths[e] if isinstance(e, str) else e for e in LINKS[k]]).xreplace(values)
+        for k in range(5)
+    ] + [sympy.zeros(3, 1)]
     inertia = [tuple(x.xreplace(values) for x in _origin_inertia(b)) for b in bodies]
     extra = [tuple(b[k].xreplace(values) for k in "abf") for b in bodies]
     return prog, R, p, inertia, extra, g.xreplace(values)
@@ -207,17 +237,20 @@ def _crba(prog, R, p, inertia, armature):
     comp: list = [None] * 5 + [inertia[5]]  # (m, h, J) of the composite from link i on
     for i in range(4, -1, -1):
         (mc, hc, Jc), (mi, hi, Ji), Rn, pn = comp[i + 1], inertia[i], R[i + 1], p[i + 1]
-        hr = prog.let_matrix(Rn * hc, "h")                     # child's composite, rotated
+        hr = prog.let_matrix(Rn * hc, "h")  # child's composite, rotated
         Jr = _let_sym(prog, prog.let_matrix(Rn * Jc, "RJ") * Rn.T, "J")
-        Sp, Sh = _skew(pn), _skew(hr)                          # ... and moved to this origin
-        comp[i] = (mi + mc, prog.let_matrix(hi + hr + mc * pn, "hc"),
-                   _let_sym(prog, Ji + Jr - Sp * Sh - Sh * Sp - mc * Sp * Sp, "Jc"))
+        Sp, Sh = _skew(pn), _skew(hr)  # ... and moved to this origin
+        comp[i] = (
+            mi + mc,
+            prog.let_matrix(hi + hr + mc * pn, "hc"),
+            _let_sym(prog, Ji + Jr - Sp * Sh - Sh * Sp - mc * Sp * Sp, "Jc"),
+        )
     H = [[0] * 6 for _ in range(6)]
     for i in range(6):
-        m, h, J = comp[i]
-        n, f = J[:, AXES[i]], e[i].cross(h)           # F = J^c_i s_i, s_i = [e_i; 0]
+        _m, h, J = comp[i]
+        n, f = J[:, AXES[i]], e[i].cross(h)  # F = J^c_i s_i, s_i = [e_i; 0]
         H[i][i] = n[AXES[i]] + armature[i]
-        for j in range(i - 1, -1, -1):                 # carry F to frame j
+        for j in range(i - 1, -1, -1):  # carry F to frame j
             f = R[j + 1] * f
             n = R[j + 1] * n + p[j + 1].cross(f)
             if j:
@@ -235,12 +268,19 @@ def _rnea(prog, R, p, inertia, qd, g):
         Rt = R[i].T
         acc = prog.let_matrix(Rt * (acc + wd.cross(p[i]) + w.cross(w.cross(p[i]))), "acc")
         wp = Rt * w
-        w, wd = prog.let_matrix(wp + e[i] * qd[i], "w"), prog.let_matrix(Rt * wd + wp.cross(e[i] * qd[i]), "wd")
+        w, wd = (
+            prog.let_matrix(wp + e[i] * qd[i], "w"),
+            prog.let_matrix(Rt * wd + wp.cross(e[i] * qd[i]), "wd"),
+        )
         m, h, J = inertia[i]
         Jw = prog.let_matrix(J * w, "Jw")
         # eq. 3 per body: [J ω̇ + Γ × a + ω × J ω ; m a + ω̇ × Γ + ω × (ω × Γ)]
-        wrench.append((prog.let_matrix(J * wd + h.cross(acc) + w.cross(Jw), "n"),
-                       prog.let_matrix(m * acc + wd.cross(h) + w.cross(w.cross(h)), "f")))
+        wrench.append(
+            (
+                prog.let_matrix(J * wd + h.cross(acc) + w.cross(Jw), "n"),
+                prog.let_matrix(m * acc + wd.cross(h) + w.cross(w.cross(h)), "f"),
+            )
+        )
     tau = [0] * 6
     n, f = wrench[5]
     for i in range(5, -1, -1):

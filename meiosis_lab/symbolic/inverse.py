@@ -78,8 +78,14 @@ def inverse_kinematics() -> InverseKinematics:
     lengths = length_symbols()
     centre = sympy.Matrix(p) - lengths["l5"] * R[:, 1]
     T3 = rotz(q_sym[0]) * rotx(q_sym[1] + q_sym[2])
-    return InverseKinematics(wrist_centre=centre, q=q, D=outputs[6].xreplace(values),
-                             T3tR=T3.T * R, W=wrist_matrix(), branches=tuple(prog.branches))
+    return InverseKinematics(
+        wrist_centre=centre,
+        q=q,
+        D=outputs[6].xreplace(values),
+        T3tR=T3.T * R,
+        W=wrist_matrix(),
+        branches=tuple(prog.branches),
+    )
 
 
 def ik_program(numbers: dict | None = None, limits=None, tol: float = 1e-9):
@@ -91,9 +97,8 @@ def ik_program(numbers: dict | None = None, limits=None, tol: float = 1e-9):
     ``[lower - tol, lower - tol + 2 pi)`` and a seventh output ``ok`` says the branch exists
     (|D| <= 1 + tol) and lies inside every limit (to ``tol`` rad).
     """
-    from ..codegen import Program
-
     from ..checks import as_array, as_number
+    from ..codegen import Program
     from .chain import length_numbers
 
     lengths = length_symbols()
@@ -143,20 +148,30 @@ def ik_program(numbers: dict | None = None, limits=None, tol: float = 1e-9):
         prog.guard(sympy.And(reach, *[w <= hi for w, hi in checked]))
     c1, sn1 = prog.let(sympy.cos(q1), "c1"), prog.let(sympy.sin(q1), "sn1")
     c23, s23 = prog.let(sympy.cos(q2 + q3), "c23"), prog.let(sympy.sin(q2 + q3), "s23")
-    A = prog.let_matrix(_rz(c1, sn1).T * R, "A")          # Rz(q1)^T R
-    W = _rx(c23, s23).T * A                                # Rx(q23)^T Rz(q1)^T R = T3^T R
-    W = {(i, j): prog.let(W[i, j], f"W{i}{j}") for (i, j) in
-         [(0, 0), (0, 1), (0, 2), (1, 1), (2, 0), (2, 1), (2, 2)]}
-    h5 = prog.let(sympy.sqrt(W[0, 1]**2 + W[2, 1]**2), "h5")
+    A = prog.let_matrix(_rz(c1, sn1).T * R, "A")  # Rz(q1)^T R
+    W = _rx(c23, s23).T * A  # Rx(q23)^T Rz(q1)^T R = T3^T R
+    W = {
+        (i, j): prog.let(W[i, j], f"W{i}{j}")
+        for (i, j) in [(0, 0), (0, 1), (0, 2), (1, 1), (2, 0), (2, 1), (2, 2)]
+    }
+    h5 = prog.let(sympy.sqrt(W[0, 1] ** 2 + W[2, 1] ** 2), "h5")
     # cos q4 = sigma5 W21 / h5 and sin q4 = sigma5 W01 / h5; the positive 1/h5 cancels in atan2.
     # At the wrist singularity (h5 = 0 exactly) q4 is free: take q4 = 0, so Ry(q6) row 0 = W row 0.
     regular = h5 > 0
     joint(sympy.Piecewise((sympy.atan2(s5 * W[0, 1], s5 * W[2, 1]), regular), (0, True)), "q4")
     joint(sympy.atan2(s5 * h5, W[1, 1]), "q5")
-    joint(sympy.Piecewise(
-        (sympy.atan2(s5 * (W[2, 1] * W[0, 2] - W[0, 1] * W[2, 2]),
-                     s5 * (W[2, 1] * W[0, 0] - W[0, 1] * W[2, 0])), regular),
-        (sympy.atan2(W[0, 2], W[0, 0]), True)), "q6")
+    joint(
+        sympy.Piecewise(
+            (
+                sympy.atan2(
+                    s5 * (W[2, 1] * W[0, 2] - W[0, 1] * W[2, 2]), s5 * (W[2, 1] * W[0, 0] - W[0, 1] * W[2, 0])
+                ),
+                regular,
+            ),
+            (sympy.atan2(W[0, 2], W[0, 0]), True),
+        ),
+        "q6",
+    )
     if limits is None:
         return prog, q + [D]
     within = sympy.And(reach, *[w <= hi for w, hi in checked])

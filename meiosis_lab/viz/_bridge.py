@@ -59,12 +59,17 @@ class LoopbackApp(tornado.web.Application):
 
 class LoopbackBridge(zmqserver.ZMQWebSocketBridge):
     def make_app(self):
-        return LoopbackApp([
-            (r"/static/(.*)", zmqserver.StaticFileHandlerNoCache,
-             {"path": zmqserver.VIEWER_ROOT, "default_filename": zmqserver.VIEWER_HTML}),
-            (r"/viewer/?", PageHandler),
-            (r"/", zmqserver.WebSocketHandler, {"bridge": self}),
-        ])
+        return LoopbackApp(
+            [
+                (
+                    r"/static/(.*)",
+                    zmqserver.StaticFileHandlerNoCache,
+                    {"path": zmqserver.VIEWER_ROOT, "default_filename": zmqserver.VIEWER_HTML},
+                ),
+                (r"/viewer/?", PageHandler),
+                (r"/", zmqserver.WebSocketHandler, {"bridge": self}),
+            ]
+        )
 
     def setup_zmq(self, url):
         socket, stream, _ = super().setup_zmq(url)

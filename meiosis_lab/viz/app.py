@@ -73,8 +73,7 @@ def app_notebook(folder) -> pathlib.Path:
     import nbformat
 
     nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(c) for c in _CELLS])
-    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3",
-                                 "language": "python"}
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
     path = pathlib.Path(folder) / "meiosis_teach_pendant.ipynb"
     nbformat.write(nb, path)
     return path
@@ -84,12 +83,20 @@ def add_arguments(parser) -> None:
     arm = parser.add_mutually_exclusive_group()
     arm.add_argument("--port", help="the arm's serial port, e.g. /dev/ttyUSB0")
     arm.add_argument("--emulated", action="store_true", help="drive the emulated servo bus")
-    parser.add_argument("--http-port", type=int, default=DEFAULT_PORT,
-                        help=f"the web page's port on {HOST} (default {DEFAULT_PORT})")
+    parser.add_argument(
+        "--http-port",
+        type=int,
+        default=DEFAULT_PORT,
+        help=f"the web page's port on {HOST} (default {DEFAULT_PORT})",
+    )
     parser.add_argument("--no-browser", action="store_true", help="do not open a browser")
-    parser.add_argument("--cull-after", type=int, default=CULL_AFTER, metavar="SECONDS",
-                        help="shut down a pendant whose page is gone after this many idle "
-                             f"seconds (default {CULL_AFTER})")
+    parser.add_argument(
+        "--cull-after",
+        type=int,
+        default=CULL_AFTER,
+        metavar="SECONDS",
+        help=f"shut down a pendant whose page is gone after this many idle seconds (default {CULL_AFTER})",
+    )
 
 
 def cull_interval(cull_after: int) -> int:
@@ -99,11 +106,20 @@ def cull_interval(cull_after: int) -> int:
 
 def command(args, notebook) -> list[str]:
     """The Voilà command line for ``args``, bound to 127.0.0.1."""
-    line = [sys.executable, "-m", "voila", str(notebook), f"--Voila.ip={HOST}",
-            f"--port={args.http_port}", "--Voila.port_retries=0", "--show_tracebacks=True",
-            f"--MappingKernelManager.cull_idle_timeout={args.cull_after}",
-            f"--MappingKernelManager.cull_interval={cull_interval(args.cull_after)}",
-            "--MappingKernelManager.cull_connected=False", "--MappingKernelManager.cull_busy=False"]
+    line = [
+        sys.executable,
+        "-m",
+        "voila",
+        str(notebook),
+        f"--Voila.ip={HOST}",
+        f"--port={args.http_port}",
+        "--Voila.port_retries=0",
+        "--show_tracebacks=True",
+        f"--MappingKernelManager.cull_idle_timeout={args.cull_after}",
+        f"--MappingKernelManager.cull_interval={cull_interval(args.cull_after)}",
+        "--MappingKernelManager.cull_connected=False",
+        "--MappingKernelManager.cull_busy=False",
+    ]
     if args.no_browser:
         line.append("--no-browser")
     return line
@@ -122,8 +138,9 @@ def run(args) -> int:
     env.setdefault("MUJOCO_GL", "egl")
     with tempfile.TemporaryDirectory(prefix="meiosis-teach-") as folder:
         notebook = app_notebook(folder)
-        print(f"meiosis-lab teach: the pendant at http://{HOST}:{args.http_port}/ "
-              f"(Ctrl+C stops it)", flush=True)
+        print(
+            f"meiosis-lab teach: the pendant at http://{HOST}:{args.http_port}/ (Ctrl+C stops it)", flush=True
+        )
         return _serve(command(args, notebook), env, folder)
 
 

@@ -38,8 +38,7 @@ def _axes(direction):
     return back, right, np.cross(right, -back)
 
 
-def fit(points, direction=DIRECTION, fov: float = FOV, aspect: float = ASPECT,
-        fill: float = FILL):
+def fit(points, direction=DIRECTION, fov: float = FOV, aspect: float = ASPECT, fill: float = FILL):
     """The camera position and the point it looks at [m] that frame ``points`` (n, 3) [m].
 
     Args:
@@ -68,8 +67,7 @@ def fit(points, direction=DIRECTION, fov: float = FOV, aspect: float = ASPECT,
         x, y = across / (d - depth), height / (d - depth)  # where each point lands [tan]
         target = target + d * (right * (x.max() + x.min()) / 2 + up * (y.max() + y.min()) / 2)
     rel = pts - target
-    d = max(np.max(np.abs(rel @ right) / tan_x + rel @ back),
-            np.max(np.abs(rel @ up) / tan_y + rel @ back))
+    d = max(np.max(np.abs(rel @ right) / tan_x + rel @ back), np.max(np.abs(rel @ up) / tan_y + rel @ back))
     return target + d * back, target
 
 

@@ -52,8 +52,7 @@ class Shown:
     def is_echo(self, value: float) -> bool:
         """``value`` is the browser's rounding of something shown before: not a person's move."""
         since = time.monotonic() - self.window
-        return any(abs(float(value) - v) <= self.half for v, t in zip(self.values, self.times)
-                   if t >= since)
+        return any(abs(float(value) - v) <= self.half for v, t in zip(self.values, self.times) if t >= since)
 
     def sent(self, value: float) -> None:
         """The browser sent ``value`` as a person's move: it is in step from here on."""

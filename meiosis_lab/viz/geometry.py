@@ -12,8 +12,15 @@ import dataclasses
 
 import numpy as np
 
-__all__ = ["GeomShape", "points_material", "body_shapes", "capsule_mesh", "floor_grid",
-           "meshcat_object", "VISIBLE_GROUPS"]
+__all__ = [
+    "GeomShape",
+    "points_material",
+    "body_shapes",
+    "capsule_mesh",
+    "floor_grid",
+    "meshcat_object",
+    "VISIBLE_GROUPS",
+]
 
 VISIBLE_GROUPS = (0, 1, 2)  # MuJoCo's default visible geom groups; collision geoms sit in 3
 _PLANE_HALF = 1.0  # [m] half size drawn for an infinite plane
@@ -52,8 +59,14 @@ def capsule_mesh(radius: float, half_length: float, n: int = 24, rings: int = 8)
     phis = np.concatenate([np.linspace(-np.pi / 2, 0, rings + 1), np.linspace(0, np.pi / 2, rings + 1)])
     offsets = np.r_[np.full(rings + 1, -half_length), np.full(rings + 1, half_length)]
     theta = np.linspace(0, 2 * np.pi, n, endpoint=False)
-    rings_xyz = [np.c_[radius * np.cos(phi) * np.cos(theta), radius * np.cos(phi) * np.sin(theta),
-                       np.full(n, radius * np.sin(phi) + dz)] for phi, dz in zip(phis, offsets)]
+    rings_xyz = [
+        np.c_[
+            radius * np.cos(phi) * np.cos(theta),
+            radius * np.cos(phi) * np.sin(theta),
+            np.full(n, radius * np.sin(phi) + dz),
+        ]
+        for phi, dz in zip(phis, offsets)
+    ]
     verts = np.vstack(rings_xyz)
     faces = []
     for r in range(len(phis) - 1):
@@ -86,7 +99,7 @@ def _geometry(model, g):
         m = model.geom_dataid[g]
         v0, nv = model.mesh_vertadr[m], model.mesh_vertnum[m]
         f0, nf = model.mesh_faceadr[m], model.mesh_facenum[m]
-        mesh = mg.TriangularMeshGeometry(model.mesh_vert[v0:v0 + nv], model.mesh_face[f0:f0 + nf])
+        mesh = mg.TriangularMeshGeometry(model.mesh_vert[v0 : v0 + nv], model.mesh_face[f0 : f0 + nf])
         return mesh, np.eye(4)
     return None, None  # height fields and SDFs are not drawn
 
@@ -102,7 +115,7 @@ def _rgba(model, g) -> np.ndarray:
     tex = texid[1] if texid.size > 1 else texid[0]  # mjTEXROLE_RGB in MuJoCo >= 3.2
     if tex >= 0:
         n, adr = model.tex_nchannel[tex], model.tex_adr[tex]
-        texels = model.tex_data[adr:adr + model.tex_height[tex] * model.tex_width[tex] * n]
+        texels = model.tex_data[adr : adr + model.tex_height[tex] * model.tex_width[tex] * n]
         rgba[:3] *= texels.reshape(-1, n)[:, :3].mean(axis=0) / 255.0
     return rgba
 
@@ -140,7 +153,7 @@ def body_shapes(model, groups=VISIBLE_GROUPS) -> dict:
     return shapes
 
 
-def floor_grid(half: float = 0.6, step: float = 0.1, color: int = 0x8090a0):
+def floor_grid(half: float = 0.6, step: float = 0.1, color: int = 0x8090A0):
     """A grid of lines on the floor, z = 0, ``half`` [m] each way from the base, every ``step``
     [m]: meshcat ``LineSegments``."""
     import meshcat.geometry as mg

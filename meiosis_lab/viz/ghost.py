@@ -24,7 +24,7 @@ def draw_ghost(vis, shapes: dict, paths: dict, moving) -> None:
     """
     import meshcat.geometry as mg
 
-    material = mg.MeshPhongMaterial(color=0xffffff, opacity=OPACITY, transparent=True)
+    material = mg.MeshPhongMaterial(color=0xFFFFFF, opacity=OPACITY, transparent=True)
     for b in moving:
         for shape in shapes[b]:
             node = vis[ghost_path(paths[b]) + "/" + shape.name]
@@ -35,4 +35,4 @@ def draw_ghost(vis, shapes: dict, paths: dict, moving) -> None:
 
 def ghost_path(body_path: str) -> str:
     """The ghost's node for a body's path ``meiosis/bodies/<name>``."""
-    return GHOST + body_path[len("meiosis"):]
+    return GHOST + body_path[len("meiosis") :]

@@ -18,7 +18,7 @@ from . import inputs
 
 __all__ = ["INK", "INK_LIFT", "InkDrawing", "pieces"]
 
-INK = 0x1a2a80  # dry-erase blue
+INK = 0x1A2A80  # dry-erase blue
 INK_LIFT = 3e-4  # [m] ink drawn this far above the paper, so it is not hidden in it
 LIFT_GAPS = 3.0  # a pause of more than this many of the ink's usual time steps lifts the pen
 
@@ -43,8 +43,9 @@ def pieces(points, times, fps: float, gap: float | None = None) -> list:
     xyz = _points(points, "the ink")
     t = np.asarray(times, dtype=float)
     if t.shape != (len(xyz),) or not np.isfinite(t).all() or np.any(np.diff(t) < 0):
-        raise InputError(f"ink times must be finite, not decreasing, shape ({len(xyz)},) in "
-                         f"seconds; got shape {t.shape}.")
+        raise InputError(
+            f"ink times must be finite, not decreasing, shape ({len(xyz)},) in seconds; got shape {t.shape}."
+        )
     frames = np.round(t * fps).astype(int)
     if gap is None:
         gap = LIFT_GAPS * np.median(np.diff(t)) if len(t) > 1 else 0.0
@@ -55,7 +56,7 @@ def pieces(points, times, fps: float, gap: float | None = None) -> list:
         ends = np.flatnonzero(np.diff(frames[stroke])) + 1  # first sample of each new frame
         start = 0
         for stop in [*ends, len(stroke)]:
-            piece = stroke[max(start - 1, 0):stop]
+            piece = stroke[max(start - 1, 0) : stop]
             if len(piece) >= 2:
                 out.append((int(frames[stroke[stop - 1]]), xyz[piece]))
             start = stop
@@ -73,7 +74,8 @@ class InkDrawing:
         path = f"ink/stroke{self._ink}"
         self._ink += 1
         self._node(path).set_object(
-            mg.Line(mg.PointsGeometry(xyz.T.astype(np.float32)), mg.LineBasicMaterial(color=color)))
+            mg.Line(mg.PointsGeometry(xyz.T.astype(np.float32)), mg.LineBasicMaterial(color=color))
+        )
         return path
 
     def ink_from(self, q, surface=None, touch: float = 0.001, color: int = INK) -> list:

@@ -11,8 +11,20 @@ import numpy as np
 from ..checks import as_array, as_integer, as_text
 from ..errors import InputError
 
-__all__ = ["points", "name", "color", "position", "rotation", "rgb", "height", "LARGEST_SCENE", "viewer_args",
-           "animation", "length", "ink_args"]
+__all__ = [
+    "points",
+    "name",
+    "color",
+    "position",
+    "rotation",
+    "rgb",
+    "height",
+    "LARGEST_SCENE",
+    "viewer_args",
+    "animation",
+    "length",
+    "ink_args",
+]
 
 LARGEST_SCENE = 100.0  # [m] a point farther than this from the base is a slip (mm for m?)
 
@@ -56,11 +68,11 @@ def rgb(value, n: int) -> np.ndarray:
     """Colours in 0..1 for ``n`` points: one RGB triple, or one per point (n, 3)."""
     value = as_array("color", value, None, "RGB colours in 0..1")
     if value.shape not in ((3,), (n, 3)):
-        raise InputError(f"color must be one RGB triple or one per point ({n}, 3), got shape "
-                         f"{value.shape}.")
+        raise InputError(f"color must be one RGB triple or one per point ({n}, 3), got shape {value.shape}.")
     if not (0 <= value.min() and value.max() <= 1):
-        raise InputError(f"color must be RGB values in 0..1, got values from {value.min():g} "
-                         f"to {value.max():g}.")
+        raise InputError(
+            f"color must be RGB values in 0..1, got values from {value.min():g} to {value.max():g}."
+        )
     return np.broadcast_to(value, (n, 3))
 
 
@@ -77,8 +89,10 @@ def viewer_args(model, zmq_url, groups) -> tuple:
     as_instance("model", model, ArmModel, "an ArmModel (ml.load_model(...)), or None", True)
     if zmq_url is not None:
         as_text("zmq_url", zmq_url, "a meshcat server's address 'tcp://127.0.0.1:<port>'")
-    return tuple(as_integer("groups", g, "a MuJoCo geom group", 0, 5) for g in
-                 np.atleast_1d(as_array("groups", groups, None, "geom groups")).tolist())
+    return tuple(
+        as_integer("groups", g, "a MuJoCo geom group", 0, 5)
+        for g in np.atleast_1d(as_array("groups", groups, None, "geom groups")).tolist()
+    )
 
 
 def animation(n: int, times, widths, fps, repetitions, play) -> tuple:
@@ -92,8 +106,9 @@ def animation(n: int, times, widths, fps, repetitions, play) -> tuple:
     if times is not None:
         times = as_array("times", times, (n,), "sample times [s], increasing", largest=1e6)
         if np.any(np.diff(times) <= 0) or np.any(times < 0):
-            raise InputError(f"times must be increasing with shape ({n},) in seconds, from 0 "
-                             f"on; got {times.tolist()[:6]}.")
+            raise InputError(
+                f"times must be increasing with shape ({n},) in seconds, from 0 on; got {times.tolist()[:6]}."
+            )
     if widths is not None:
         widths = as_array("widths", widths, (n,), "finger gaps [m], one per sample")
     return times, widths, fps, repetitions, play

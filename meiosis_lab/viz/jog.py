@@ -40,7 +40,8 @@ def jog_joint(q, joint: int, step: float, limits) -> np.ndarray:
     if not lo - 1e-9 <= out[joint] <= hi + 1e-9:
         raise JointLimitError(
             f"q{joint + 1} would go to {np.degrees(out[joint]):.1f}°, outside its limits "
-            f"[{np.degrees(lo):.1f}, {np.degrees(hi):.1f}]° (report 4.3.6.a); jog the other way.")
+            f"[{np.degrees(lo):.1f}, {np.degrees(hi):.1f}]° (report 4.3.6.a); jog the other way."
+        )
     return out
 
 

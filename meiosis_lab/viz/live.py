@@ -10,6 +10,7 @@ at the limit and the pendant says so). Replays run as one ``Arm.follow`` job.
 
 from __future__ import annotations
 
+import itertools
 import time
 import weakref
 
@@ -53,8 +54,7 @@ class LiveArm:
         """Switch the live arm's torque on (holding where it is) or off (limp, moved by hand)."""
         on = as_flag("on", on)
         if self.arm is None or not hasattr(self.arm, "torque_off"):
-            self._say("this arm has no torque switch (the simulated arm always holds its goal).",
-                      error=True)
+            self._say("this arm has no torque switch (the simulated arm always holds its goal).", error=True)
             with self._quiet():
                 self.torque.value = True
             return
@@ -66,8 +66,7 @@ class LiveArm:
         on = as_flag("on", on)
         if on:
             if self.arm is None or not hasattr(self.arm, "torque_off"):
-                self._say("teaching by hand needs an arm with a torque switch (RealArm).",
-                          error=True)
+                self._say("teaching by hand needs an arm with a torque switch (RealArm).", error=True)
                 return
             self.waypoints = Waypoints()
             self._render_waypoints()
@@ -79,9 +78,11 @@ class LiveArm:
             self._render_waypoints()
             if recording is not None and recording[2]:
                 past = np.degrees(recording[3])
-                self._say(f"{recording[2]} recorded poses were up to {past:.2f}° past a joint "
-                          "limit (the hand pushed the arm beyond it): they are recorded at the "
-                          "limit, so the replay stays inside it.")
+                self._say(
+                    f"{recording[2]} recorded poses were up to {past:.2f}° past a joint "
+                    "limit (the hand pushed the arm beyond it): they are recorded at the "
+                    "limit, so the replay stays inside it."
+                )
 
     def _on_arm(self, measured, commanded, error) -> None:
         """After a worker tick: draw the measured arm and the ghost (only the worker draws a
@@ -152,9 +153,16 @@ class LiveArm:
             observers.append(show)
             self.arm.realtime = True
         try:
-            cuts = [0] + [k for k in range(1, len(q)) if self.waypoints[grips[k]].gripper
-                          != self.waypoints[grips[k - 1]].gripper] + [len(q)]
-            for a, b in zip(cuts[:-1], cuts[1:]):
+            cuts = (
+                [0]
+                + [
+                    k
+                    for k in range(1, len(q))
+                    if self.waypoints[grips[k]].gripper != self.waypoints[grips[k - 1]].gripper
+                ]
+                + [len(q)]
+            )
+            for a, b in itertools.pairwise(cuts):
                 if a:
                     self.arm.grip(self.waypoints[grips[a]].gripper)
                 self.arm.follow(t[a:b] - t[a], q[a:b])

@@ -40,26 +40,46 @@ def build(model, q_deg, width_mm, iframe: str, live: bool, page_url: str):
     lo, hi = np.degrees(model.limits).T
     g0, g1 = sorted(np.asarray(model.gripper_width_range) * 1e3)
     ns = types.SimpleNamespace()
-    ns.joints = [w.FloatSlider(value=float(v), min=float(a), max=float(b), step=JOINT_STEP,
-                               description=f"q{k + 1} (°)", readout_format=".1f",
-                               continuous_update=True)
-                 for k, (v, a, b) in enumerate(zip(q_deg, lo, hi))]
-    ns.gripper = w.FloatSlider(value=float(np.clip(width_mm, g0, g1)), min=g0, max=g1,
-                               step=GRIP_STEP, description="grip (mm)", readout_format=".1f")
-    ns.pose = [w.FloatText(description=name, step=1.0, layout=w.Layout(width="170px"))
-               for name in POSE_FIELDS]
+    ns.joints = [
+        w.FloatSlider(
+            value=float(v),
+            min=float(a),
+            max=float(b),
+            step=JOINT_STEP,
+            description=f"q{k + 1} (°)",
+            readout_format=".1f",
+            continuous_update=True,
+        )
+        for k, (v, a, b) in enumerate(zip(q_deg, lo, hi))
+    ]
+    ns.gripper = w.FloatSlider(
+        value=float(np.clip(width_mm, g0, g1)),
+        min=g0,
+        max=g1,
+        step=GRIP_STEP,
+        description="grip (mm)",
+        readout_format=".1f",
+    )
+    ns.pose = [
+        w.FloatText(description=name, step=1.0, layout=w.Layout(width="170px")) for name in POSE_FIELDS
+    ]
     ns.preset = w.Dropdown(options=PRESETS, value=PRESETS[0], layout=w.Layout(width="170px"))
-    ns.jog_mode = w.ToggleButtons(options=("joints", "base", "tool"), value="joints",
-                                  tooltips=("jog one joint", "jog the tool along the table's axes",
-                                            "jog the tool along its own axes"),
-                                  style={"button_width": "60px"})
-    ns.jog_step = w.Dropdown(options=STEPS, value=5.0, description="step",
-                             layout=w.Layout(width="150px"))
+    ns.jog_mode = w.ToggleButtons(
+        options=("joints", "base", "tool"),
+        value="joints",
+        tooltips=("jog one joint", "jog the tool along the table's axes", "jog the tool along its own axes"),
+        style={"button_width": "60px"},
+    )
+    ns.jog_step = w.Dropdown(options=STEPS, value=5.0, description="step", layout=w.Layout(width="150px"))
     ns.jog_minus = [w.Button(description="−", layout=w.Layout(width="36px")) for _ in range(6)]
     ns.jog_plus = [w.Button(description="+", layout=w.Layout(width="36px")) for _ in range(6)]
     ns.jog_labels = [w.Label(layout=w.Layout(width="110px")) for _ in range(6)]
-    ns.keys = w.Text(placeholder="click here, then jog with keys",
-                     description="keys", continuous_update=True, layout=w.Layout(width="260px"))
+    ns.keys = w.Text(
+        placeholder="click here, then jog with keys",
+        description="keys",
+        continuous_update=True,
+        layout=w.Layout(width="260px"),
+    )
     ns.home = w.Button(description="home", icon="home")
     ns.stop = w.Button(description="stop", icon="stop", button_style="danger")
     ns.torque = w.ToggleButton(value=True, description="torque on", icon="bolt")
@@ -72,9 +92,12 @@ def build(model, q_deg, width_mm, iframe: str, live: bool, page_url: str):
     ns.save = w.Button(description="save", icon="save")
     ns.load = w.Button(description="load", icon="folder-open")
     ns.replay = w.Button(description="replay", icon="play", button_style="success")
-    ns.record = w.ToggleButton(value=False, description="teach by hand", icon="hand-paper-o",
-                               tooltip="torque off, move the arm by hand, poses recorded at a "
-                                       "fixed rate; press again to stop")
+    ns.record = w.ToggleButton(
+        value=False,
+        description="teach by hand",
+        icon="hand-paper-o",
+        tooltip="torque off, move the arm by hand, poses recorded at a fixed rate; press again to stop",
+    )
     ns.readout, ns.status = w.HTML(), w.HTML()
     ns.heartbeat = w.HTML(heartbeat_html(page_url))
     rows = [w.HBox([m, label, p]) for m, label, p in zip(ns.jog_minus, ns.jog_labels, ns.jog_plus)]
@@ -82,13 +105,18 @@ def build(model, q_deg, width_mm, iframe: str, live: bool, page_url: str):
     pose = w.VBox([w.HTML("<b>pose vector</b>"), *ns.pose, ns.preset])
     live_row = [ns.torque, ns.stop] if live else []
     edit = w.VBox([ns.add, ns.delete, ns.up, ns.down])
-    files = w.VBox([ns.file, w.HBox([ns.save, ns.load]), w.HBox([ns.replay] + ([ns.record] if live
-                                                                                 else []))])
-    ns.widget = w.VBox([w.HTML(iframe),
-                        w.HBox([w.VBox(ns.joints + [ns.gripper]), pose, jog]),
-                        w.HBox([ns.home, *live_row]),
-                        w.HBox([w.VBox([w.HTML("<b>waypoints</b>"), ns.waypoints]), edit, files]),
-                        ns.readout, ns.status, ns.heartbeat])
+    files = w.VBox([ns.file, w.HBox([ns.save, ns.load]), w.HBox([ns.replay] + ([ns.record] if live else []))])
+    ns.widget = w.VBox(
+        [
+            w.HTML(iframe),
+            w.HBox([w.VBox(ns.joints + [ns.gripper]), pose, jog]),
+            w.HBox([ns.home, *live_row]),
+            w.HBox([w.VBox([w.HTML("<b>waypoints</b>"), ns.waypoints]), edit, files]),
+            ns.readout,
+            ns.status,
+            ns.heartbeat,
+        ]
+    )
     ns.widget.add_class("meiosis-pendant")
     return ns
 
@@ -109,6 +137,9 @@ def heartbeat_html(page_url: str) -> str:
         "d.className='meiosis-dead';d.textContent='The kernel has stopped: this pendant no longer "
         "moves anything. Run the notebook cells again (Run, Run All Cells) for a new one.';"
         "d.style.cssText='font-weight:bold;color:#b00020;padding:8px;opacity:1';"
-        "panel.parentNode.insertBefore(d,panel);});},2000);")
-    return (f'<img src="data:," alt="" style="display:none" '
-            f'onerror="(function(){{{html.escape(script, quote=True)}}}).call(this)">')
+        "panel.parentNode.insertBefore(d,panel);});},2000);"
+    )
+    return (
+        f'<img src="data:," alt="" style="display:none" '
+        f'onerror="(function(){{{html.escape(script, quote=True)}}}).call(this)">'
+    )

@@ -31,15 +31,19 @@ def readout_html(pendant) -> str:
     near = [f"near the {name} singularity" for name in s.near()]
     lo, hi = np.degrees(pendant.model.limits).T
     qd = np.degrees(q)
-    near += [f"q{k + 1} within {NEAR_LIMIT:.0f}° of its limit" for k in range(6)
-             if min(qd[k] - lo[k], hi[k] - qd[k]) < NEAR_LIMIT and hi[k] - lo[k] < 360 - 1e-6]
+    near += [
+        f"q{k + 1} within {NEAR_LIMIT:.0f}° of its limit"
+        for k in range(6)
+        if min(qd[k] - lo[k], hi[k] - qd[k]) < NEAR_LIMIT and hi[k] - lo[k] < 360 - 1e-6
+    ]
     where = "measured" if pendant.arm is not None else "tool pose"
-    text = (f"{where} [x y z (mm), roll pitch yaw (°)]: <code>"
-            + " ".join(f"{v:.1f}" for v in vector) + "</code><br>"
-            + f"<b>the gripper is {html.escape(orientation_words(R, at=p * 1e3))}</b> "
-              "(the yellow arrow)<br>"
-            + f"manipulability |det J| = {float(s.manipulability) * 1e6:.1f} cm³")
+    text = (
+        f"{where} [x y z (mm), roll pitch yaw (°)]: <code>"
+        + " ".join(f"{v:.1f}" for v in vector)
+        + "</code><br>"
+        + f"<b>the gripper is {html.escape(orientation_words(R, at=p * 1e3))}</b> "
+        "(the yellow arrow)<br>" + f"manipulability |det J| = {float(s.manipulability) * 1e6:.1f} cm³"
+    )
     if near:
         text += "<br><span style='color:#b05000'>⚠ " + "; ".join(near) + "</span>"
     return text
-

@@ -45,10 +45,14 @@ class MeshcatServer:
 
     def __init__(self, timeout: float = 20.0, poll: float = 0.25):
         """Start the server; ``timeout`` [s] to wait for its ports, ``poll`` [s] watchdog period."""
-        args = [sys.executable, "-u", str(_BRIDGE), "--parent", str(os.getpid()),
-                "--poll", str(poll)]
-        self._proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
-                                      stdin=subprocess.DEVNULL, start_new_session=True)
+        args = [sys.executable, "-u", str(_BRIDGE), "--parent", str(os.getpid()), "--poll", str(poll)]
+        self._proc = subprocess.Popen(
+            args,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.DEVNULL,
+            stdin=subprocess.DEVNULL,
+            start_new_session=True,
+        )
         self._finalizer = weakref.finalize(self, _kill, self._proc)
         urls = self._read_urls(timeout)
         self.zmq_url, self.web_url, self.page_url = urls["zmq_url"], urls["web_url"], urls["page_url"]
@@ -75,8 +79,10 @@ class MeshcatServer:
                 chunk = os.read(fd, 4096)
                 if not chunk:
                     code = self._proc.wait()
-                    raise ServerError(f"the meshcat server exited with code {code}; is meshcat "
-                                      f"installed (pip install 'meiosis-lab[viz]')?")
+                    raise ServerError(
+                        f"the meshcat server exited with code {code}; is meshcat "
+                        f"installed (pip install 'meiosis-lab[viz]')?"
+                    )
                 text += chunk
                 lines = text.decode().split("\n")[:-1]  # complete lines only
                 urls = dict(m.groups() for m in map(_LINE.match, lines) if m)

@@ -171,8 +171,13 @@ class Streamer:
             self._attempt(lambda: self.arm.advance(self.commanded, self.period), report=False)
         self._measure()
         with self._lock:
-            idle = (self._goal is None and self._grip is None and self._jobs.empty()
-                    and not busy and self._reached is None)
+            idle = (
+                self._goal is None
+                and self._grip is None
+                and self._jobs.empty()
+                and not busy
+                and self._reached is None
+            )
             self._idle.set() if idle else self._idle.clear()
         self.ticks += 1
 

@@ -34,17 +34,31 @@ from ..model import default_model
 from ..orientation import pointing
 from ..pose import pose_to_vector, vector_to_pose
 from . import jog, panel
-from .readout import readout_html
 from .echo import Shown
 from .live import LiveArm, take_over
+from .readout import readout_html
 from .recording import WaypointList
 from .streamer import Streamer
 from .waypoints import Waypoints
 
 __all__ = ["Teach", "teach"]
 
-_SHOWN = ("joints", "gripper", "pose", "preset", "jog_mode", "jog_step", "jog_minus", "jog_plus",
-          "jog_labels", "keys", "torque", "readout", "status", "heartbeat")  # widgets as attributes
+_SHOWN = (
+    "joints",
+    "gripper",
+    "pose",
+    "preset",
+    "jog_mode",
+    "jog_step",
+    "jog_minus",
+    "jog_plus",
+    "jog_labels",
+    "keys",
+    "torque",
+    "readout",
+    "status",
+    "heartbeat",
+)  # widgets as attributes
 
 
 class Teach(LiveArm, WaypointList):
@@ -80,14 +94,19 @@ class Teach(LiveArm, WaypointList):
         self.goal = np.clip(q0, lo, hi)
         self.width, self.measured = self.viewer.width * 1e3, q0.copy()
         self.vector = pose_to_vector(*fk(self.goal, model=self.model))
-        self.ui = panel.build(self.model, np.degrees(self.goal), self.width,
-                              self.viewer.iframe(height=420), arm is not None, self.viewer.url)
+        self.ui = panel.build(
+            self.model,
+            np.degrees(self.goal),
+            self.width,
+            self.viewer.iframe(height=420),
+            arm is not None,
+            self.viewer.url,
+        )
         for name in _SHOWN:
             setattr(self, name, getattr(self.ui, name))
         self.widget = self.ui.widget
         self._shown_joints = [Shown(panel.JOINT_STEP / 2, s.value) for s in self.joints]
-        self._shown_pose = [Shown(0.5 * 10.0 ** -panel.POSE_DECIMALS, 0.0, window=0.0)
-                            for _ in self.pose]
+        self._shown_pose = [Shown(0.5 * 10.0**-panel.POSE_DECIMALS, 0.0, window=0.0) for _ in self.pose]
         self._shown_width = Shown(panel.GRIP_STEP / 2, self.gripper.value)
         self._wire()
         self.viewer.listeners.append(self._on_viewer)
@@ -101,12 +120,17 @@ class Teach(LiveArm, WaypointList):
         if arm is not None:  # from here on only the worker draws this pendant's view
             take_over(arm, self)
             self.streamer = Streamer(arm, self._on_arm)
-        outside = [f"q{k + 1} reads {np.degrees(v):.1f}°, outside [{np.degrees(a):.1f}, "
-                   f"{np.degrees(b):.1f}]°" for k, (v, a, b) in enumerate(zip(q0, lo, hi))
-                   if not a - 1e-8 <= v <= b + 1e-8]
+        outside = [
+            f"q{k + 1} reads {np.degrees(v):.1f}°, outside [{np.degrees(a):.1f}, {np.degrees(b):.1f}]°"
+            for k, (v, a, b) in enumerate(zip(q0, lo, hi))
+            if not a - 1e-8 <= v <= b + 1e-8
+        ]
         if outside:
-            self._say("; ".join(outside) + ": its slider starts at the limit, and the arm goes "
-                      "there when you next move it.", error=True)
+            self._say(
+                "; ".join(outside) + ": its slider starts at the limit, and the arm goes "
+                "there when you next move it.",
+                error=True,
+            )
 
     q = property(lambda self: self.goal.copy(), doc="The pendant's joint goal [rad] (6,).")
 
@@ -118,8 +142,9 @@ class Teach(LiveArm, WaypointList):
     def move_to(self, pose_vector) -> bool:
         """Go to the pose vector ``[x, y, z, roll, pitch, yaw]`` [mm, deg] (the IK solution
         nearest the goal, as ``Arm.move_to``); the boxes keep it exactly as given."""
-        vector = as_array("pose_vector", pose_vector, (6,),
-                          "a pose vector [x, y, z (mm), roll, pitch, yaw (deg)]").copy()
+        vector = as_array(
+            "pose_vector", pose_vector, (6,), "a pose vector [x, y, z (mm), roll, pitch, yaw (deg)]"
+        ).copy()
         try:
             q = ik_nearest(*vector_to_pose(vector), self.goal, model=self.model)
         except (MeiosisError, ValueError) as exc:
@@ -146,8 +171,11 @@ class Teach(LiveArm, WaypointList):
         ``"base"`` or ``"tool"`` moves the tool along ``axis`` (x, y, z) by ``step`` [mm] or
         turns it about ``rx``, ``ry``, ``rz`` by ``step`` [deg], through ``ik_nearest``."""
         frame = as_choice("frame", frame, ("joints", "base", "tool"))
-        axis = (as_integer("axis", axis, "a joint index", 0, 5) if frame == "joints" else
-                as_choice("axis", axis, jog.AXES))
+        axis = (
+            as_integer("axis", axis, "a joint index", 0, 5)
+            if frame == "joints"
+            else as_choice("axis", axis, jog.AXES)
+        )
         step = as_number("step", step, "a jog step [deg or mm]", -360.0, 360.0)
         try:
             if frame == "joints":
@@ -229,8 +257,11 @@ class Teach(LiveArm, WaypointList):
                 slider.value = shown.show(round(float(v), 1))
             for box, shown, v in zip(self.pose, self._shown_pose, self.vector):
                 box.value = shown.show(round(float(v), panel.POSE_DECIMALS) + 0.0)
-            width = float(np.clip(round(self.width / panel.GRIP_STEP) * panel.GRIP_STEP,
-                                  self.gripper.min, self.gripper.max))
+            width = float(
+                np.clip(
+                    round(self.width / panel.GRIP_STEP) * panel.GRIP_STEP, self.gripper.min, self.gripper.max
+                )
+            )
             self.gripper.value = self._shown_width.show(width)
         if self.arm is None:  # a live arm's read-out is the measured arm's, from the worker
             self.readout.value = readout_html(self)
@@ -269,13 +300,13 @@ class Teach(LiveArm, WaypointList):
         self.ui.add.on_click(lambda _: self.add_waypoint())
         self.ui.delete.on_click(lambda _: self._on_selected(self.delete_waypoint))
         self.ui.up.on_click(lambda _: self._on_selected(lambda i: self.move_waypoint(i, max(0, i - 1))))
-        self.ui.down.on_click(lambda _: self._on_selected(
-            lambda i: self.move_waypoint(i, min(len(self.waypoints) - 1, i + 1))))
+        self.ui.down.on_click(
+            lambda _: self._on_selected(lambda i: self.move_waypoint(i, min(len(self.waypoints) - 1, i + 1)))
+        )
         self.ui.save.on_click(lambda _: self._guard(lambda: self.save(self.ui.file.value)))
         self.ui.load.on_click(lambda _: self._guard(lambda: self.load(self.ui.file.value)))
         self.ui.replay.on_click(lambda _: self.replay())
-        self.ui.record.observe(lambda c: None if self._busy else self.record_by_hand(c["new"]),
-                               "value")
+        self.ui.record.observe(lambda c: None if self._busy else self.record_by_hand(c["new"]), "value")
 
     def _changed(self, widgets, shown) -> list:
         """Indices of ``widgets`` whose value is a person's change; echoes change nothing, and
@@ -375,4 +406,3 @@ def teach(arm=None, viewer=None, rate: float = 10.0) -> Teach:
     given an ``Arm``, it drives it live. ``rate`` [1/s]: poses recorded when taught by hand.
     Display the result in a notebook cell."""
     return Teach(arm=arm, viewer=viewer, rate=rate)
-

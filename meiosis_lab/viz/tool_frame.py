@@ -14,8 +14,8 @@ import numpy as np
 __all__ = ["ARROW", "PATH", "draw_tool_frame", "tool_transform"]
 
 PATH = "meiosis/tool_frame"
-ARROW = 0xf0c000  # the approach arrow's colour (yellow: it reads on the orange arm and blue sky)
-JAWS = 0xd02020  # the jaw axis's colour (red, as meshcat draws x)
+ARROW = 0xF0C000  # the approach arrow's colour (yellow: it reads on the orange arm and blue sky)
+JAWS = 0xD02020  # the jaw axis's colour (red, as meshcat draws x)
 SHAFT = (0.12, 0.008)  # [m] the arrow's shaft: length, radius
 HEAD = (0.05, 0.02)  # [m] the arrow's head: length, radius
 BAR = (0.09, 0.0025)  # [m] the jaw bar: length, radius
@@ -37,8 +37,7 @@ def _label(text: str):
     """A label plane [m] whose texture is ``text`` (meshcat's ``_text`` canvas texture)."""
     import meshcat.geometry as mg
 
-    texture = mg.GenericTexture({"type": "_text", "text": text, "font_size": 96,
-                                 "font_face": "sans-serif"})
+    texture = mg.GenericTexture({"type": "_text", "text": text, "font_size": 96, "font_face": "sans-serif"})
     return mg.Mesh(_plane(0.06, 0.06), mg.MeshBasicMaterial(map=texture, transparent=True))
 
 
@@ -50,15 +49,15 @@ def draw_tool_frame(node) -> None:
     arrow = mg.MeshPhongMaterial(color=ARROW, shininess=60)
     node["approach/shaft"].set_object(mg.Cylinder(SHAFT[0], SHAFT[1]), arrow)
     node["approach/shaft"].set_transform(tf.translation_matrix([0, SHAFT[0] / 2, 0]))
-    node["approach/head"].set_object(mg.Cylinder(HEAD[0], radiusTop=0.0, radiusBottom=HEAD[1]),
-                                     arrow)
+    node["approach/head"].set_object(mg.Cylinder(HEAD[0], radiusTop=0.0, radiusBottom=HEAD[1]), arrow)
     node["approach/head"].set_transform(tf.translation_matrix([0, SHAFT[0] + HEAD[0] / 2, 0]))
     bar = tf.rotation_matrix(np.pi / 2, [0, 0, 1])  # the cylinder's y axis along the frame's x
     node["jaws/bar"].set_object(mg.Cylinder(BAR[0], BAR[1]), mg.MeshPhongMaterial(color=JAWS))
     node["jaws/bar"].set_transform(bar)
     node["jaws/label"].set_object(_label("jaws"))
-    node["jaws/label"].set_transform(tf.translation_matrix([BAR[0] / 2 + 0.03, 0, 0.01])
-                                     @ tf.rotation_matrix(np.pi / 2, [1, 0, 0]))
+    node["jaws/label"].set_transform(
+        tf.translation_matrix([BAR[0] / 2 + 0.03, 0, 0.01]) @ tf.rotation_matrix(np.pi / 2, [1, 0, 0])
+    )
 
 
 def tool_transform(p, R) -> np.ndarray:

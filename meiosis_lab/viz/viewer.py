@@ -19,16 +19,17 @@ import numpy as np
 from ..checks import as_flag, as_number, as_path, as_text
 from ..deprecated import metres_from_mm
 from ..errors import InputError, JointLimitError
-from ..marker.ink import marker_in_tool
 from ..joint_limits import limit_message
 from ..kinematics import check_q, fk
+from ..marker.ink import marker_in_tool
 from ..model import JOINTS, default_model
 from . import camera, inputs
 from .geometry import VISIBLE_GROUPS, body_shapes, floor_grid, points_material
 from .ghost import GHOST, draw_ghost, ghost_path
 from .ink_view import InkDrawing, _points
 from .server import MeshcatServer, ServerError, visualizer
-from .tool_frame import PATH as TOOL_FRAME, draw_tool_frame, tool_transform
+from .tool_frame import PATH as TOOL_FRAME
+from .tool_frame import draw_tool_frame, tool_transform
 
 __all__ = ["Viewer"]
 
@@ -74,16 +75,18 @@ class Viewer(InkDrawing):
         self._data = mujoco.MjData(mj)
         self._fingers = [mj.jnt_qposadr[mj.joint(f).id] for f in ("finger_left", "finger_right")]
         self._shapes = body_shapes(mj, groups)
-        names = [mujoco.mj_id2name(mj, mujoco.mjtObj.mjOBJ_BODY, b) or f"body{b}"
-                 for b in range(mj.nbody)]
+        names = [mujoco.mj_id2name(mj, mujoco.mjtObj.mjOBJ_BODY, b) or f"body{b}" for b in range(mj.nbody)]
         self._paths = {b: f"meiosis/bodies/{names[b]}" for b in self._shapes}
         self._moving = [b for b in self._shapes if mj.body_weldid[b] != 0]
         marker = mujoco.mj_name2id(mj, mujoco.mjtObj.mjOBJ_BODY, "marker")
         self._marker = marker if marker in self._moving else None
         self.marker_held = self._marker is not None
         tool = mujoco.mj_name2id(mj, mujoco.mjtObj.mjOBJ_SITE, "tool")
-        self._arm = {b for b in self._shapes  # the arm's bodies: those on the tool's root
-                     if mj.body_rootid[b] == mj.body_rootid[mj.site_bodyid[tool]]}
+        self._arm = {
+            b
+            for b in self._shapes  # the arm's bodies: those on the tool's root
+            if mj.body_rootid[b] == mj.body_rootid[mj.site_bodyid[tool]]
+        }
         self._ink = 0
         home_finger = mj.key_qpos[mj.key("home").id][self._fingers[0]]
         self.q, self.width = self.model.home.copy(), float(self.model.finger_to_width(home_finger))
@@ -97,8 +100,9 @@ class Viewer(InkDrawing):
     def _node(self, path: str):
         """The meshcat node at ``path``, or a clear error once the server is gone."""
         if self._server is not None and not self._server.running:
-            raise ServerError("this viewer is closed (its meshcat server has stopped); make a "
-                               "new one with Viewer().")
+            raise ServerError(
+                "this viewer is closed (its meshcat server has stopped); make a new one with Viewer()."
+            )
         return self.vis[path]
 
     def _draw(self) -> None:
@@ -151,13 +155,13 @@ class Viewer(InkDrawing):
 
         adr = mj.jnt_qposadr[mj.body_jntadr[self._marker]]
         if not self.marker_held:
-            data.qpos[adr:adr + 7] = mj.qpos0[adr:adr + 7]
+            data.qpos[adr : adr + 7] = mj.qpos0[adr : adr + 7]
             return
         T = np.eye(4)
         T[:3, :3], T[:3, 3] = data.site("tool").xmat.reshape(3, 3), data.site("tool").xpos
         T = T @ marker_in_tool(mj)
-        mujoco.mju_mat2Quat(data.qpos[adr + 3:adr + 7], T[:3, :3].ravel())
-        data.qpos[adr:adr + 3] = T[:3, 3]
+        mujoco.mju_mat2Quat(data.qpos[adr + 3 : adr + 7], T[:3, :3].ravel())
+        data.qpos[adr : adr + 3] = T[:3, 3]
 
     def set_q(self, q, width=None, *, width_mm=None) -> None:
         """Pose the arm: joint angles ``q`` [rad] (6,), finger gap ``width_mm`` [mm], as
@@ -204,8 +208,10 @@ class Viewer(InkDrawing):
         w0, w1 = self.model.gripper_width_range
         width = as_number("width", width, "the finger gap [m]")
         if not (min(w0, w1) - 1e-12 <= width <= max(w0, w1) + 1e-12):
-            raise InputError(f"gripper width {width * 1e3:.1f} mm is outside "
-                             f"[{w0 * 1e3:.1f}, {w1 * 1e3:.1f}] mm; give a width inside it.")
+            raise InputError(
+                f"gripper width {width * 1e3:.1f} mm is outside "
+                f"[{w0 * 1e3:.1f}, {w1 * 1e3:.1f}] mm; give a width inside it."
+            )
         return float(self.model.width_to_finger(width))
 
     # -- extras -----------------------------------------------------------------------------
@@ -220,7 +226,7 @@ class Viewer(InkDrawing):
         node.set_object(mg.triad(scale))
         node.set_transform(_transform(p, R))
 
-    def target(self, name: str, p, R=None, radius: float = 0.008, color: int = 0x20a040) -> None:
+    def target(self, name: str, p, R=None, radius: float = 0.008, color: int = 0x20A040) -> None:
         """A target: a sphere of ``radius`` [m] at ``p`` [m], with a frame if ``R`` is given."""
         import meshcat.geometry as mg
 
@@ -232,17 +238,25 @@ class Viewer(InkDrawing):
             node["frame"].set_object(mg.triad(4 * radius))
         node.set_transform(_transform(p, R))
 
-    def tool_path(self, points, name: str = "tool", color: int = 0xd04010) -> None:
+    def tool_path(self, points, name: str = "tool", color: int = 0xD04010) -> None:
         """A polyline through ``points`` (n, 3) [m], e.g. ``fk(q_trajectory)[0]``."""
         import meshcat.geometry as mg
 
         name, color = inputs.name(name), inputs.color("color", color)
         xyz = _points(points, "a tool path")
         self._node(f"paths/{name}").set_object(
-            mg.Line(mg.PointsGeometry(xyz.T.astype(np.float32)), mg.LineBasicMaterial(color=color)))
+            mg.Line(mg.PointsGeometry(xyz.T.astype(np.float32)), mg.LineBasicMaterial(color=color))
+        )
 
-    def points(self, name: str, xyz, color=None, size: float = 0.005,
-               opacity: float = CLOUD_OPACITY, fit: bool = True) -> None:
+    def points(
+        self,
+        name: str,
+        xyz,
+        color=None,
+        size: float = 0.005,
+        opacity: float = CLOUD_OPACITY,
+        fit: bool = True,
+    ) -> None:
         """A point cloud (n, 3) [m], e.g. a workspace sample; ``color`` (n, 3) in 0..1 or one
         RGB triple; ``size`` [m]; ``opacity`` in (0, 1] (translucent by default, so the arm
         shows through); ``fit``: move the camera so the cloud and the arm fill the view."""
@@ -253,9 +267,12 @@ class Viewer(InkDrawing):
         opacity = as_number("opacity", opacity, "an opacity in (0, 1]", 0.0, 1.0, above=True)
         fit = as_flag("fit", fit)
         rgb = inputs.rgb((0.2, 0.4, 0.9) if color is None else color, len(xyz))
-        self._node(f"clouds/{name}").set_object(mg.Points(
-            mg.PointsGeometry(xyz.T.astype(np.float32), rgb.T.astype(np.float32)),
-            points_material(size, opacity)))
+        self._node(f"clouds/{name}").set_object(
+            mg.Points(
+                mg.PointsGeometry(xyz.T.astype(np.float32), rgb.T.astype(np.float32)),
+                points_material(size, opacity),
+            )
+        )
         if fit:
             self.set_camera(*camera.fit(np.vstack([self.arm_points(), xyz])))
 
@@ -268,8 +285,19 @@ class Viewer(InkDrawing):
         self._node(what).delete()
 
     # -- animation and export ---------------------------------------------------------------
-    def animate(self, q, times=None, widths=None, fps: float = 30.0, repetitions: int = 1,
-                play: bool = True, ink=None, ink_times=None, *, widths_mm=None):
+    def animate(
+        self,
+        q,
+        times=None,
+        widths=None,
+        fps: float = 30.0,
+        repetitions: int = 1,
+        play: bool = True,
+        ink=None,
+        ink_times=None,
+        *,
+        widths_mm=None,
+    ):
         """Play a recorded trajectory in the browser with meshcat's animation API.
 
         Args:
@@ -290,8 +318,9 @@ class Viewer(InkDrawing):
         q = check_q(q)
         if q.ndim != 2:
             raise InputError(f"a trajectory has shape (n, 6) in radians, got {q.shape}.")
-        times, widths, fps, repetitions, play = inputs.animation(len(q), times, widths, fps,
-                                                                 repetitions, play)
+        times, widths, fps, repetitions, play = inputs.animation(
+            len(q), times, widths, fps, repetitions, play
+        )
         times = np.arange(len(q)) / fps if times is None else np.asarray(times, dtype=float)
         if times.shape != (len(q),) or np.any(np.diff(times) <= 0):
             raise InputError(f"times must be increasing with shape ({len(q)},) in seconds.")
@@ -364,8 +393,10 @@ class Viewer(InkDrawing):
             src = f'srcdoc="{html.escape(self.static_html(), quote=True)}"'
         else:
             src = f'src="{self.url}"'
-        return (f'<div style="height: {height}px; width: 100%; resize: both; overflow: hidden">'
-                f'<iframe {src} style="width: 100%; height: 100%; border: none"></iframe></div>')
+        return (
+            f'<div style="height: {height}px; width: 100%; resize: both; overflow: hidden">'
+            f'<iframe {src} style="width: 100%; height: 100%; border: none"></iframe></div>'
+        )
 
     def show(self, height: int = 420, static: bool | None = None):
         """Display the viewer in a notebook cell (see ``iframe`` for ``static``)."""

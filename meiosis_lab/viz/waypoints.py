@@ -92,8 +92,10 @@ class Waypoints:
         out = []
         for k, w in enumerate(self.items):
             when = "" if w.t is None else f" at {w.t:.2f} s"
-            out.append(f"{k + 1}: q = [{' '.join(f'{v:.1f}' for v in np.degrees(w.q))}]°, "
-                       f"grip {w.gripper:.1f} mm{when}")
+            out.append(
+                f"{k + 1}: q = [{' '.join(f'{v:.1f}' for v in np.degrees(w.q))}]°, "
+                f"grip {w.gripper:.1f} mm{when}"
+            )
         return out
 
     # -- the file --------------------------------------------------------------------------
@@ -104,8 +106,12 @@ class Waypoints:
             if w.t is not None:
                 entry["t"] = w.t
             points.append(entry)
-        return {"format": FORMAT, "version": 1, "units": {"q": "deg", "gripper": "mm", "t": "s"},
-                "waypoints": points}
+        return {
+            "format": FORMAT,
+            "version": 1,
+            "units": {"q": "deg", "gripper": "mm", "t": "s"},
+            "waypoints": points,
+        }
 
     def save(self, path) -> pathlib.Path:
         """Write the list to ``path`` as the JSON described in the module's docstring."""
@@ -113,30 +119,40 @@ class Waypoints:
         try:
             path.write_text(json.dumps(self.to_json(), indent=1) + "\n", encoding="utf-8")
         except OSError as exc:
-            raise InputError(f"cannot write waypoints to {str(path)!r}: {exc.strerror or exc}; "
-                             f"give a path in a folder that exists and that you may write.") from exc
+            raise InputError(
+                f"cannot write waypoints to {str(path)!r}: {exc.strerror or exc}; "
+                f"give a path in a folder that exists and that you may write."
+            ) from exc
         return path
 
     @classmethod
-    def load(cls, path) -> "Waypoints":
+    def load(cls, path) -> Waypoints:
         """Read a file written by ``save`` (or by hand in the same format)."""
         path = as_path("path", path)
         try:
             data = json.loads(path.read_text(encoding="utf-8"))
         except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-            raise InputError(f"cannot read waypoints from {path}: {exc}; give a JSON file "
-                             f"written by Waypoints.save.") from exc
+            raise InputError(
+                f"cannot read waypoints from {path}: {exc}; give a JSON file written by Waypoints.save."
+            ) from exc
         if not isinstance(data, dict) or data.get("format") != FORMAT:
             raise InputError(f"{path} is not a waypoints file: its 'format' must be '{FORMAT}'.")
         try:
-            return cls(Waypoint(tuple(np.radians(np.asarray(e["q"], dtype=float))),
-                                float(e["gripper"]), None if e.get("t") is None else float(e["t"]))
-                       for e in data["waypoints"])
+            return cls(
+                Waypoint(
+                    tuple(np.radians(np.asarray(e["q"], dtype=float))),
+                    float(e["gripper"]),
+                    None if e.get("t") is None else float(e["t"]),
+                )
+                for e in data["waypoints"]
+            )
         except (KeyError, TypeError, ValueError) as exc:
             if isinstance(exc, InputError):
                 raise
-            raise InputError(f"{path}: each waypoint needs 'q' (six angles in deg) and "
-                             f"'gripper' (mm); {type(exc).__name__}: {exc}.") from exc
+            raise InputError(
+                f"{path}: each waypoint needs 'q' (six angles in deg) and "
+                f"'gripper' (mm); {type(exc).__name__}: {exc}."
+            ) from exc
 
     # -- the path --------------------------------------------------------------------------
     def timed_path(self, speed, fraction: float = 0.5, period: float = 0.02):
@@ -157,8 +173,7 @@ class Waypoints:
         fraction = as_number("fraction", fraction, "a share of the speed limit", 0.0, 1.0, True)
         period = as_number("period", period, "a sample spacing [s]", 1e-3, 10.0)
         if len(self.items) < 2:
-            raise InputError(f"a replay needs at least two waypoints, the list has {len(self)}; "
-                             f"add more.")
+            raise InputError(f"a replay needs at least two waypoints, the list has {len(self)}; add more.")
         if not 0 < fraction <= 1:
             raise InputError(f"fraction must be in (0, 1], got {fraction}.")
         q = np.array([w.q for w in self.items])
@@ -191,12 +206,12 @@ class Waypoints:
             raise InputError(f"a waypoint's gripper width must be finite [mm], got {w.gripper!r}.")
         if w.t is not None and not np.isfinite(w.t):
             raise InputError(f"a waypoint's time must be finite [s], got {w.t!r}.")
-        return Waypoint(tuple(float(v) for v in q), float(w.gripper),
-                        None if w.t is None else float(w.t))
+        return Waypoint(tuple(float(v) for v in q), float(w.gripper), None if w.t is None else float(w.t))
 
     def _index(self, index: int, insert: bool = False) -> int:
         n = len(self.items) + (1 if insert else 0)
         if not isinstance(index, (int, np.integer)) or not -n <= index < n:
-            raise InputError(f"waypoint index {index!r} is outside 0..{n - 1}; the list has "
-                             f"{len(self.items)} waypoints.")
+            raise InputError(
+                f"waypoint index {index!r} is outside 0..{n - 1}; the list has {len(self.items)} waypoints."
+            )
         return int(index) % n if n else 0

@@ -8,7 +8,8 @@ import dataclasses
 
 from ...errors import HardwareError
 from .bus_errors import CorruptReplyError, NoReplyError, ServoError
-from .control_table import MODEL_NUMBER_AX12A, ControlTable as CT
+from .control_table import MODEL_NUMBER_AX12A
+from .control_table import ControlTable as CT
 
 __all__ = ["with_zero_offsets", "check_models", "configure", "named"]
 
@@ -17,9 +18,10 @@ def with_zero_offsets(servos, offsets):
     """The joints' tick conversions with the kinematic zero offsets ``offsets`` [rad] (6,)
     folded in: the goal of true angle ``q`` is that of reported angle ``q - dq``,
     ``offset_t - direction * reduction * dq / resolution``; the gripper is unchanged."""
-    return tuple(dataclasses.replace(s, offset=s.offset - s.direction * s.reduction * float(dq)
-                                     / s.resolution) for s, dq in zip(servos[:6], offsets)) \
-        + tuple(servos[6:])
+    return tuple(
+        dataclasses.replace(s, offset=s.offset - s.direction * s.reduction * float(dq) / s.resolution)
+        for s, dq in zip(servos[:6], offsets)
+    ) + tuple(servos[6:])
 
 
 def named(name: str, call):
@@ -35,10 +37,12 @@ def check_models(bus, ids, names) -> None:
     """Raise ``HardwareError`` unless every servo ``ids`` answers with the AX-12A's model
     number (a wrong ID finds another device, or nothing)."""
     for servo_id, name in zip(ids, names):
-        number = named(name, lambda: bus.read(servo_id, CT.MODEL_NUMBER, tolerate=0x7F))
+        number = named(name, lambda: bus.read(servo_id, CT.MODEL_NUMBER, tolerate=0x7F))  # noqa: B023 (the function is called at once, in this turn of the loop)
         if number != MODEL_NUMBER_AX12A:
-            raise HardwareError(f"{name} (servo {servo_id}) is model {number}, not an AX-12A "
-                                f"({MODEL_NUMBER_AX12A}); check the IDs (`hw scan`).")
+            raise HardwareError(
+                f"{name} (servo {servo_id}) is model {number}, not an AX-12A "
+                f"({MODEL_NUMBER_AX12A}); check the IDs (`hw scan`)."
+            )
 
 
 def configure(bus, ids, names, servos, return_delay: int) -> None:
@@ -46,7 +50,10 @@ def configure(bus, ids, names, servos, return_delay: int) -> None:
     units] to its EEPROM, only where they differ (EEPROM wears)."""
     for servo_id, name, servo in zip(ids, names, servos):
         cw, ccw = servo.tick_limits()
-        for reg, value in ((CT.CW_ANGLE_LIMIT, cw), (CT.CCW_ANGLE_LIMIT, ccw),
-                           (CT.RETURN_DELAY_TIME, return_delay)):
-            if named(name, lambda: bus.read(servo_id, reg)) != value:
-                named(name, lambda: bus.write(servo_id, reg, value))
+        for reg, value in (
+            (CT.CW_ANGLE_LIMIT, cw),
+            (CT.CCW_ANGLE_LIMIT, ccw),
+            (CT.RETURN_DELAY_TIME, return_delay),
+        ):
+            if named(name, lambda: bus.read(servo_id, reg)) != value:  # noqa: B023 (the function is called at once, in this turn of the loop)
+                named(name, lambda: bus.write(servo_id, reg, value))  # noqa: B023 (the function is called at once, in this turn of the loop)

@@ -39,8 +39,13 @@ def judge_arrival(servos, names, goals, samples, still: bool, rounds: int, durat
     record = MoveRecord(
         goal=np.array([s.angle(g) for s, g in zip(servos, goals)]),
         q=np.array([s.angle(x.position) for s, x in zip(servos, samples)]),
-        error=error, still=still, corrections=rounds, duration=duration,
-        saturated=tuple(n for n, x in zip(names, loads) if x >= SATURATED_LOAD))
-    reasons = ["saturated servo" if x >= SATURATED_LOAD else "friction band" if still
-               else "timeout" for x in loads]
+        error=error,
+        still=still,
+        corrections=rounds,
+        duration=duration,
+        saturated=tuple(n for n, x in zip(names, loads) if x >= SATURATED_LOAD),
+    )
+    reasons = [
+        "saturated servo" if x >= SATURATED_LOAD else "friction band" if still else "timeout" for x in loads
+    ]
     return record, arrival_error(names, error, tick, reasons)

@@ -20,12 +20,24 @@ from ...checks import as_callable, as_choice, as_instance, as_integer, as_items,
 from ...errors import HardwareError, InputError
 from .bus import Bus
 from .bus_errors import CorruptReplyError, NoReplyError
-from .servo_mounting import SERVOS, ServoMounting, save_calibration
-from .control_table import ControlTable as CT, baud_register_for
+from .control_table import ControlTable as CT
+from .control_table import baud_register_for
 from .servo_map import servo_spans
+from .servo_mounting import SERVOS, ServoMounting, save_calibration
 
-__all__ = ["ScanHit", "CORRUPT_ID", "DUPLICATE_ID", "ScanProgress", "scan", "scan_baudrates", "set_id", "Calibrator",
-           "calibrate_direction", "calibrate_offset", "guided_calibration"]
+__all__ = [
+    "ScanHit",
+    "CORRUPT_ID",
+    "DUPLICATE_ID",
+    "ScanProgress",
+    "scan",
+    "scan_baudrates",
+    "set_id",
+    "Calibrator",
+    "calibrate_direction",
+    "calibrate_offset",
+    "guided_calibration",
+]
 
 _SCAN_LATENCY_MS = 2  # [ms] SDK latency while scanning: a missing ID costs 2 x about 6 ms
 _SCAN_PINGS = 2  # attempts per ID: one late reply on a busy host must not hide a servo
@@ -48,11 +60,15 @@ class ScanHit:
     problem: str | None = None
 
 
-CORRUPT_ID = ("its replies were corrupt every time: two servos may share this ID (their replies "
-              "collide), or the line is noisy; connect the servos one at a time and give each "
-              "its own ID (`meiosis-lab hw set-id`)")
-DUPLICATE_ID = ("more than one servo answers to this ID; connect them one at a time and give "
-                "each its own ID (`meiosis-lab hw set-id`)")
+CORRUPT_ID = (
+    "its replies were corrupt every time: two servos may share this ID (their replies "
+    "collide), or the line is noisy; connect the servos one at a time and give each "
+    "its own ID (`meiosis-lab hw set-id`)"
+)
+DUPLICATE_ID = (
+    "more than one servo answers to this ID; connect them one at a time and give "
+    "each its own ID (`meiosis-lab hw set-id`)"
+)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -81,10 +97,12 @@ def scan_baudrates() -> tuple[int, ...]:
     from dynamixel_sdk import PortHandler
 
     handler = PortHandler("")
-    rates = sorted({int(n[1:]) for n in dir(termios) if n.startswith("B") and n[1:].isdigit()},
-                   reverse=True)
-    return tuple(bps for bps in rates
-                 if 9600 <= bps <= 1_000_000 and _ax12_accepts(bps) and handler.getCFlagBaud(bps) > 0)
+    rates = sorted({int(n[1:]) for n in dir(termios) if n.startswith("B") and n[1:].isdigit()}, reverse=True)
+    return tuple(
+        bps
+        for bps in rates
+        if 9600 <= bps <= 1_000_000 and _ax12_accepts(bps) and handler.getCFlagBaud(bps) > 0
+    )
 
 
 def _ax12_accepts(bps: int) -> bool:
@@ -95,9 +113,13 @@ def _ax12_accepts(bps: int) -> bool:
     return True
 
 
-def scan(port: str, baudrates: Iterable[int] | None = None, ids: Iterable[int] = range(254),
-         progress: Callable[[ScanProgress], None] | None = None,
-         latency_ms: int = _SCAN_LATENCY_MS) -> list[ScanHit]:
+def scan(
+    port: str,
+    baudrates: Iterable[int] | None = None,
+    ids: Iterable[int] = range(254),
+    progress: Callable[[ScanProgress], None] | None = None,
+    latency_ms: int = _SCAN_LATENCY_MS,
+) -> list[ScanHit]:
     """Ping every ID at every bus speed.
 
     Args:
@@ -116,17 +138,24 @@ def scan(port: str, baudrates: Iterable[int] | None = None, ids: Iterable[int] =
             AX-12A cannot run at, an ID outside 0..253, a ``progress`` that cannot be called.
     """
     port = _port_name(port)
-    rates = scan_baudrates() if baudrates is None else tuple(
-        _baudrate(f"baudrates[{k}]", b) for k, b in enumerate(as_items(
-            "baudrates", baudrates, 64, "a list of bus speeds [bit/s]")))
-    ids = tuple(as_integer(f"ids[{k}]", i, "a servo ID", 0, CT.ID.high)
-                for k, i in enumerate(as_items("ids", ids, 254, "a list of servo IDs")))
+    rates = (
+        scan_baudrates()
+        if baudrates is None
+        else tuple(
+            _baudrate(f"baudrates[{k}]", b)
+            for k, b in enumerate(as_items("baudrates", baudrates, 64, "a list of bus speeds [bit/s]"))
+        )
+    )
+    ids = tuple(
+        as_integer(f"ids[{k}]", i, "a servo ID", 0, CT.ID.high)
+        for k, i in enumerate(as_items("ids", ids, 254, "a list of servo IDs"))
+    )
     as_callable("progress", progress, "a function progress(ScanProgress), or None", True)
-    latency_ms = as_integer("latency_ms", latency_ms, "the SDK latency [ms]", 1,
-                            _LONGEST_LATENCY_MS)
+    latency_ms = as_integer("latency_ms", latency_ms, "the SDK latency [ms]", 1, _LONGEST_LATENCY_MS)
     if not rates or not ids:
-        raise InputError(f"scan needs at least one bus speed and one ID; got baudrates "
-                         f"{list(rates)} and ids {list(ids)}.")
+        raise InputError(
+            f"scan needs at least one bus speed and one ID; got baudrates {list(rates)} and ids {list(ids)}."
+        )
     hits: list[ScanHit] = []
     total, done = len(rates) * len(ids), 0
     with Bus(port, rates[0], retries=_SCAN_PINGS, latency_ms=latency_ms) as bus:
@@ -158,8 +187,7 @@ def _port_name(port) -> str:
     """``port`` as a serial device name, or ``InputError``."""
     port = as_text("port", port, "the serial port's name ('/dev/ttyUSB0', 'COM3')")
     if not port.strip() or "\0" in port:
-        raise InputError(f"port must name a serial device ('/dev/ttyUSB0', 'COM3'), got "
-                         f"{port!r}.")
+        raise InputError(f"port must name a serial device ('/dev/ttyUSB0', 'COM3'), got {port!r}.")
     return port
 
 
@@ -189,8 +217,10 @@ def set_id(bus: Bus, old: int, new: int) -> None:
     except NoReplyError:
         pass
     else:
-        raise HardwareError(f"ID {new} is taken: another servo answers there. Choose a free ID "
-                            f"(`meiosis-lab hw scan` lists them) or unplug that servo.")
+        raise HardwareError(
+            f"ID {new} is taken: another servo answers there. Choose a free ID "
+            f"(`meiosis-lab hw scan` lists them) or unplug that servo."
+        )
     try:
         bus.write(old, CT.ID, new)
     except NoReplyError:
@@ -209,14 +239,15 @@ def calibrate_direction(before: int, after: int, min_ticks: int = 20) -> int:
     after = as_integer("after", after, "a position reading [ticks]", 0, _MAX_TICK)
     min_ticks = as_integer("min_ticks", min_ticks, "a tick count", 1, _MAX_TICK)
     if abs(after - before) < min_ticks:
-        raise InputError(f"the servo moved {after - before:+d} ticks; turn the joint at least "
-                         f"{min_ticks} ticks in "
-                         f"its positive direction and read again.")
+        raise InputError(
+            f"the servo moved {after - before:+d} ticks; turn the joint at least "
+            f"{min_ticks} ticks in "
+            f"its positive direction and read again."
+        )
     return 1 if after > before else -1
 
 
-def calibrate_offset(ticks: int, q_ref: float, reduction: float, resolution: float,
-                     direction: int) -> float:
+def calibrate_offset(ticks: int, q_ref: float, reduction: float, resolution: float, direction: int) -> float:
     """The tick reading at joint angle 0, from a reading ``ticks`` at angle ``q_ref``
     [rad; m for the gripper finger]: ``ticks - direction * reduction * q_ref / resolution``.
 
@@ -258,7 +289,7 @@ class Calibrator:
 
     def begin(self) -> None:
         """Torque off on every servo, so the joints turn by hand."""
-        self.bus.sync_write(CT.TORQUE_ENABLE, {i: 0 for i in self.calibration.ids})
+        self.bus.sync_write(CT.TORQUE_ENABLE, dict.fromkeys(self.calibration.ids, 0))
 
     def read_ticks(self, name: str) -> int:
         """Present position [ticks] of servo ``name`` (``joint1`` .. ``gripper``)."""
@@ -279,8 +310,9 @@ class Calibrator:
         if q_ref is None:
             q_ref = 0.0 if name == "gripper" else float(self.model.home[SERVOS.index(name)])
         reduction, resolution, _, _ = self.spans[name]
-        offset = calibrate_offset(self.read_ticks(name), q_ref, reduction, resolution,
-                                  self.calibration[name].direction)
+        offset = calibrate_offset(
+            self.read_ticks(name), q_ref, reduction, resolution, self.calibration[name].direction
+        )
         self.calibration = self.calibration.replace(name, offset=round(offset, 3))
         return offset
 
@@ -289,8 +321,9 @@ class Calibrator:
         save_calibration(self.calibration, path)
 
 
-def guided_calibration(calibrator: Calibrator, ask: Callable[[str, str, str], None],
-                       names: Iterable[str] = SERVOS) -> ServoMounting:
+def guided_calibration(
+    calibrator: Calibrator, ask: Callable[[str, str, str], None], names: Iterable[str] = SERVOS
+) -> ServoMounting:
     """Walk through both steps for each servo, as ``meiosis-lab hw calibrate`` does.
 
     Args:
@@ -309,18 +342,27 @@ def guided_calibration(calibrator: Calibrator, ask: Callable[[str, str, str], No
     """
     as_instance("calibrator", calibrator, Calibrator, "a Calibrator(bus, model)")
     as_callable("ask", ask, "a function ask(name, step, message)")
-    names = tuple(as_choice(f"names[{k}]", n, SERVOS)
-                  for k, n in enumerate(as_items("names", names, 64, "a list of servo names")))
+    names = tuple(
+        as_choice(f"names[{k}]", n, SERVOS)
+        for k, n in enumerate(as_items("names", names, 64, "a list of servo names"))
+    )
     calibrator.begin()
     for name in names:
         ask(name, "start", f"{name}: torque is off. Hold the joint still, then go on.")
         before = calibrator.read_ticks(name)
-        ask(name, "turn", f"{name}: turn it a little in its positive direction (right-hand "
-                          f"rule about its axis), then go on.")
+        ask(
+            name,
+            "turn",
+            f"{name}: turn it a little in its positive direction (right-hand "
+            f"rule about its axis), then go on.",
+        )
         calibrator.record_direction(name, before, calibrator.read_ticks(name))
-        where = ("close the gripper fully" if name == "gripper" else
-                 f"put it at {math.degrees(calibrator.model.home[SERVOS.index(name)]):.1f} deg, "
-                 f"its home angle (use the jig)")
+        where = (
+            "close the gripper fully"
+            if name == "gripper"
+            else f"put it at {math.degrees(calibrator.model.home[SERVOS.index(name)]):.1f} deg, "
+            f"its home angle (use the jig)"
+        )
         ask(name, "reference", f"{name}: {where}, then go on.")
         calibrator.record_zero(name)
     return calibrator.calibration

@@ -66,9 +66,18 @@ class Bus:
             (``RealArm`` does; bring-up tools such as ``scan`` share it).
     """
 
-    def __init__(self, port: str, baudrate: int = 1_000_000, *, retries: int = 3,
-                 latency_ms: int | None = None, status_return_level: int = 2,
-                 sysfs_root=SYSFS_USB_SERIAL, handler=None, exclusive: bool = False) -> None:
+    def __init__(
+        self,
+        port: str,
+        baudrate: int = 1_000_000,
+        *,
+        retries: int = 3,
+        latency_ms: int | None = None,
+        status_return_level: int = 2,
+        sysfs_root=SYSFS_USB_SERIAL,
+        handler=None,
+        exclusive: bool = False,
+    ) -> None:
         if retries < 1:
             raise InputError(f"retries = {retries}; it must be at least 1.")
         self.port_name = port
@@ -96,9 +105,11 @@ class Bus:
     def set_baudrate(self, baudrate: int) -> None:
         """Change the host's bus speed [bit/s] (not the servos')."""
         if self._port.getCFlagBaud(int(baudrate)) <= 0:
-            raise InputError(f"dynamixel-sdk does not accept {baudrate} bit/s; it accepts "
-                             f"9600, 19200, 38400, 57600, 115200, 230400, 460800, 500000, "
-                             f"576000, 921600, 1000000 and faster rates (not 250 k or 400 k).")
+            raise InputError(
+                f"dynamixel-sdk does not accept {baudrate} bit/s; it accepts "
+                f"9600, 19200, 38400, 57600, 115200, 230400, 460800, 500000, "
+                f"576000, 921600, 1000000 and faster rates (not 250 k or 400 k)."
+            )
         with self._lock:
             self._owed.clear()  # a reply at the old speed cannot be read at the new one
             try:
@@ -122,7 +133,7 @@ class Bus:
                 except (OSError, TermiosError):
                     self._port.is_open = False
 
-    def __enter__(self) -> "Bus":
+    def __enter__(self) -> Bus:
         return self
 
     def __exit__(self, *exc) -> None:
@@ -147,8 +158,9 @@ class Bus:
             _, comm, error = self._ph.txRxPacket(self._port, list(packet))
             return error, comm, error
 
-        return self._transact(call, servo_id, None, "pinging", tolerate,
-                              late=lambda status: (status[4], status[4]))
+        return self._transact(
+            call, servo_id, None, "pinging", tolerate, late=lambda status: (status[4], status[4])
+        )
 
     def read(self, servo_id: int, register: Register, *, tolerate: int = 0) -> int:
         """Read one register.
@@ -164,8 +176,7 @@ class Bus:
         _check_id(servo_id, broadcast=False)
 
         def call():
-            data, comm, error = self._ph.readTxRx(self._port, servo_id, register.address,
-                                                  register.size)
+            data, comm, error = self._ph.readTxRx(self._port, servo_id, register.address, register.size)
             value = register.from_bytes(bytes(data)) if len(data) == register.size else None
             if comm == _sdk().COMM_SUCCESS and value is None and not error:
                 return None, _sdk().COMM_RX_CORRUPT, 0
@@ -179,8 +190,7 @@ class Bus:
 
         return self._transact(call, servo_id, register, "reading", tolerate, late=late)
 
-    def read_span(self, servo_id: int, registers: Sequence[Register], *,
-                  tolerate: int = 0) -> list[int]:
+    def read_span(self, servo_id: int, registers: Sequence[Register], *, tolerate: int = 0) -> list[int]:
         """Read several registers of one servo in one READ, from the first register's address
         to the end of the last (registers in address order; gaps between them are read and
         dropped). Returns one value per register (unsigned, as on the wire)."""
@@ -189,12 +199,12 @@ class Bus:
         first = regs[0].address
         length = regs[-1].address + regs[-1].size - first
         if any(b.address < a.address + a.size for a, b in itertools.pairwise(regs)) or length > 60:
-            raise InputError(f"read_span takes registers in address order within 60 bytes; got "
-                             f"{[r.name for r in regs]}.")
+            raise InputError(
+                f"read_span takes registers in address order within 60 bytes; got {[r.name for r in regs]}."
+            )
 
         def parse(data):
-            return [r.from_bytes(bytes(data[r.address - first:r.address - first + r.size]))
-                    for r in regs]
+            return [r.from_bytes(bytes(data[r.address - first : r.address - first + r.size])) for r in regs]
 
         def call():
             data, comm, error = self._ph.readTxRx(self._port, servo_id, first, length)
@@ -231,8 +241,9 @@ class Bus:
         _check_id(servo_id, broadcast=False)
         self._raw(servo_id, Instruction.RESET, [], None, "resetting")
 
-    def sync_write(self, registers: Register | Sequence[Register],
-                   values: Mapping[int, int | Sequence[int]]) -> None:
+    def sync_write(
+        self, registers: Register | Sequence[Register], values: Mapping[int, int | Sequence[int]]
+    ) -> None:
         """Write one or several adjacent registers of many servos in one SYNC_WRITE packet.
 
         Args:
@@ -245,15 +256,15 @@ class Bus:
         regs = (registers,) if isinstance(registers, Register) else tuple(registers)
         for a, b in itertools.pairwise(regs):
             if b.address != a.address + a.size:
-                raise InputError(f"{a.name} and {b.name} are not adjacent; one SYNC_WRITE "
-                                 f"writes one block of addresses.")
+                raise InputError(
+                    f"{a.name} and {b.name} are not adjacent; one SYNC_WRITE writes one block of addresses."
+                )
         blocks = {}
         for servo_id, value in values.items():
             servo_id = _check_id(servo_id, broadcast=False)
             row = tuple(value) if isinstance(value, Sequence) else (value,)
             if len(row) != len(regs):
-                raise InputError(f"servo {servo_id}: {len(row)} values for {len(regs)} "
-                                 f"registers.")
+                raise InputError(f"servo {servo_id}: {len(row)} values for {len(regs)} registers.")
             blocks[servo_id] = b"".join(r.to_bytes(v) for r, v in zip(regs, row))
         if not blocks:
             return
@@ -261,8 +272,7 @@ class Bus:
         group = _sdk().GroupSyncWrite(self._port, self._ph, regs[0].address, size)
         for servo_id, data in blocks.items():
             group.addParam(servo_id, list(data))
-        self._transact(lambda: (None, group.txPacket(), 0), BROADCAST_ID, regs[0],
-                       "SYNC_WRITE of")
+        self._transact(lambda: (None, group.txPacket(), 0), BROADCAST_ID, regs[0], "SYNC_WRITE of")
 
     # -- internals -------------------------------------------------------------------------
     def _write(self, instruction, servo_id, register, value) -> None:
@@ -270,15 +280,22 @@ class Bus:
         if not register.writable:
             raise InputError(f"{register.name} (address {register.address}) is read-only.")
         data = list(register.to_bytes(value))
-        self._raw(servo_id, instruction, [register.address, *data], register,
-                  "writing" if instruction == Instruction.WRITE else "REG_WRITE of")
+        self._raw(
+            servo_id,
+            instruction,
+            [register.address, *data],
+            register,
+            "writing" if instruction == Instruction.WRITE else "REG_WRITE of",
+        )
 
     def _raw(self, servo_id, instruction, params, register, action) -> None:
         packet = [0, 0, servo_id, len(params) + 2, int(instruction), *params, 0]
         if servo_id == BROADCAST_ID or self.status_return_level < 2:
+
             def send():
                 comm = self._ph.txPacket(self._port, list(packet))
                 return None, comm, 0
+
             self._transact(send, servo_id, register, action)
             return
 
@@ -337,10 +354,12 @@ class Bus:
                 except IndexError:  # read*ByteTxRx on an error status without data
                     value, comm, error = None, sdk.COMM_RX_CORRUPT, 0
                 except (OSError, TermiosError) as exc:  # serial.SerialException is an OSError
-                    raise PortError(f"{self.port_name} failed while {action} servo "
-                                    f"{servo_id}: the adapter was unplugged or lost power "
-                                    f"({exc}); plug it in, power the servos, and open the "
-                                    f"arm again.") from exc
+                    raise PortError(
+                        f"{self.port_name} failed while {action} servo "
+                        f"{servo_id}: the adapter was unplugged or lost power "
+                        f"({exc}); plug it in, power the servos, and open the "
+                        f"arm again."
+                    ) from exc
                 finally:
                     self._port.is_using = False
             if comm == sdk.COMM_SUCCESS:
@@ -349,8 +368,10 @@ class Bus:
                     continue  # the servo saw a garbled instruction: send it again
                 return self._checked(value, error, servo_id, register, action, tolerate)
             if comm in (sdk.COMM_TX_FAIL, sdk.COMM_TX_ERROR, sdk.COMM_NOT_AVAILABLE):
-                raise PortError(f"{self.port_name}: could not send to servo {servo_id} while "
-                                f"{action} ({self._ph.getTxRxResult(comm)}).")
+                raise PortError(
+                    f"{self.port_name}: could not send to servo {servo_id} while "
+                    f"{action} ({self._ph.getTxRxResult(comm)})."
+                )
             failure = comm
             pause = _RETRY_PAUSE
             attempt.owed += comm == sdk.COMM_RX_TIMEOUT
@@ -361,15 +382,18 @@ class Bus:
                 if taken is not None:
                     attempt.owed -= 1
                     attempt.answered = True
-                    return self._checked(*taken, servo_id, register, action, tolerate)
+                    late_value, late_error = taken
+                    return self._checked(late_value, late_error, servo_id, register, action, tolerate)
                 pause = 0.0  # late_status has waited already
             with self._lock:
                 try:
                     flush(self._port, pause)
                 except TermiosError as exc:
-                    raise PortError(f"{self.port_name} failed while {action} servo "
-                                    f"{servo_id}: the adapter was unplugged or lost power "
-                                    f"({exc}).") from exc
+                    raise PortError(
+                        f"{self.port_name} failed while {action} servo "
+                        f"{servo_id}: the adapter was unplugged or lost power "
+                        f"({exc})."
+                    ) from exc
         cls = CorruptReplyError if failure == sdk.COMM_RX_CORRUPT else NoReplyError
         raise cls(servo_id, register, action, self.retries)
 
@@ -392,6 +416,7 @@ class _Attempts:
 def _check_id(servo_id: int, broadcast: bool = True) -> int:
     top = BROADCAST_ID if broadcast else 253
     if isinstance(servo_id, bool) or int(servo_id) != servo_id or not 0 <= servo_id <= top:
-        raise InputError(f"servo ID {servo_id!r} is outside 0..{top}"
-                         + (" (254 = broadcast)." if broadcast else "."))
+        raise InputError(
+            f"servo ID {servo_id!r} is outside 0..{top}" + (" (254 = broadcast)." if broadcast else ".")
+        )
     return int(servo_id)

@@ -18,9 +18,22 @@ import enum
 from ...errors import InputError
 
 __all__ = [
-    "Access", "Memory", "Register", "ControlTable", "REGISTERS", "TABLE_SIZE", "RESERVED",
-    "register_at", "ErrorBit", "describe_errors", "MODEL_NUMBER_AX12A", "DIRECTION_BIT",
-    "SPEED_UNIT_RPM", "LOAD_UNIT", "baudrate_of", "baud_register_for",
+    "Access",
+    "Memory",
+    "Register",
+    "ControlTable",
+    "REGISTERS",
+    "TABLE_SIZE",
+    "RESERVED",
+    "register_at",
+    "ErrorBit",
+    "describe_errors",
+    "MODEL_NUMBER_AX12A",
+    "DIRECTION_BIT",
+    "SPEED_UNIT_RPM",
+    "LOAD_UNIT",
+    "baudrate_of",
+    "baud_register_for",
 ]
 
 MODEL_NUMBER_AX12A = 12
@@ -87,12 +100,17 @@ class Register:
         except (TypeError, ValueError, OverflowError):  # a text, NaN, infinity, an array
             whole = False
         if not whole:
-            raise InputError(f"{self.name} (address {self.address}) takes an integer, "
-                             f"got {value!r}; allowed {self.low}..{self.high}.")
+            raise InputError(
+                f"{self.name} (address {self.address}) takes an integer, "
+                f"got {value!r}; allowed {self.low}..{self.high}."
+            )
         value = int(value)
         if not self.low <= value <= self.high:
-            raise InputError(f"{self.name} (address {self.address}) = {value} is outside "
-                             f"its range {self.low}..{self.high} {self.unit}".rstrip() + ".")
+            raise InputError(
+                f"{self.name} (address {self.address}) = {value} is outside "
+                f"its range {self.low}..{self.high} {self.unit}".rstrip()
+                + "."
+            )
         return value
 
     def to_bytes(self, value: int) -> bytes:
@@ -147,9 +165,9 @@ class ControlTable:
     PUNCH = _reg(48, 2, "punch", "RW", "RAM", 32, 0, 1023)
 
 
-REGISTERS: tuple[Register, ...] = tuple(sorted(
-    (v for v in vars(ControlTable).values() if isinstance(v, Register)),
-    key=lambda r: r.address))
+REGISTERS: tuple[Register, ...] = tuple(
+    sorted((v for v in vars(ControlTable).values() if isinstance(v, Register)), key=lambda r: r.address)
+)
 _BY_ADDRESS = {a: r for r in REGISTERS for a in r.addresses}
 
 
@@ -209,7 +227,9 @@ def baud_register_for(bps: float, tolerance: float = 0.03) -> int:
     """
     value = max(0, min(254, round(2_000_000 / bps - 1)))
     if abs(baudrate_of(value) - bps) > tolerance * bps:
-        raise InputError(f"an AX-12A cannot run at {bps:g} bit/s: the nearest speed is "
-                         f"{baudrate_of(value):.0f} bit/s (register {value}); choose a speed "
-                         f"2 000 000 / (n + 1) for n in 0..254.")
+        raise InputError(
+            f"an AX-12A cannot run at {bps:g} bit/s: the nearest speed is "
+            f"{baudrate_of(value):.0f} bit/s (register {value}); choose a speed "
+            f"2 000 000 / (n + 1) for n in 0..254."
+        )
     return value

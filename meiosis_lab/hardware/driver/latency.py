@@ -14,8 +14,15 @@ import os
 import pathlib
 import warnings
 
-__all__ = ["LatencyWarning", "ftdi_latency_timer", "latency_hint", "sdk_latency_for",
-           "set_sdk_latency", "SYSFS_USB_SERIAL", "DEFAULT_LATENCY_MS"]
+__all__ = [
+    "LatencyWarning",
+    "ftdi_latency_timer",
+    "latency_hint",
+    "sdk_latency_for",
+    "set_sdk_latency",
+    "SYSFS_USB_SERIAL",
+    "DEFAULT_LATENCY_MS",
+]
 
 SYSFS_USB_SERIAL = pathlib.Path("/sys/bus/usb-serial/devices")
 DEFAULT_LATENCY_MS = 8  # [ms] SDK latency for ports without an FTDI timer (pty, native UART)
@@ -44,14 +51,17 @@ def latency_hint(port: str, timer_ms: int, root: os.PathLike = SYSFS_USB_SERIAL)
     """How to set the adapter's latency timer to 1 ms, for a message."""
     name = pathlib.Path(os.path.realpath(port)).name
     path = pathlib.Path(root) / name / "latency_timer"
-    return (f"{port}: the USB adapter's latency timer is {timer_ms} ms, so every servo read "
-            f"takes about {timer_ms} ms. Set it to 1 ms: `echo 1 | sudo tee {path}` (until "
-            f"unplugged), or permanently with a udev rule: ACTION==\"add\", "
-            f"SUBSYSTEM==\"usb-serial\", DRIVER==\"ftdi_sio\", ATTR{{latency_timer}}=\"1\".")
+    return (
+        f"{port}: the USB adapter's latency timer is {timer_ms} ms, so every servo read "
+        f"takes about {timer_ms} ms. Set it to 1 ms: `echo 1 | sudo tee {path}` (until "
+        f'unplugged), or permanently with a udev rule: ACTION=="add", '
+        f'SUBSYSTEM=="usb-serial", DRIVER=="ftdi_sio", ATTR{{latency_timer}}="1".'
+    )
 
 
-def sdk_latency_for(port: str, requested_ms: int | None = None,
-                    root: os.PathLike = SYSFS_USB_SERIAL, warn: bool = True) -> int:
+def sdk_latency_for(
+    port: str, requested_ms: int | None = None, root: os.PathLike = SYSFS_USB_SERIAL, warn: bool = True
+) -> int:
     """The SDK latency [ms] to use on ``port``; warns (``LatencyWarning``) on a slow adapter.
 
     Args:

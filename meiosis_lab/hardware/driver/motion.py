@@ -5,7 +5,8 @@ the horn]. The move follows the quintic ``s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5
 and acceleration at both ends, as ``SimArm`` moves), streamed to the servos as intermediate
 goals, so that a lightly damped joint is not set swinging by a sudden stop (the profile and
 its peak ratio live in ``meiosis_lab.motion_profile``). Its peak speed is ``PEAK = 15/8`` times
-the mean, so a duration ``T`` needs ``PEAK * travel_k / T`` at most from each servo; without a duration, ``T`` is the shortest that keeps every servo within its limit.
+the mean, so a duration ``T`` needs ``PEAK * travel_k / T`` at most from each servo; without a
+duration, ``T`` is the shortest that keeps every servo within its limit.
 A plain constant-speed goal (``speeds``, ``travel_k / T`` each) serves moves too short to stream.
 
 Arrival is judged from the servos' own state (``wait_until_still``): the Moving flag and the
@@ -22,8 +23,17 @@ from ...motion_profile import PEAK, check_duration, quintic, shortest_duration
 from .control_table import ControlTable as CT
 from .units import signed_from_register, speed_to_units
 
-__all__ = ["MovePlan", "plan_move", "quintic", "PEAK", "shortest_duration", "Sample", "read_motion",
-           "still", "wait_until_still"]
+__all__ = [
+    "MovePlan",
+    "plan_move",
+    "quintic",
+    "PEAK",
+    "shortest_duration",
+    "Sample",
+    "read_motion",
+    "still",
+    "wait_until_still",
+]
 
 _POLL = 0.01  # [s] between readings while waiting
 STILL_SPEED = 2  # [units of 0.111 rpm at the horn] "not turning" (arm.STILL_SPEED)
@@ -59,24 +69,24 @@ def plan_move(travel, limit: float, duration: float | None, names) -> MovePlan:
     # hold a sag correction's aim, a few ticks away, that it must leave promptly
     if duration <= 0:  # nothing to travel
         return MovePlan(tuple(speed_to_units(limit) for _ in travel), 0.0)
-    return MovePlan(tuple(speed_to_units(t / duration if t > 0 else limit) for t in travel),
-                    duration)
+    return MovePlan(tuple(speed_to_units(t / duration if t > 0 else limit) for t in travel), duration)
 
 
 @dataclasses.dataclass(frozen=True)
 class Sample:
     """One servo's motion registers, read at ``time`` [s, monotonic; taken after the read]."""
 
-    position: int   # [ticks]
-    speed: int      # signed present speed [units of SPEED_UNIT_RPM]
-    load: int       # signed present load [units of LOAD_UNIT]
-    moving: bool    # the Moving register (46)
+    position: int  # [ticks]
+    speed: int  # signed present speed [units of SPEED_UNIT_RPM]
+    load: int  # signed present load [units of LOAD_UNIT]
+    moving: bool  # the Moving register (46)
 
 
 def read_motion(bus, servo_id: int) -> Sample:
     """One servo's present position, speed, load and Moving, in one READ (addresses 36-46)."""
     position, speed, load, moving = bus.read_span(
-        servo_id, (CT.PRESENT_POSITION, CT.PRESENT_SPEED, CT.PRESENT_LOAD, CT.MOVING))
+        servo_id, (CT.PRESENT_POSITION, CT.PRESENT_SPEED, CT.PRESENT_LOAD, CT.MOVING)
+    )
     return Sample(position, signed_from_register(speed), signed_from_register(load), bool(moving))
 
 

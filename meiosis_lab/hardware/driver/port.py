@@ -8,6 +8,7 @@ try:  # POSIX locks a port with flock; Windows opens a COM port exclusively by i
 except ImportError:  # pragma: no cover - Windows
     fcntl = None  # type: ignore[assignment]
 import select
+
 try:  # a POSIX serial port fails with TermiosError; Windows has no termios
     from termios import error as TermiosError
 except ImportError:  # pragma: no cover - Windows
@@ -38,16 +39,19 @@ def quiet_port_handler(port: str, exclusive: bool = False):
 
             if self.is_open:  # type: ignore[has-type]  # the SDK's attribute, set in its __init__
                 self.closePort()
-            self.ser = serial.Serial(port=self.port_name, baudrate=self.baudrate,
-                                     bytesize=serial.EIGHTBITS, timeout=0)
+            self.ser = serial.Serial(
+                port=self.port_name, baudrate=self.baudrate, bytesize=serial.EIGHTBITS, timeout=0
+            )
             try:  # exclusive: no one else; shared: any number of shared ones, no exclusive
                 if fcntl is not None:
-                    fcntl.flock(self.ser.fileno(), (fcntl.LOCK_EX if exclusive else fcntl.LOCK_SH)
-                                | fcntl.LOCK_NB)
+                    fcntl.flock(
+                        self.ser.fileno(), (fcntl.LOCK_EX if exclusive else fcntl.LOCK_SH) | fcntl.LOCK_NB
+                    )
             except OSError as exc:
                 self.ser.close()
-                raise serial.SerialException(f"Could not exclusively lock port "
-                                             f"{self.port_name}: {exc}") from exc
+                raise serial.SerialException(
+                    f"Could not exclusively lock port {self.port_name}: {exc}"
+                ) from exc
             self.is_open = True
             self.ser.reset_input_buffer()
             self.tx_time_per_byte = (1000.0 / self.baudrate) * 10.0
@@ -113,13 +117,19 @@ def open_hint(port: str, exc: Exception) -> str:
     """What to do about a port that would not open, for the ``PortError`` message."""
     text = str(exc)
     if "ermission" in text:
-        return (f"cannot open {port}: permission denied. Add yourself to the serial group "
-                f"(`sudo usermod -aG dialout $USER`, then log out and in).")
+        return (
+            f"cannot open {port}: permission denied. Add yourself to the serial group "
+            f"(`sudo usermod -aG dialout $USER`, then log out and in)."
+        )
     if "exclusively lock" in text or "Resource temporarily unavailable" in text:
-        return (f"cannot open {port}: another program has it open (a notebook kernel, `hw "
-                f"scan`, a second RealArm). Close that one (arm.close()) and try again.")
+        return (
+            f"cannot open {port}: another program has it open (a notebook kernel, `hw "
+            f"scan`, a second RealArm). Close that one (arm.close()) and try again."
+        )
     if "No such file" in text or "could not open" in text:
-        return (f"cannot open {port}: no such device. Is the adapter plugged in? The port is named "
-                f"/dev/ttyUSB0 on Linux, COM3 (or another COM number) on Windows and "
-                f"/dev/tty.usbserial-* on macOS; list them: `python -m serial.tools.list_ports`.")
+        return (
+            f"cannot open {port}: no such device. Is the adapter plugged in? The port is named "
+            f"/dev/ttyUSB0 on Linux, COM3 (or another COM number) on Windows and "
+            f"/dev/tty.usbserial-* on macOS; list them: `python -m serial.tools.list_ports`."
+        )
     return f"cannot open {port}: {exc}"

@@ -14,8 +14,17 @@ import enum
 from ...errors import InputError
 
 __all__ = [
-    "Instruction", "BROADCAST_ID", "HEADER", "checksum", "instruction_packet", "status_packet",
-    "Packet", "PacketReader", "parse_one", "sync_write_blocks", "wire_bytes",
+    "Instruction",
+    "BROADCAST_ID",
+    "HEADER",
+    "checksum",
+    "instruction_packet",
+    "status_packet",
+    "Packet",
+    "PacketReader",
+    "parse_one",
+    "sync_write_blocks",
+    "wire_bytes",
 ]
 
 BROADCAST_ID = 0xFE
@@ -44,8 +53,7 @@ def _packet(servo_id: int, code: int, params: bytes) -> bytes:
     if not 0 <= servo_id <= 0xFE:
         raise InputError(f"servo ID {servo_id} is outside 0..254 (254 = broadcast).")
     if len(params) + 2 > _MAX_LENGTH:
-        raise InputError(f"{len(params)} parameters do not fit one packet (at most "
-                         f"{_MAX_LENGTH - 2}).")
+        raise InputError(f"{len(params)} parameters do not fit one packet (at most {_MAX_LENGTH - 2}).")
     body = bytes([servo_id, len(params) + 2, code]) + bytes(params)
     return HEADER + body + bytes([checksum(body)])
 
@@ -111,7 +119,7 @@ class PacketReader:
             start = self._buffer.find(HEADER)
             if start < 0:
                 # keep a lone trailing 0xFF: it may be the first header byte
-                del self._buffer[:-1 if self._buffer.endswith(b"\xff") else len(self._buffer)]
+                del self._buffer[: -1 if self._buffer.endswith(b"\xff") else len(self._buffer)]
                 return packets
             del self._buffer[:start]
             if len(self._buffer) < 4:
@@ -124,8 +132,15 @@ class PacketReader:
                 return packets
             raw = bytes(self._buffer[:total])
             del self._buffer[:total]
-            packets.append(Packet(id=raw[2], code=raw[4], params=raw[5:-1],
-                                  checksum_ok=checksum(raw[2:-1]) == raw[-1], raw=raw))
+            packets.append(
+                Packet(
+                    id=raw[2],
+                    code=raw[4],
+                    params=raw[5:-1],
+                    checksum_ok=checksum(raw[2:-1]) == raw[-1],
+                    raw=raw,
+                )
+            )
 
 
 def parse_one(raw: bytes) -> Packet:
@@ -154,9 +169,11 @@ def sync_write_blocks(params: bytes) -> tuple[int, dict[int, bytes]]:
         InputError: the parameters are not whole blocks.
     """
     if len(params) < 2 or params[1] == 0 or (len(params) - 2) % (params[1] + 1):
-        raise InputError(f"SYNC_WRITE parameters {bytes(params).hex(' ')} are not "
-                         f"'start, length' followed by whole (ID, data) blocks.")
+        raise InputError(
+            f"SYNC_WRITE parameters {bytes(params).hex(' ')} are not "
+            f"'start, length' followed by whole (ID, data) blocks."
+        )
     start, length = params[0], params[1]
     step = length + 1
-    blocks = {params[i]: bytes(params[i + 1:i + step]) for i in range(2, len(params), step)}
+    blocks = {params[i]: bytes(params[i + 1 : i + step]) for i in range(2, len(params), step)}
     return start, blocks

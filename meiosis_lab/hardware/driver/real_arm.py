@@ -43,18 +43,19 @@ import numpy as np
 
 from ...arm import Arm, check_holdable, check_path, check_seconds, resample_path, tracking_of
 from ...checks import as_flag, as_instance, as_integer, as_number
+from ...deprecated import renamed_attribute
 from ...errors import ArrivalError, HardwareError, InputError, JointLimitError, MeiosisError
-from .arm_setup import check_models, configure as configure_servos, named, with_zero_offsets
+from .arm_setup import check_models, named, with_zero_offsets
+from .arm_setup import configure as configure_servos
 from .arrival import judge_arrival
 from .bus import Bus
-from .servo_mounting import SERVOS, ServoMounting, load_calibration
 from .control_table import ControlTable as CT
 from .motion import Sample, plan_move, read_motion, shortest_duration, wait_until_still
-from .sag import sag_aims
-from .streaming import STREAM_PERIOD, quintic_rows, send_timed
-from ...deprecated import renamed_attribute
 from .protocol import BROADCAST_ID
+from .sag import sag_aims
+from .servo_mounting import SERVOS, ServoMounting, load_calibration
 from .status import ServoStatus, read_status
+from .streaming import STREAM_PERIOD, quintic_rows, send_timed
 from .units import speed_to_units
 
 __all__ = ["RealArm", "REST"]
@@ -90,24 +91,44 @@ class RealArm(Arm):
         **bus_options: passed to ``Bus`` (``retries``, ``latency_ms``; ``exclusive`` is True:
             a second program opening the port gets a clear error).
     """
+
     model = renamed_attribute("model", "arm_model", "RealArm")  # arm_model: the ArmModel it drives
 
-    def __init__(self, port: str, baudrate: int = 1_000_000, calibration=None, *, model=None,
-                 speed: float = 0.5, speed_limit: float | None = None, torque: bool = True,
-                 configure: bool = True, return_delay: float = 0.0, corrections: int = 6,
-                 timeout: float = 3.0, payload: float = 0.0, kinematic_calibration=None,
-                 **bus_options) -> None:
+    def __init__(
+        self,
+        port: str,
+        baudrate: int = 1_000_000,
+        calibration=None,
+        *,
+        model=None,
+        speed: float = 0.5,
+        speed_limit: float | None = None,
+        torque: bool = True,
+        configure: bool = True,
+        return_delay: float = 0.0,
+        corrections: int = 6,
+        timeout: float = 3.0,
+        payload: float = 0.0,
+        kinematic_calibration=None,
+        **bus_options,
+    ) -> None:
         from ...calibration import for_arm
         from ...model import ArmModel, default_model
         from .bringup import _baudrate, _port_name
 
         port, baudrate = _port_name(port), _baudrate("baudrate", baudrate)
-        speed_limit = as_number("speed" if speed_limit is None else "speed_limit",
-                                speed if speed_limit is None else speed_limit,
-                                "a fraction of the no-load speed", 0.0, 1.0, above=True)
+        speed_limit = as_number(
+            "speed" if speed_limit is None else "speed_limit",
+            speed if speed_limit is None else speed_limit,
+            "a fraction of the no-load speed",
+            0.0,
+            1.0,
+            above=True,
+        )
         torque, configure = as_flag("torque", torque), as_flag("configure", configure)
-        return_delay = as_number("return_delay", return_delay, "the return delay [s]", 0.0,
-                                 CT.RETURN_DELAY_TIME.high * 2e-6)
+        return_delay = as_number(
+            "return_delay", return_delay, "the return delay [s]", 0.0, CT.RETURN_DELAY_TIME.high * 2e-6
+        )
         corrections = as_integer("corrections", corrections, "rounds of sag correction", 0, 100)
         timeout = check_seconds("timeout", timeout)
         payload = as_number("payload", payload, "a held mass [kg]", 0.0, 100.0)
@@ -118,8 +139,7 @@ class RealArm(Arm):
         elif not isinstance(calibration, ServoMounting):
             calibration = load_calibration(calibration)
         self.calibration = calibration
-        self.kinematic_calibration, offsets, self.kinematic_model = for_arm(
-            kinematic_calibration, self.model)
+        self.kinematic_calibration, offsets, self.kinematic_model = for_arm(kinematic_calibration, self.model)
         self.servos = with_zero_offsets(calibration.joints(self.model), offsets)
         self.ids = calibration.ids
         self.speed_limit = speed_limit * float(self.model.ax12a["no_load_speed"])  # [rad/s]
@@ -133,8 +153,13 @@ class RealArm(Arm):
         try:
             check_models(self.bus, self.ids, SERVOS)
             if configure:
-                configure_servos(self.bus, self.ids, SERVOS, self.servos, round(
-                    CT.RETURN_DELAY_TIME.check(round(return_delay / 2e-6))))
+                configure_servos(
+                    self.bus,
+                    self.ids,
+                    SERVOS,
+                    self.servos,
+                    round(CT.RETURN_DELAY_TIME.check(round(return_delay / 2e-6))),
+                )
             if torque:
                 self.torque_on()
         except BaseException:
@@ -206,8 +231,10 @@ class RealArm(Arm):
         wait = as_flag("wait", wait)
         lo, hi = np.asarray(self.model.gripper_width_range) * 1e3
         if not np.isfinite(width_mm) or not lo <= width_mm <= hi:
-            raise JointLimitError(f"gripper width {width_mm!r} mm is outside its range "
-                                  f"{lo:.1f} to {hi:.1f} mm (report 4.3.7.a); nothing moved.")
+            raise JointLimitError(
+                f"gripper width {width_mm!r} mm is outside its range "
+                f"{lo:.1f} to {hi:.1f} mm (report 4.3.7.a); nothing moved."
+            )
         finger = float(self.model.width_to_finger(width_mm * 1e-3))
         # no sag correction: a gripper stopped by the object it holds must not squeeze harder
         self._move([6], [self.servos[6].ticks(finger)], duration, wait, correct=False)
@@ -249,8 +276,14 @@ class RealArm(Arm):
         self._send_timed(self.ids[:6], rows, STREAM_PERIOD)
         self.goal = q[-1].copy()
         self._arrive(list(range(6)), rows[-1], float(t[-1] - t[0]), True)
-        return tracking_of([time.monotonic() - began], q[-1], self.q, self.kinematic_model,
-                           len(self.last_move.saturated), "offset")
+        return tracking_of(
+            [time.monotonic() - began],
+            q[-1],
+            self.q,
+            self.kinematic_model,
+            len(self.last_move.saturated),
+            "offset",
+        )
 
     def _move(self, index, goals, duration, wait, correct: bool = True) -> None:
         if self.stopped:
@@ -260,8 +293,7 @@ class RealArm(Arm):
         plan = plan_move(travel, self.speed_limit, duration, [SERVOS[k] for k in index])
         ids = [self.ids[k] for k in index]
         if not wait or plan.duration < 2 * STREAM_PERIOD:
-            self.bus.sync_write((CT.GOAL_POSITION, CT.MOVING_SPEED),
-                                dict(zip(ids, zip(goals, plan.speeds))))
+            self.bus.sync_write((CT.GOAL_POSITION, CT.MOVING_SPEED), dict(zip(ids, zip(goals, plan.speeds))))
             if not wait:
                 return
         else:
@@ -282,15 +314,21 @@ class RealArm(Arm):
                 break
             rounds += 1
             samples, still = wait_until_still(lambda: self._read_motion(index), self.timeout)
-        self.last_move, miss = judge_arrival([self.servos[k] for k in index],
-                                             [SERVOS[k] for k in index], goals, samples,
-                                             still, rounds, duration)
+        self.last_move, miss = judge_arrival(
+            [self.servos[k] for k in index],
+            [SERVOS[k] for k in index],
+            goals,
+            samples,
+            still,
+            rounds,
+            duration,
+        )
         if correct and miss is not None:
             raise miss
 
     def _read_motion(self, index) -> list[Sample]:
         """Position, speed, load and Moving of the servos ``index`` (``motion.read_motion``)."""
-        return [self._named(SERVOS[k], lambda: read_motion(self.bus, self.ids[k])) for k in index]
+        return [self._named(SERVOS[k], lambda: read_motion(self.bus, self.ids[k])) for k in index]  # noqa: B023 (the function is called at once, in this turn of the loop)
 
     def _stream(self, ids, start, goals, duration: float) -> None:
         """Send the quintic path from ``start`` to ``goals`` [ticks] as a goal about every
@@ -302,8 +340,7 @@ class RealArm(Arm):
         """Sync-write the goal rows [ticks] every ``period`` [s] (``streaming.send_timed``);
         after Ctrl-C the arm holds where it is (``hold``)."""
         try:
-            send_timed(self.bus, ids, rows, period, speed_to_units(self.speed_limit),
-                       lambda: self.stopped)
+            send_timed(self.bus, ids, rows, period, speed_to_units(self.speed_limit), lambda: self.stopped)
         except KeyboardInterrupt:
             self.hold()
             raise
@@ -323,8 +360,10 @@ class RealArm(Arm):
         for n, aim in changed.items():
             aims[n] = aim
         if changed:
-            self.bus.sync_write((CT.GOAL_POSITION, CT.MOVING_SPEED),
-                                {self.ids[index[n]]: (aim, units) for n, aim in changed.items()})
+            self.bus.sync_write(
+                (CT.GOAL_POSITION, CT.MOVING_SPEED),
+                {self.ids[index[n]]: (aim, units) for n, aim in changed.items()},
+            )
         return bool(changed)
 
     # -- torque ----------------------------------------------------------------------------
@@ -332,24 +371,28 @@ class RealArm(Arm):
         """Hold the present pose: goals to the present positions, then torque on."""
         for k, servo_id in enumerate(self.ids):
             if self._read(servo_id, CT.TORQUE_LIMIT, tolerate=0x7F) == 0:
-                raise HardwareError(f"{SERVOS[k]} (servo {servo_id}) has torque limit 0 after a "
-                                    f"shutdown (overload or overheating): remove the cause, "
-                                    f"then call restore_torque().")
+                raise HardwareError(
+                    f"{SERVOS[k]} (servo {servo_id}) has torque limit 0 after a "
+                    f"shutdown (overload or overheating): remove the cause, "
+                    f"then call restore_torque()."
+                )
         hold = {}
         for k, t in enumerate(self._read_ticks(range(7))):
             lo, hi = self.servos[k].tick_limits()
             if not lo - _HOLD_SLACK <= t <= hi + _HOLD_SLACK:
-                raise JointLimitError(f"{SERVOS[k]} reads tick {t}, outside its range {lo}..{hi}"
-                                      f"; move it inside by hand, or recalibrate.")
+                raise JointLimitError(
+                    f"{SERVOS[k]} reads tick {t}, outside its range {lo}..{hi}"
+                    f"; move it inside by hand, or recalibrate."
+                )
             hold[self.ids[k]] = min(max(t, lo), hi)
         self.bus.sync_write(CT.GOAL_POSITION, hold)
-        self.bus.sync_write(CT.TORQUE_ENABLE, {i: 1 for i in self.ids})
+        self.bus.sync_write(CT.TORQUE_ENABLE, dict.fromkeys(self.ids, 1))
         self.goal = np.array([s.angle(hold[i]) for s, i in zip(self.servos[:6], self.ids)])
         self.stopped = False
 
     def torque_off(self) -> None:
         """Let every servo go limp."""
-        self.bus.sync_write(CT.TORQUE_ENABLE, {i: 0 for i in self.ids})
+        self.bus.sync_write(CT.TORQUE_ENABLE, dict.fromkeys(self.ids, 0))
 
     def emergency_stop(self) -> None:
         """Torque off on every servo on the bus with one broadcast packet (sent twice), and
@@ -369,7 +412,7 @@ class RealArm(Arm):
         """Write each servo's torque limit back to its max torque (after a shutdown)."""
         for servo_id, name in zip(self.ids, SERVOS):
             limit = self._read(servo_id, CT.MAX_TORQUE, tolerate=0x7F)
-            self._named(name, lambda: self.bus.write(servo_id, CT.TORQUE_LIMIT, limit))
+            self._named(name, lambda: self.bus.write(servo_id, CT.TORQUE_LIMIT, limit))  # noqa: B023 (the function is called at once, in this turn of the loop)
 
     def park(self, q=None) -> None:
         """Move slowly (a quarter of ``speed``) to the rest pose ``q`` [rad] (default

@@ -56,5 +56,9 @@ def resync(port, ph, servo_id: int, wait: float = RESYNC_WAIT) -> tuple[bool, in
 
 def is_marker(status, servo_id: int) -> bool:
     """Whether the status packet ``status`` (bytes, header included) answers the marker."""
-    return (len(status) == _HEADER + MARKER_LENGTH + 1 and status[2] == servo_id
-            and status[3] == MARKER_LENGTH + 2 and status[_HEADER + _ID_OFFSET] == servo_id)
+    return (
+        len(status) == _HEADER + MARKER_LENGTH + 1
+        and status[2] == servo_id
+        and status[3] == MARKER_LENGTH + 2
+        and status[_HEADER + _ID_OFFSET] == servo_id
+    )

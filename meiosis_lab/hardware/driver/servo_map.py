@@ -21,8 +21,7 @@ def servo_resolution(model) -> float:
 
 def gripper_reduction(model) -> float:
     """Servo-horn angle per metre of finger travel [rad/m]."""
-    return (model_numeric(model, "reduction_gripper")
-            / model_numeric(model, "gripper_pinion_radius"))
+    return model_numeric(model, "reduction_gripper") / model_numeric(model, "gripper_pinion_radius")
 
 
 def model_numeric(model, name: str, default: float | None = None) -> float:
@@ -37,8 +36,7 @@ def servo_spans(model) -> list[tuple[float, float, float, float]]:
     """
     resolution = servo_resolution(model)
     limits = np.asarray(model.limits, dtype=float)
-    spans = [(float(r), resolution, float(lo), float(hi))
-             for r, (lo, hi) in zip(model.reductions, limits)]
+    spans = [(float(r), resolution, float(lo), float(hi)) for r, (lo, hi) in zip(model.reductions, limits)]
     lo, hi = model.mj_model.jnt_range[model.mj_model.joint("finger_left").id]
     spans.append((gripper_reduction(model), resolution, float(lo), float(hi)))
     return spans

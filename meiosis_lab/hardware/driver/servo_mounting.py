@@ -30,8 +30,14 @@ if sys.version_info >= (3, 11):
 else:  # Python 3.10
     import tomli as tomllib
 
-__all__ = ["ServoCalibration", "ServoMounting", "save_calibration", "load_calibration",
-           "SERVOS", "CENTRE_TICK"]
+__all__ = [
+    "ServoCalibration",
+    "ServoMounting",
+    "save_calibration",
+    "load_calibration",
+    "SERVOS",
+    "CENTRE_TICK",
+]
 
 SERVOS = ("joint1", "joint2", "joint3", "joint4", "joint5", "joint6", "gripper")
 CENTRE_TICK = (ControlTable.GOAL_POSITION.high + 1) / 2 - 0.5  # 511.5, the middle of 0..1023
@@ -68,8 +74,7 @@ class ServoMounting:
             raise InputError(f"the calibration lacks {', '.join(missing)}; it needs {SERVOS}.")
         ids = [self.servos[n].id for n in SERVOS]
         if len(set(ids)) != len(ids):
-            raise InputError(f"servo IDs {ids} repeat; give each servo its own ID "
-                             f"(`meiosis-lab hw set-id`).")
+            raise InputError(f"servo IDs {ids} repeat; give each servo its own ID (`meiosis-lab hw set-id`).")
 
     def __getitem__(self, name: str) -> ServoCalibration:
         return self.servos[as_choice("name", name, SERVOS)]
@@ -79,7 +84,7 @@ class ServoMounting:
         """Bus IDs in ``SERVOS`` order."""
         return tuple(self.servos[n].id for n in SERVOS)
 
-    def replace(self, name: str, **changes) -> "ServoMounting":
+    def replace(self, name: str, **changes) -> ServoMounting:
         """A copy with one servo's fields changed."""
         name = as_choice("name", name, SERVOS)
         servos = dict(self.servos)
@@ -87,13 +92,12 @@ class ServoMounting:
         return ServoMounting(servos)
 
     @staticmethod
-    def default(model, ids=(1, 2, 3, 4, 5, 6, 7)) -> "ServoMounting":
+    def default(model, ids=(1, 2, 3, 4, 5, 6, 7)) -> ServoMounting:
         """Direction +1 and each range's middle at the centre tick; IDs 1..7 by default."""
         from .servo_map import servo_spans
 
         servos = {}
-        for name, servo_id, (reduction, resolution, lower, upper) in zip(
-                SERVOS, ids, servo_spans(model)):
+        for name, servo_id, (reduction, resolution, lower, upper) in zip(SERVOS, ids, servo_spans(model)):
             offset = CENTRE_TICK - reduction * (lower + upper) / 2 / resolution
             servos[name] = ServoCalibration(servo_id, round(offset, 3), 1)
         return ServoMounting(servos)
@@ -102,50 +106,63 @@ class ServoMounting:
         """The seven ``ServoJoint`` conversions (six joints [rad], gripper finger [m])."""
         from .servo_map import servo_spans
 
-        return tuple(ServoJoint(n, r, res, self.servos[n].offset, self.servos[n].direction, lo, hi)
-                     for n, (r, res, lo, hi) in zip(SERVOS, servo_spans(model)))
+        return tuple(
+            ServoJoint(n, r, res, self.servos[n].offset, self.servos[n].direction, lo, hi)
+            for n, (r, res, lo, hi) in zip(SERVOS, servo_spans(model))
+        )
 
     def to_toml(self) -> str:
         head = {"version": _VERSION}
         body = {n: dataclasses.asdict(self.servos[n]) for n in SERVOS}
-        return ("# MEIOSIS servo calibration: bus ID, tick reading at joint angle 0 (gripper: "
-                "finger at 0 m),\n# and direction (+1: ticks grow with the angle). Written by "
-                "meiosis_lab.hardware.\n" + tomli_w.dumps({**head, **body}))
+        return (
+            "# MEIOSIS servo calibration: bus ID, tick reading at joint angle 0 (gripper: "
+            "finger at 0 m),\n# and direction (+1: ticks grow with the angle). Written by "
+            "meiosis_lab.hardware.\n" + tomli_w.dumps({**head, **body})
+        )
 
     @staticmethod
-    def from_toml(text: str, source: str = "<string>") -> "ServoMounting":
+    def from_toml(text: str, source: str = "<string>") -> ServoMounting:
         try:
             data = tomllib.loads(text)
         except tomllib.TOMLDecodeError as exc:
-            raise InputError(f"{source} is not valid TOML ({exc}); recalibrate or restore it.") \
-                from exc
+            raise InputError(f"{source} is not valid TOML ({exc}); recalibrate or restore it.") from exc
         if data.get("version") != _VERSION:
-            raise InputError(f"{source}: calibration version {data.get('version')!r}, this kit "
-                             f"reads version {_VERSION}.")
+            raise InputError(
+                f"{source}: calibration version {data.get('version')!r}, this kit reads version {_VERSION}."
+            )
         try:
-            servos = {n: ServoCalibration(int(data[n]["id"]), float(data[n]["offset"]),
-                                          int(data[n]["direction"])) for n in SERVOS}
+            servos = {
+                n: ServoCalibration(int(data[n]["id"]), float(data[n]["offset"]), int(data[n]["direction"]))
+                for n in SERVOS
+            }
         except (KeyError, TypeError, ValueError) as exc:
-            raise InputError(f"{source}: every one of {SERVOS} needs id, offset and direction "
-                             f"({exc!r}).") from exc
+            raise InputError(
+                f"{source}: every one of {SERVOS} needs id, offset and direction ({exc!r})."
+            ) from exc
         return ServoMounting(servos)
 
 
-def save_calibration(calibration: Calibration, path) -> pathlib.Path:
+def save_calibration(calibration: ServoMounting, path) -> pathlib.Path:
     """Write ``calibration`` to ``path`` atomically; returns the path.
 
     Raises:
         InputError: ``calibration`` is not a ``ServoMounting``, ``path`` is not a path, or the
             file cannot be written there (a missing folder, no permission).
     """
-    as_instance("calibration", calibration, Calibration,
-                "a Calibration (Calibration.default(model), load_calibration, a Calibrator's)")
+    as_instance(
+        "calibration",
+        calibration,
+        ServoMounting,
+        "a ServoMounting (ServoMounting.default(model), load_calibration, a Calibrator's)",
+    )
     path = as_path("path", path)
     try:
         return write_atomic(path, calibration.to_toml())
     except OSError as exc:
-        raise InputError(f"cannot write the calibration to {str(path)!r}: {exc.strerror or exc}; "
-                         f"give a path in a folder that exists and that you may write.") from exc
+        raise InputError(
+            f"cannot write the calibration to {str(path)!r}: {exc.strerror or exc}; "
+            f"give a path in a folder that exists and that you may write."
+        ) from exc
 
 
 def load_calibration(path) -> ServoMounting:
@@ -159,9 +176,11 @@ def load_calibration(path) -> ServoMounting:
         text = path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
         why = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
-        raise InputError(f"cannot read the calibration {str(path)!r}: {why}; give the path of "
-                         f"a file written by save_calibration (`meiosis-lab hw calibrate`).") from exc
-    return Calibration.from_toml(text, str(path))
+        raise InputError(
+            f"cannot read the calibration {str(path)!r}: {why}; give the path of "
+            f"a file written by save_calibration (`meiosis-lab hw calibrate`)."
+        ) from exc
+    return ServoMounting.from_toml(text, str(path))
 
 
 def __getattr__(name: str):

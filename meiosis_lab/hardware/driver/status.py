@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import dataclasses
 
-from .control_table import ControlTable as CT, describe_errors
+from .control_table import ControlTable as CT
+from .control_table import describe_errors
 from .units import load_fraction
 
 __all__ = ["ServoStatus", "read_status"]
@@ -48,12 +49,20 @@ class ServoStatus:
 
 def read_status(bus, servo_id: int, name: str) -> ServoStatus:
     """Read one servo's ``ServoStatus`` (its alarms do not raise)."""
+
     def read(reg):
         return bus.read(servo_id, reg, tolerate=_ALL_BITS)
 
     bits = bus.ping(servo_id, tolerate=_ALL_BITS)
     return ServoStatus(
-        name=name, id=servo_id, errors=describe_errors(bits), error_bits=bits,
-        position=read(CT.PRESENT_POSITION), temperature=read(CT.PRESENT_TEMPERATURE),
-        voltage=read(CT.PRESENT_VOLTAGE) / 10, load=load_fraction(read(CT.PRESENT_LOAD)),
-        torque_limit=read(CT.TORQUE_LIMIT), torque_enabled=bool(read(CT.TORQUE_ENABLE)))
+        name=name,
+        id=servo_id,
+        errors=describe_errors(bits),
+        error_bits=bits,
+        position=read(CT.PRESENT_POSITION),
+        temperature=read(CT.PRESENT_TEMPERATURE),
+        voltage=read(CT.PRESENT_VOLTAGE) / 10,
+        load=load_fraction(read(CT.PRESENT_LOAD)),
+        torque_limit=read(CT.TORQUE_LIMIT),
+        torque_enabled=bool(read(CT.TORQUE_ENABLE)),
+    )

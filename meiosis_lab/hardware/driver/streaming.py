@@ -30,8 +30,7 @@ def quintic_rows(start, goals, duration: float, limits, period: float = STREAM_P
     """
     n = max(1, math.ceil(duration / period))
     start = [min(max(a, lo), hi) for a, (lo, hi) in zip(start, limits)]
-    rows = [[round(a + (b - a) * quintic(k / n)) for a, b in zip(start, goals)]
-            for k in range(n + 1)]
+    rows = [[round(a + (b - a) * quintic(k / n)) for a, b in zip(start, goals)] for k in range(n + 1)]
     return rows, duration / n
 
 
@@ -53,8 +52,6 @@ def send_timed(bus, ids, rows, period: float, speed_units: int, stopped) -> None
     t0 = time.monotonic()
     for k, row in enumerate(rows):
         if stopped():
-            raise HardwareError("the emergency stop was engaged during the move; call "
-                                "resume() first.")
+            raise HardwareError("the emergency stop was engaged during the move; call resume() first.")
         time.sleep(max(0.0, t0 + k * period - time.monotonic()))
-        bus.sync_write((CT.GOAL_POSITION, CT.MOVING_SPEED),
-                       {i: (g, speed_units) for i, g in zip(ids, row)})
+        bus.sync_write((CT.GOAL_POSITION, CT.MOVING_SPEED), {i: (g, speed_units) for i, g in zip(ids, row)})

@@ -23,8 +23,15 @@ from ...errors import InputError, JointLimitError
 from ...joint_limits import TOLERANCE, limit_message
 from .control_table import DIRECTION_BIT, LOAD_UNIT, SPEED_UNIT_RPM, ControlTable
 
-__all__ = ["ServoJoint", "rpm_to_rad_s", "rad_s_to_rpm", "speed_to_units", "units_to_speed",
-           "signed_from_register", "load_fraction"]
+__all__ = [
+    "ServoJoint",
+    "rpm_to_rad_s",
+    "rad_s_to_rpm",
+    "speed_to_units",
+    "units_to_speed",
+    "signed_from_register",
+    "load_fraction",
+]
 
 _TICK_MAX = ControlTable.GOAL_POSITION.high  # 1023
 _SPEED_MAX = ControlTable.MOVING_SPEED.high  # 1023
@@ -50,9 +57,11 @@ def speed_to_units(servo_speed: float) -> int:
         raise InputError(f"servo speed {servo_speed!r} rad/s must be positive and finite.")
     units = max(1, math.ceil(rad_s_to_rpm(servo_speed) / SPEED_UNIT_RPM - 1e-9))
     if units > _SPEED_MAX:
-        raise InputError(f"servo speed {servo_speed:.3f} rad/s needs {units} speed units; the "
-                         f"register allows 1..{_SPEED_MAX} "
-                         f"({rpm_to_rad_s(_SPEED_MAX * SPEED_UNIT_RPM):.2f} rad/s).")
+        raise InputError(
+            f"servo speed {servo_speed:.3f} rad/s needs {units} speed units; the "
+            f"register allows 1..{_SPEED_MAX} "
+            f"({rpm_to_rad_s(_SPEED_MAX * SPEED_UNIT_RPM):.2f} rad/s)."
+        )
     return units
 
 
@@ -104,14 +113,16 @@ class ServoJoint:
 
     def angle(self, ticks):
         """Joint angle [rad] of tick reading(s) ``ticks``."""
-        return (np.asarray(ticks, dtype=float) - self.offset) * self.resolution / (
-            self.direction * self.reduction)
+        return (
+            (np.asarray(ticks, dtype=float) - self.offset)
+            * self.resolution
+            / (self.direction * self.reduction)
+        )
 
     def check(self, q: float) -> float:
         """Return ``q`` [rad] if finite and within the joint's limits, else raise."""
         if not math.isfinite(q):
-            raise InputError(f"{self.name} = {float(q)}: a joint angle must be a finite number of "
-                             f"radians.")
+            raise InputError(f"{self.name} = {float(q)}: a joint angle must be a finite number of radians.")
         if not self.lower - TOLERANCE <= q <= self.upper + TOLERANCE:  # the kit's one message
             raise JointLimitError(limit_message(self.name, q, self.lower, self.upper))
         return float(q)
@@ -128,7 +139,8 @@ class ServoJoint:
             raise JointLimitError(
                 f"{self.name} = {math.degrees(q):.2f} deg maps to servo tick {t}, outside the "
                 f"servo's 0..{_TICK_MAX}; the calibration (offset {self.offset:g}, direction "
-                f"{self.direction:+d}) does not fit this joint's range: recalibrate.")
+                f"{self.direction:+d}) does not fit this joint's range: recalibrate."
+            )
         return min(max(t, lo), hi)
 
     def tick_limits(self) -> tuple[int, int]:

@@ -24,11 +24,11 @@ import math
 
 import numpy as np
 
-from ..driver.control_table import (DIRECTION_BIT, LOAD_UNIT, SPEED_UNIT_RPM, ControlTable as CT,
-                                    ErrorBit)
-from .emu_drive import DriveRegisters, braking_friction, drive_torque
+from ..driver.control_table import DIRECTION_BIT, LOAD_UNIT, SPEED_UNIT_RPM, ErrorBit
+from ..driver.control_table import ControlTable as CT
 from ..driver.servo_map import model_numeric
 from ..driver.units import rad_s_to_rpm, rpm_to_rad_s, units_to_speed
+from .emu_drive import DriveRegisters, braking_friction, drive_torque
 
 __all__ = ["ArmPhysics", "COOLING_TIME"]
 
@@ -52,8 +52,15 @@ class ArmPhysics:
         overload_after: a force pinned at its limit this long [s] is an overload (None: never).
     """
 
-    def __init__(self, model, joints, *, ambient: float = 30.0, supply: float | None = None,
-                 overload_after: float | None = 1.0) -> None:
+    def __init__(
+        self,
+        model,
+        joints,
+        *,
+        ambient: float = 30.0,
+        supply: float | None = None,
+        overload_after: float | None = 1.0,
+    ) -> None:
         import mujoco
 
         self._mujoco = mujoco
@@ -199,7 +206,8 @@ class ArmPhysics:
         motor = d.qfrc_actuator[self._v] + self._on * d.qfrc_damper[self._v]
         net = motor - d.qfrc_bias[self._v]  # what the motor does beyond holding the load
         m.dof_frictionloss[self._v] = self.friction + braking_friction(
-            net, d.qvel[self._v], self.efficiency, self.still)
+            net, d.qvel[self._v], self.efficiency, self.still
+        )
         self._mujoco.mj_step(m, d)
         if self.hold is not None:
             self.data.qpos[self.qadr] = self.hold
@@ -235,8 +243,9 @@ class ArmPhysics:
             if abs(horn_rpm[k]) > _TURNING * SPEED_UNIT_RPM:
                 self.turned[k] = self.data.time
             turning = self.data.time - self.turned[k] < _MOVING_HOLD
-            moving = self.torque[k] > 0 and (turning or not wheel and abs(
-                self.goal[k] - self.setpoint[k]) > 1e-9)
+            moving = self.torque[k] > 0 and (
+                turning or (not wheel and abs(self.goal[k] - self.setpoint[k]) > 1e-9)
+            )
             servo.put(CT.MOVING, int(moving))
             if temperature > servo.get(CT.TEMPERATURE_LIMIT):
                 servo.raise_alarm(ErrorBit.OVERHEATING)

@@ -30,10 +30,10 @@ from __future__ import annotations
 import numpy as np
 
 from ...servo.compliance import compliance_ramp
-from ..driver.control_table import DIRECTION_BIT, ControlTable as CT
+from ..driver.control_table import DIRECTION_BIT
+from ..driver.control_table import ControlTable as CT
 
-__all__ = ["DriveRegisters", "representative_slope", "drive_torque", "braking_friction",
-           "is_wheel_mode"]
+__all__ = ["DriveRegisters", "representative_slope", "drive_torque", "braking_friction", "is_wheel_mode"]
 
 _SLOPE_STEPS = (1, 7)  # the e-manual's 7 slope steps: representative values 2**1 .. 2**7
 
@@ -54,7 +54,7 @@ class DriveRegisters:
 
     def __init__(self, n: int) -> None:
         self.margin = np.zeros((n, 2))  # [ticks] CW, CCW
-        self.slope = np.full((n, 2), 2.0 ** 5)  # [ticks] CW, CCW (the factory default's value)
+        self.slope = np.full((n, 2), 2.0**5)  # [ticks] CW, CCW (the factory default's value)
         self.punch = np.zeros(n)  # of 1023
         self.wheel = np.zeros(n, dtype=bool)
         self.output = np.zeros(n)  # wheel mode: signed share of the stall torque, + = CCW
@@ -71,8 +71,9 @@ class DriveRegisters:
     def latch(self, k: int, servo) -> None:
         """Read servo ``k``'s compliance, punch and wheel-mode registers."""
         self.margin[k] = servo.get(CT.CW_COMPLIANCE_MARGIN), servo.get(CT.CCW_COMPLIANCE_MARGIN)
-        self.slope[k] = representative_slope([servo.get(CT.CW_COMPLIANCE_SLOPE),
-                                              servo.get(CT.CCW_COMPLIANCE_SLOPE)])
+        self.slope[k] = representative_slope(
+            [servo.get(CT.CW_COMPLIANCE_SLOPE), servo.get(CT.CCW_COMPLIANCE_SLOPE)]
+        )
         self.punch[k] = servo.get(CT.PUNCH)
         self.wheel[k] = is_wheel_mode(servo)
         raw = servo.get(CT.MOVING_SPEED)
@@ -92,8 +93,12 @@ def drive_torque(regs: DriveRegisters, error_ticks):
     """
     e = np.asarray(error_ticks, dtype=float)
     ccw_side = e <= 0  # on the CCW side of the goal: the CCW margin and slope act
-    share = compliance_ramp(np.abs(e), np.where(ccw_side, regs.margin[:, 1], regs.margin[:, 0]),
-                            np.where(ccw_side, regs.slope[:, 1], regs.slope[:, 0]), regs.punch)
+    share = compliance_ramp(
+        np.abs(e),
+        np.where(ccw_side, regs.margin[:, 1], regs.margin[:, 0]),
+        np.where(ccw_side, regs.slope[:, 1], regs.slope[:, 0]),
+        regs.punch,
+    )
     joint = np.copysign(share * regs.limit, e)
     return np.where(regs.wheel, regs.wheel_torque, joint) if regs.any_wheel else joint
 
@@ -116,5 +121,4 @@ def braking_friction(motor, velocity, efficiency: float, still):
         still: speeds at or below which a joint counts as at rest.
     """
     braking = (np.multiply(motor, velocity) < 0) & (np.abs(velocity) > still)
-    return np.where(braking, (1.0 / efficiency ** 2 - 1.0) * np.abs(motor), 0.0)
-
+    return np.where(braking, (1.0 / efficiency**2 - 1.0) * np.abs(motor), 0.0)

@@ -28,8 +28,10 @@ def load_eeproms(path, servos, slots) -> None:
         saved = json.loads(path.read_text(encoding="utf-8"))
         blocks = {int(slot): bytes.fromhex(data) for slot, data in saved.items()}
     except (ValueError, AttributeError) as exc:
-        raise InputError(f"{path} is not an emulator EEPROM file ({{slot: hex}}): {exc}; delete "
-                         f"it to start from the factory settings.") from exc
+        raise InputError(
+            f"{path} is not an emulator EEPROM file ({{slot: hex}}): {exc}; delete "
+            f"it to start from the factory settings."
+        ) from exc
     for servo, slot in zip(servos, slots):
         if slot in blocks:
             servo.load_eeprom(blocks[slot])

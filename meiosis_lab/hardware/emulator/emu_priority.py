@@ -87,8 +87,7 @@ class RealtimeGuard:
         policy: the policy in force (``"realtime"`` until the guard trips).
     """
 
-    def __init__(self, policy: str, share: float = GUARD_SHARE, period: float = GUARD_PERIOD,
-                 demote=None):
+    def __init__(self, policy: str, share: float = GUARD_SHARE, period: float = GUARD_PERIOD, demote=None):
         self.policy, self.share, self.period = policy, share, period
         self._demote = demote if demote is not None else _ordinary
         self._wall, self._cpu = time.monotonic(), time.process_time()
@@ -102,7 +101,6 @@ class RealtimeGuard:
             cpu = time.process_time()
             if (cpu - self._cpu) / (wall - self._wall) > self.share:
                 self._demote()
-                self.policy = "nice (real time dropped: the emulator used over "  \
-                              f"{self.share:.0%} of a core)"
+                self.policy = f"nice (real time dropped: the emulator used over {self.share:.0%} of a core)"
             self._wall, self._cpu = wall, cpu
         return self.policy

@@ -45,27 +45,32 @@ class EmulatedBus:
         self._dir = tempfile.TemporaryDirectory(prefix="meiosis-emu-")
         self.log_path = pathlib.Path(self._dir.name) / "packets.jsonl"
         self.config = {"control": True, "log": str(self.log_path), **config}
-        for key, value in (("model", model), ("ids", ids), ("calibration", calibration),
-                           ("faults", faults)):
+        for key, value in (("model", model), ("ids", ids), ("calibration", calibration), ("faults", faults)):
             if value is not None:
                 self.config[key] = str(value) if isinstance(value, os.PathLike) else value
         self.process: subprocess.Popen | None = None
         self.port: str | None = None
 
-    def start(self) -> "EmulatedBus":
+    def start(self) -> EmulatedBus:
         """Start the child and wait for its port line."""
         env = dict(os.environ)
         root = str(pathlib.Path(__file__).resolve().parents[2])
         env["PYTHONPATH"] = os.pathsep.join(filter(None, [root, env.get("PYTHONPATH")]))
         self.process = subprocess.Popen(
-            [sys.executable, "-m", "meiosis_lab.hardware.emulator",
-             "--config", json.dumps(self.config)],
-            stdin=subprocess.PIPE, stdout=subprocess.PIPE, env=env, text=True, bufsize=1)
+            [sys.executable, "-m", "meiosis_lab.hardware.emulator", "--config", json.dumps(self.config)],
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            env=env,
+            text=True,
+            bufsize=1,
+        )
         line = _readline(self.process, _START_TIMEOUT)
         if not line.startswith("port: "):
             self.stop()
-            raise HardwareError(f"the emulator did not start (it printed {line!r}); run "
-                                f"`python -m meiosis_lab.hardware.emulator` to see why.")
+            raise HardwareError(
+                f"the emulator did not start (it printed {line!r}); run "
+                f"`python -m meiosis_lab.hardware.emulator` to see why."
+            )
         self.port = line.split(":", 1)[1].strip()
         return self
 
@@ -86,7 +91,7 @@ class EmulatedBus:
                     pass
         self._dir.cleanup()
 
-    def __enter__(self) -> "EmulatedBus":
+    def __enter__(self) -> EmulatedBus:
         return self.start()
 
     def __exit__(self, *exc) -> None:
@@ -112,7 +117,7 @@ class EmulatedBus:
     def register(self, servo_id: int, reg) -> int:
         """A register's value in the emulator's memory (servo by the ID it started with)."""
         memory = bytes.fromhex(self.state()["registers"][str(servo_id)])
-        return int.from_bytes(memory[reg.address:reg.address + reg.size], "little")
+        return int.from_bytes(memory[reg.address : reg.address + reg.size], "little")
 
     def inject(self, **faults) -> None:
         """Change ``Faults`` fields at run time."""
@@ -146,6 +151,11 @@ def emulate(config: dict | None = None) -> int:
     from ...checks import as_instance
     from .pty_server import main
 
-    as_instance("config", config, dict, "a dict of emulator settings (see "
-                "meiosis_lab.hardware.emulator), or None", allow_none=True)
+    as_instance(
+        "config",
+        config,
+        dict,
+        "a dict of emulator settings (see meiosis_lab.hardware.emulator), or None",
+        allow_none=True,
+    )
     return main(["--config", json.dumps(config or {})])

@@ -11,7 +11,8 @@ Behaviour, after the ROBOTIS e-manual:
   at the old one (the old AX-12 manual's example: the packet is judged as it arrives).
 - A write is all or nothing. It fails with the range error (0x08) if it touches a reserved or
   read-only address, carries a value outside a register's range, or touches the EEPROM (or
-  ``lock`` itself) while ``lock`` is set; with the angle-limit error (0x02) if it sets a goal outside the CW..CCW
+  ``lock`` itself) while ``lock`` is set; with the angle-limit error (0x02) if it sets a goal outside
+  the CW..CCW
   angle limits (joint mode). A bad checksum gets the checksum error (0x10), an unknown
   instruction or ACTION without REG_WRITE the instruction error (0x40). In wheel mode (CW = CCW
   angle limit = 0) the moving speed takes 0-2047 (bit 10: CW), the goal is stored and ignored.
@@ -26,8 +27,8 @@ Behaviour, after the ROBOTIS e-manual:
 
 from __future__ import annotations
 
-from ..driver.control_table import (REGISTERS, RESERVED, TABLE_SIZE, ControlTable as CT, ErrorBit,
-                                    Memory, Register)
+from ..driver.control_table import REGISTERS, RESERVED, TABLE_SIZE, ErrorBit, Memory, Register
+from ..driver.control_table import ControlTable as CT
 from ..driver.protocol import BROADCAST_ID, Instruction, Packet, status_packet
 
 __all__ = ["EmulatedServo"]
@@ -57,12 +58,12 @@ class EmulatedServo:
     # -- registers -------------------------------------------------------------------------
     def get(self, reg: Register) -> int:
         """A register's value."""
-        return int.from_bytes(self.memory[reg.address:reg.address + reg.size], "little")
+        return int.from_bytes(self.memory[reg.address : reg.address + reg.size], "little")
 
     def put(self, reg: Register, value: int) -> None:
         """Set a register without the write rules (the servo's own updates)."""
         value = max(0, min(int(value), (1 << (8 * reg.size)) - 1))
-        self.memory[reg.address:reg.address + reg.size] = value.to_bytes(reg.size, "little")
+        self.memory[reg.address : reg.address + reg.size] = value.to_bytes(reg.size, "little")
 
     @property
     def id(self) -> int:
@@ -94,9 +95,9 @@ class EmulatedServo:
         """Power up with a saved EEPROM: its bytes, the model number and firmware kept, and the
         torque limit copied from max torque as at power-on."""
         data = bytes(data)[:EEPROM_SIZE]
-        keep = self.memory[:CT.ID.address]
-        self.memory[:len(data)] = data
-        self.memory[:CT.ID.address] = keep
+        keep = self.memory[: CT.ID.address]
+        self.memory[: len(data)] = data
+        self.memory[: CT.ID.address] = keep
         self.put(CT.TORQUE_LIMIT, self.get(CT.MAX_TORQUE))
         self.eeprom_changed = False
 
@@ -171,7 +172,7 @@ class EmulatedServo:
         address, length = params
         if length == 0 or address + length > TABLE_SIZE:
             return ErrorBit.RANGE, b""
-        return ErrorBit(0), bytes(self.memory[address:address + length])
+        return ErrorBit(0), bytes(self.memory[address : address + length])
 
     def _write(self, params: bytes, apply: bool) -> ErrorBit:
         if len(params) < 2:
@@ -192,7 +193,7 @@ class EmulatedServo:
         if span.stop > TABLE_SIZE or RESERVED.intersection(span):
             return ErrorBit.RANGE
         after = bytearray(self.memory)
-        after[span.start:span.stop] = data
+        after[span.start : span.stop] = data
         touched = [r for r in REGISTERS if set(r.addresses) & set(span)]
         wheel = _value(after, CT.CW_ANGLE_LIMIT) == 0 == _value(after, CT.CCW_ANGLE_LIMIT)
         for reg in touched:
@@ -208,11 +209,11 @@ class EmulatedServo:
         return ErrorBit(0)
 
     def _store(self, address: int, data: bytes) -> None:
-        self.memory[address:address + len(data)] = data
+        self.memory[address : address + len(data)] = data
         self.eeprom_changed |= address < EEPROM_SIZE
         if address <= CT.TORQUE_LIMIT.address < address + len(data) and self.get(CT.TORQUE_LIMIT):
             self.clear_alarm(ErrorBit.OVERLOAD)  # a new torque limit ends an overload shutdown
 
 
 def _value(memory: bytes, reg: Register) -> int:
-    return int.from_bytes(memory[reg.address:reg.address + reg.size], "little")
+    return int.from_bytes(memory[reg.address : reg.address + reg.size], "little")

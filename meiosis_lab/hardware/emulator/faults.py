@@ -11,7 +11,6 @@ the bus.
 fight on the one wire, slightly out of step, and the driver reads a garbled packet.
 """
 
-
 from __future__ import annotations
 
 import dataclasses

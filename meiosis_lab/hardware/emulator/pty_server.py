@@ -29,20 +29,20 @@ import termios
 import time
 import tty
 
-from ..driver.control_table import ControlTable as CT, baudrate_of
+from ..driver.control_table import ControlTable as CT
+from ..driver.control_table import baudrate_of
+from ..driver.protocol import BROADCAST_ID, Instruction, PacketReader, sync_write_blocks
 from .emu_eeprom import load_eeproms, save_eeproms
 from .emu_priority import RealtimeGuard, raise_priority
 from .emulated_servo import EmulatedServo
 from .faults import Faults, collide
-from ..driver.protocol import BROADCAST_ID, Instruction, PacketReader, sync_write_blocks
 
 __all__ = ["Emulator", "main"]
 
 _IDLE = 0.005  # [s] longest wait between physics updates
 _BUSY_STEPS = 2  # physics steps at most before answering a packet (the rest catch up later)
 _STALE = 0.05  # [s] a partial packet older than this is dropped (the servo's receive timeout)
-_SPEEDS = {getattr(termios, n): int(n[1:]) for n in dir(termios)
-           if n.startswith("B") and n[1:].isdigit()}
+_SPEEDS = {getattr(termios, n): int(n[1:]) for n in dir(termios) if n.startswith("B") and n[1:].isdigit()}
 
 
 class Emulator:
@@ -50,13 +50,15 @@ class Emulator:
 
     def __init__(self, config: dict) -> None:
         from ...model import load_model
-        from .arm_physics import ArmPhysics
         from ..driver.servo_mounting import ServoMounting, load_calibration
+        from .arm_physics import ArmPhysics
 
         self.adapter_latency = float(config.get("adapter_latency", 0.0))  # [s]
         if not 0.0 <= self.adapter_latency <= 1.0:
-            raise ValueError(f"adapter_latency = {self.adapter_latency} s; it is 0..1 s (an "
-                             f"FTDI adapter's timer is 0.001..0.255 s).")
+            raise ValueError(
+                f"adapter_latency = {self.adapter_latency} s; it is 0..1 s (an "
+                f"FTDI adapter's timer is 0.001..0.255 s)."
+            )
         model = load_model(config.get("model"))
         ids = config.get("ids", [1, 2, 3, 4, 5, 6, 7])
         cal = config.get("calibration")
@@ -66,8 +68,12 @@ class Emulator:
         self.eeprom = config.get("eeprom")
         if self.eeprom:
             load_eeproms(self.eeprom, self.servos, self.slots)
-        self.physics = ArmPhysics(model, calibration.joints(model), supply=config.get("supply"),
-                                  overload_after=config.get("overload_after", 1.0))
+        self.physics = ArmPhysics(
+            model,
+            calibration.joints(model),
+            supply=config.get("supply"),
+            overload_after=config.get("overload_after", 1.0),
+        )
         self.physics.publish(self.servos)
         for servo in self.servos:
             servo.put(CT.GOAL_POSITION, servo.get(CT.PRESENT_POSITION))  # power-up goal
@@ -136,16 +142,26 @@ class Emulator:
         host_bps = _SPEEDS.get(termios.tcgetattr(self.slave)[4])
         for packet in self.reader.feed(data):
             if self.log:
-                self._unlogged.append(json.dumps({"t": round(time.monotonic() - self._t0, 6),
-                                                  "raw": packet.raw.hex(),
-                                                  "ok": packet.checksum_ok}) + "\n")
+                self._unlogged.append(
+                    json.dumps(
+                        {
+                            "t": round(time.monotonic() - self._t0, 6),
+                            "raw": packet.raw.hex(),
+                            "ok": packet.checksum_ok,
+                        }
+                    )
+                    + "\n"
+                )
             which = [k for k, s in enumerate(self.servos) if packet.id in (s.id, BROADCAST_ID)]
             self.physics.publish(self.servos, which)
-            listeners = [s for s, slot in zip(self.servos, self.slots)
-                         if not self.faults.is_missing(slot) and host_bps is not None
-                         and abs(baudrate_of(s.get(CT.BAUD_RATE)) - host_bps) < 0.03 * host_bps]
-            if packet.id == BROADCAST_ID and packet.code == Instruction.SYNC_WRITE \
-                    and packet.checksum_ok:
+            listeners = [
+                s
+                for s, slot in zip(self.servos, self.slots)
+                if not self.faults.is_missing(slot)
+                and host_bps is not None
+                and abs(baudrate_of(s.get(CT.BAUD_RATE)) - host_bps) < 0.03 * host_bps
+            ]
+            if packet.id == BROADCAST_ID and packet.code == Instruction.SYNC_WRITE and packet.checksum_ok:
                 self._sync_write(listeners, packet.params)
             else:
                 addressed = [s for s in listeners if packet.id in (s.id, BROADCAST_ID)]
@@ -235,21 +251,24 @@ class Emulator:
         if kind == "state":
             self.physics.advance(time.monotonic())
             self.physics.publish(self.servos)
-            return {"time": self.physics.data.time, "coords": self.physics.coords().tolist(),
-                    "goal": self.physics.goal.tolist(),
-                    "registers": {k: s.memory.hex() for k, s in zip(self.slots, self.servos)},
-                    "alarms": {k: int(s.alarm) for k, s in zip(self.slots, self.servos)},
-                    "alarm_led": {k: s.alarm_led for k, s in zip(self.slots, self.servos)},
-                    "supply": self.physics.supply,
-                    "faults": self.faults.as_dict(), "priority": self.guard.policy}
+            return {
+                "time": self.physics.data.time,
+                "coords": self.physics.coords().tolist(),
+                "goal": self.physics.goal.tolist(),
+                "registers": {k: s.memory.hex() for k, s in zip(self.slots, self.servos)},
+                "alarms": {k: int(s.alarm) for k, s in zip(self.slots, self.servos)},
+                "alarm_led": {k: s.alarm_led for k, s in zip(self.slots, self.servos)},
+                "supply": self.physics.supply,
+                "faults": self.faults.as_dict(),
+                "priority": self.guard.policy,
+            }
         if kind == "faults":
             self.faults.update(**{k: v for k, v in cmd.items() if k != "cmd"})
         elif kind == "overload":
             self.servos[index[cmd["id"]]].raise_alarm(ErrorBit.OVERLOAD)
         elif kind in ("overheat", "cool"):
             k = index[cmd["id"]]
-            getattr(self.physics, kind)(k, self.servos[k]) if kind == "overheat" \
-                else self.physics.cool(k)
+            getattr(self.physics, kind)(k, self.servos[k]) if kind == "overheat" else self.physics.cool(k)
             self.physics.publish(self.servos)
         elif kind == "place":
             self.physics.place(cmd["q"], hold=bool(cmd.get("hold", False)))
@@ -274,8 +293,9 @@ def _sleep(seconds: float) -> None:
 
 def main(argv=None) -> int:
     """Start the emulated bus, print ``port: /dev/pts/N``, serve until stopped."""
-    parser = argparse.ArgumentParser(prog="python -m meiosis_lab.hardware.emulator",
-                                     description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(
+        prog="python -m meiosis_lab.hardware.emulator", description=__doc__.split("\n\n")[0]
+    )
     parser.add_argument("--config", default="{}", help="JSON object (see the module doc)")
     config = json.loads(parser.parse_args(argv).config)
     emulator = Emulator(config)
