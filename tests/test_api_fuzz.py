@@ -40,7 +40,7 @@ MODULE_EXAMPLES = {
     "grip": 60,
     "hardware": 60,
     "dynamics": 30,
-    "simulate": 30,
+    "open_loop": 30,
     "symbolic": 30,
     "grading": 60,
     "ink": 60,
@@ -83,11 +83,12 @@ WALKED_MODULES = (
     "grip",
     "hardware",
     "dynamics",
-    "simulate",
+    "open_loop",
     "symbolic",
     "grading",
     "viz",
     "ink",
+    "marker",
 )  # ink: write_sim's, not in the table
 METHODS = ("H", "bias", "d", "G", "potential", "kinetic", "energy", "friction", "inverse", "forward")
 
