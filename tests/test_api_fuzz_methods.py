@@ -46,6 +46,8 @@ NOT_WALKED = {
     "show": "displays in a notebook (Viewer.iframe, walked, makes its HTML)",
     "Teach.widget": "the ipywidgets panel (tests/test_viz_pendant.py)",
     "Teach.ui": "the ipywidgets panel (tests/test_viz_pendant.py)",
+    "SimArm.model": "the deprecated old name of mj_model (tests/test_deprecated.py)",
+    "RealArm.model": "the deprecated old name of arm_model (tests/test_deprecated.py)",
 }
 STEP_BUDGET = 3000  # simulator steps a call may take here (6 s of simulated time)
 PACKET_BUDGET = 4000  # bus packets a call may send here

@@ -161,7 +161,7 @@ def test_calibration_files_that_cannot_be_read_or_written(tmp_path):
             load_calibration(path)
     with pytest.raises(InputError, match=r"cannot write the calibration"):
         save_calibration(ServoMounting.default(model), tmp_path / "no" / "such" / "folder.toml")
-    with pytest.raises(InputError, match=r"^calibration must be a Calibration"):
+    with pytest.raises(InputError, match=r"^calibration must be a ServoMounting"):
         save_calibration({"joint1": 1}, tmp_path / "c.toml")
     written = save_calibration(ServoMounting.default(model), tmp_path / "c.toml")
     assert load_calibration(written) == ServoMounting.default(model)

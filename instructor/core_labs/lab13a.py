@@ -12,7 +12,7 @@ SETUP = """
     import matplotlib.pyplot as plt
 
     import meiosis_lab as ml
-    from meiosis_lab import write_sim
+    from meiosis_lab.marker import write_sim
 
     pp = ml.marker.pick_place
     # under test (CI, or nbval, which runs inside pytest) the long runs are shortened

@@ -64,7 +64,7 @@ import numpy as np
 
 import meiosis_lab as ml
 from meiosis_lab import grading
-from meiosis_lab import write_sim
+from meiosis_lab.marker import write_sim
 from meiosis_lab.marker.writing import Sheet
 
 np.set_printoptions(precision=4, suppress=True)

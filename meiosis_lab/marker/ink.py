@@ -22,7 +22,7 @@ def _mujoco_pair(model, data=None):
     """``model`` (and ``data``) as MuJoCo's ``MjModel`` and ``MjData``, or ``InputError``."""
     import mujoco
 
-    as_instance("model", model, mujoco.MjModel, "a mujoco.MjModel (SimArm().model)")
+    as_instance("model", model, mujoco.MjModel, "a mujoco.MjModel (SimArm().mj_model)")
     if data is not None:
         as_instance("data", data, mujoco.MjData, "a mujoco.MjData (SimArm().data)")
 
@@ -87,7 +87,18 @@ def marker_in_tool(model) -> np.ndarray:
 
     Args:
         model: a ``mujoco.MjModel`` with the scene's marker (its ``marker_grasp`` site).
+
+    Raises:
+        InputError: ``model`` is not an ``MjModel``, or has no ``marker_grasp`` site.
     """
+    import mujoco
+
+    _mujoco_pair(model)
+    if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, "marker_grasp") < 0:
+        raise InputError(
+            "this model has no site 'marker_grasp': marker_in_tool needs the scene "
+            "with its marker (SimArm(scene=True))."
+        )
     T = np.eye(4)
     T[:3, :3] = rotation_cs(0, 0.0, 1.0)  # Rx(+90 deg), exactly
     T[:3, 3] = -T[:3, :3] @ model.site_pos[model.site("marker_grasp").id]
