@@ -207,7 +207,7 @@ def test_identification_needs_two_loads_and_csv_needs_its_header(tmp_path):
         (lambda: zeta_from_overshoot(100.0), "percent must be below 100"),
         (lambda: apply_servos("arm", TRUE), "model must be an ArmModel"),
         (lambda: apply_servos(ARM, {"joint1": 3.0}), "servos must be a ServoParams or a dict"),
-        (lambda: identify(0.01, [(1.0, 2.0)]), r"loads must be inertial loads .* shape \(None,\)"),
+        (lambda: identify(0.01, [(1.0, 2.0)]), r"loads must be inertial loads .* shape \(n,\)"),
         (lambda: identify([0.0, 0.01], [(1.0, np.nan), (1.0, 2.0)]), "fits must be .* no NaN"),
         (lambda: read_csv(3), "path must be the path of a file"),
         (lambda: read_csv("/nonexistent/run.csv"), "cannot be read as a servo record"),

@@ -166,16 +166,16 @@ def test_open_and_closed_gripper_differ_clearly_on_screen(viewer, browser):
         viewer.vis["meiosis/bodies/finger_right"].set_property("visible", True)
         widths = {}
         for name, w in (("closed", narrow), ("open", wide)):
-            viewer.set_q(viewer.model.home, w)
+            viewer.set_q(viewer.model.home, width_mm=1e3 * w)
             img = browser.shot(name)
             left, _, right, _ = box(np.abs(img - empty).sum(axis=-1) > 30)
             widths[name] = right - left
     finally:
         show_all(viewer)
-        viewer.set_q(viewer.model.home, (narrow + wide) / 2)
+        viewer.set_q(viewer.model.home, width_mm=1e3 * (narrow + wide) / 2)
     print(f"gripper on screen: closed {widths['closed']} px, open {widths['open']} px")
     # the finger gap's change, projected at the gripper: the reference for the pixels
-    T = {w: viewer.body_transforms(viewer.model.home, w) for w in (narrow, wide)}
+    T = {w: viewer.body_transforms(viewer.model.home, width_mm=1e3 * w) for w in (narrow, wide)}
     pads = [
         T[w][f"meiosis/bodies/{f}"][:3, 3] for w in (narrow, wide) for f in ("finger_left", "finger_right")
     ]
