@@ -176,7 +176,11 @@ def as_integer(
 def as_items(name: str, value, most: int, expects: str = "a list") -> tuple:
     """``value`` (a list, tuple, range or other iterable) as a tuple of at most ``most`` items,
     or ``InputError`` naming ``name``: a text, a number or an endless iterator is refused."""
-    if isinstance(value, (str, bytes, dict)) or not hasattr(value, "__iter__"):
+    if (
+        isinstance(value, (str, bytes, dict))
+        or not hasattr(value, "__iter__")
+        or getattr(value, "ndim", None) == 0
+    ):  # a 0-d array has __iter__ but cannot be iterated
         raise InputError(f"{name} must be {expects} (at most {most} items), got {_describe(value)}.")
     if hasattr(value, "__len__") and len(value) > most:
         raise InputError(f"{name} must be {expects} of at most {most} items, got {len(value)}.")

@@ -124,3 +124,10 @@ def test_items_and_callables():
     assert checks.as_callable("f", None, "a function", allow_none=True) is None
     with pytest.raises(InputError, match=r"^progress must be a function f\(p\), got 'print'"):
         checks.as_callable("progress", "print", "a function f(p)")
+
+
+def test_a_zero_dimensional_array_is_not_a_list():
+    """Found by the fuzz: ``np.array(nan)`` has ``__iter__`` but iterating it raises TypeError."""
+    with pytest.raises(InputError, match=r"^strokes must be a list"):
+        checks.as_items("strokes", np.array(np.nan), 10)
+    assert checks.as_items("strokes", np.zeros((2, 3)), 10)[1].shape == (3,)
