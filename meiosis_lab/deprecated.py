@@ -150,6 +150,7 @@ def metres_from_mm(metres, mm, spelling: str):
         return metres
     if metres is not None:
         raise InputError(f"give {new} or the old {old}, not both.")
-    import numpy as np  # here: ``import meiosis_lab`` (which imports this module) stays light
+    from .checks import as_array  # here: ``import meiosis_lab`` (which imports this) stays light
 
-    return np.asarray(mm, dtype=float) * 1e-3
+    name = spelling.split("(", 1)[1] + "_mm"
+    return as_array(name, mm, None, "a finger gap [mm] (or one per sample)", largest=1e4) * 1e-3

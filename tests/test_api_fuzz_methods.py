@@ -212,9 +212,14 @@ def test_every_class_of_the_api_table_is_walked_or_said_why_not():
 
 
 def _parameters(function):
+    """Required and optional parameters of ``function``, without ``self`` and without an old
+    metre spelling beside its ``_mm`` replacement (``width``, ``widths``: deprecated, they warn;
+    tests/test_deprecated.py tests them)."""
     required, optional = [], []
-    for p in list(inspect.signature(function).parameters.values())[1:]:  # not self
-        if p.kind in (p.VAR_POSITIONAL, p.VAR_KEYWORD):
+    parameters = list(inspect.signature(function).parameters.values())[1:]  # not self
+    names = {p.name for p in parameters}
+    for p in parameters:
+        if p.kind in (p.VAR_POSITIONAL, p.VAR_KEYWORD) or f"{p.name}_mm" in names:
             continue
         (required if p.default is p.empty else optional).append(p.name)
     return required, optional
