@@ -33,12 +33,14 @@ import weakref
 import numpy as np
 
 from .atomic import write_atomic
+from .calibration_chain import axis_world, tip_chain
 from .chain_table import CHAIN
 from .checks import as_array, as_instance, as_number, as_path
 from .errors import InputError, ModelError
+from .identifiability import describe_null, sparse_basis
 from .kinematics import check_q, kinematics_for
 from .model import LENGTHS, load_model
-from .rotations import axis_angle, check_rotation, rotx, roty, rotz
+from .rotations import axis_angle, check_rotation, rotz
 
 __all__ = [
     "PARAMETERS",
@@ -55,42 +57,11 @@ __all__ = [
 
 PARAMETERS = tuple(f"dq{i}" for i in range(1, 7)) + tuple(f"d{n}" for n in LENGTHS) + ("dtip", "base_yaw")
 ARM = PARAMETERS[:13]  # the default: everything but the measuring frame's yaw
-_AXES = CHAIN.joint_axes  # joint axes z, x, x, y, x, y of the chain (report 5.2)
-_ROT = tuple((rotx, roty, rotz)[a] for a in _AXES)
 
 
 def _nominal(model):
     arm = kinematics_for(model).model
     return np.array([arm.lengths[n] for n in LENGTHS]), float(arm.marker_tip[1])
-
-
-def tip_chain(q, lengths, tip):
-    """Marker tip (..., 3) [m], rotation (..., 3, 3) and parameter Jacobian (..., 3, 13) of
-    the chain ``T1 = Rz(q1) ... T6 = T5 Ry(q6)`` with ``lengths`` (6,) [m] and a tip ``tip`` [m]
-    along the tool's y axis, at true angles ``q`` (..., 6) [rad]."""
-    q = check_q(q)
-    lengths = as_array("lengths", lengths, (6,), "link lengths lb..l5 [m]", largest=100.0)
-    tip = as_number("tip", tip, "the marker tip along the tool's y axis [m]", -100.0, 100.0)
-    vectors = [np.array(CHAIN.link_vector(i, float(v)), float) for i, v in enumerate(lengths)]
-    T = np.broadcast_to(np.eye(3), q.shape[:-1] + (3, 3))
-    frames, origins, p = [], [], np.zeros(q.shape[:-1] + (3,)) + vectors[0]  # r1
-    links = vectors[1:5] + [np.zeros(3), np.zeros(3)]  # joints 5 and 6 sit at the wrist centre
-    for i in range(6):
-        T = T @ _ROT[i](q[..., i])
-        frames.append(T)
-        origins.append(p)
-        p = p + T @ links[i]
-    p = p + frames[4] @ vectors[5]  # r6 = r5 + T5 [0, l5, 0]
-    y6 = frames[5][..., :, 1]
-    point = p + tip * y6
-    J = np.zeros(q.shape[:-1] + (3, 13))
-    for i in range(6):
-        J[..., :, i] = np.cross(frames[i][..., :, _AXES[i]], point - origins[i])
-    J[..., 2, 6] = J[..., 2, 7] = 1.0  # lb, l1 along the base axis
-    for j, f in zip(range(8, 12), (1, 2, 3, 4)):  # l2..l5 along y of T2..T5
-        J[..., :, j] = frames[f][..., :, 1]
-    J[..., :, 12] = y6
-    return point, frames[5], J
 
 
 @dataclasses.dataclass
@@ -122,19 +93,6 @@ class Calibration:
         point, R, _ = tip_chain(check_q(q) + self.offsets, [self.lengths[n] for n in LENGTHS], self.tip)
         Rz = rotz(self.base_yaw)
         return point @ Rz.T, Rz @ R
-
-
-def _describe(v, names):
-    """Name the null direction ``v`` of the scaled Jacobian, e.g. ``only dlb + dl1 is
-    determined (dlb - dl1 is not)``."""
-    big = [(n, c) for n, c in zip(names, v) if abs(c) > 0.2 * np.abs(v).max()]
-    if len(big) == 1:
-        return f"{big[0][0]} does not change the measurements: it cannot be determined"
-    sign = 1.0 if big[0][1] > 0 else -1.0
-    combo = " ".join(f"{'+' if c * sign > 0 else '-'} {n}" for n, c in big).lstrip("+ ")
-    if len(big) == 2 and big[0][1] * big[1][1] < 0:
-        return f"only {big[0][0]} + {big[1][0]} is determined ({combo} is not)"
-    return f"the combination {combo} does not change the measurements: it cannot be determined"
 
 
 def calibrate(
@@ -203,7 +161,7 @@ def calibrate(
             r = np.concatenate([r, (w[0] * w[1][:, None]).ravel() / sigma_r])
             Jw = np.zeros((len(q), 3, len(PARAMETERS)))
             for i in range(6):
-                Jw[:, :, i] = _axis_world(q + x[:6], i) @ Rz.T
+                Jw[:, :, i] = axis_world(q + x[:6], i) @ Rz.T
             Jw[:, 2, 13] = 1.0
             A = np.vstack([A, Jw.reshape(-1, len(PARAMETERS))[:, idx] / sigma_r])
         scale = np.linalg.norm(A, axis=0)
@@ -230,28 +188,8 @@ def calibrate(
         residual=float(np.sqrt(np.mean(np.sum((points - point) ** 2, -1)))),
         rank=int(keep.sum()),
         condition=float(s[0] / s[keep][-1]),
-        unidentifiable=[_describe(v, names) for v in _sparse(Vt[~keep])],
+        unidentifiable=[describe_null(v, names) for v in sparse_basis(Vt[~keep])],
     )
-
-
-def _sparse(N, tol=1e-8):
-    """A sparse basis of the row space of ``N`` (k, P) by reduced row echelon form, so that
-    independent null directions (e.g. lb vs l1 and l3 vs l4) come out one by one."""
-    N = N.copy()
-    row = 0
-    for col in range(N.shape[1]):
-        if row == len(N):
-            break
-        pivot = row + int(np.argmax(np.abs(N[row:, col])))
-        if abs(N[pivot, col]) < tol:
-            continue
-        N[[row, pivot]] = N[[pivot, row]]
-        N[row] /= N[row, col]
-        others = np.arange(len(N)) != row
-        N[others] -= np.outer(N[others, col], N[row])
-        row += 1
-    N[np.abs(N) < tol] = 0.0
-    return N[:row]
 
 
 def validate(calibration: Calibration, q, points, rotations=None) -> dict:
@@ -279,13 +217,6 @@ def validate(calibration: Calibration, q, points, rotations=None) -> dict:
         raise InputError("validate needs at least one measurement; got none.")
     out.update({f"max_{k}": float(v.max()) for k, v in list(out.items())})
     return out
-
-
-def _axis_world(q, i):
-    T = np.broadcast_to(np.eye(3), q.shape[:-1] + (3, 3))
-    for k in range(i + 1):
-        T = T @ _ROT[k](q[..., k])
-    return T[..., :, _AXES[i]]
 
 
 def apply_calibration(calibration: Calibration, model=None):

@@ -7,6 +7,7 @@ import pytest
 
 from meiosis_lab import ik_batch
 from meiosis_lab import workspace as ws
+from meiosis_lab import workspace_grid as grid
 from meiosis_lab.errors import InputError
 from meiosis_lab.rotations import check_rotation
 
@@ -26,7 +27,7 @@ def test_own_limit_check_equals_ik_batch_ok(arm, rng):
     p = rng.uniform([-0.5, -0.5, 0.0], [0.5, 0.5, 0.7], (3000, 3))
     R = ws.orientations(3000)
     _, ok = ik_batch(p, R)
-    assert np.array_equal(ws._ok(kin, p, R, arm.limits), ok.any(-1))
+    assert np.array_equal(grid._ok(kin, p, R, arm.limits), ok.any(-1))
 
 
 def test_straight_wrist_witness_needs_q5_zero(arm):
@@ -37,7 +38,7 @@ def test_straight_wrist_witness_needs_q5_zero(arm):
     free = arm.limits.copy()
     free[4] = -math.pi, math.pi
     kin = ws.kinematics_for(arm)
-    assert ws._ok(kin, P, W, free).all()
+    assert grid._ok(kin, P, W, free).all()
     q, _ = ik_batch(P, W)
     q5 = np.mod(q[..., 4] + math.pi, 2 * math.pi) - math.pi  # branches, raw
     assert (np.abs(q5).min(-1) < 1e-6).all()
