@@ -14,9 +14,9 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .checks import as_array
-from .errors import InputError
+from .kinematic_inputs import check_pose
 from .orientation import orientation_words
-from .rotations import check_rotation, matrix_to_rpy, rpy_to_matrix
+from .rotations import matrix_to_rpy, rpy_to_matrix
 
 __all__ = ["pose_to_vector", "vector_to_pose", "describe_pose", "PoseVector"]
 
@@ -64,17 +64,8 @@ def pose_to_vector(p: ArrayLike, R: ArrayLike) -> PoseVector:
 
     The result prints where the gripper points (``describe_pose``) and computes as an array.
     """
-    p = as_array("p", p, (..., 3), "tool points [m]")
-    R = check_rotation(R)
-    try:
-        shape = np.broadcast_shapes(p.shape[:-1], R.shape[:-2])
-    except ValueError:
-        raise InputError(
-            f"p (..., 3) and R (..., 3, 3) must have leading shapes that broadcast "
-            f"together; got {p.shape} and {R.shape}."
-        ) from None
-    rpy = np.degrees(matrix_to_rpy(np.broadcast_to(R, shape + (3, 3))))
-    v = np.concatenate([np.broadcast_to(p, shape + (3,)) * 1e3, rpy], axis=-1)
+    p, R = check_pose(p, R)  # broadcast to one leading shape
+    v = np.concatenate([p * 1e3, np.degrees(matrix_to_rpy(R))], axis=-1)
     return v.view(PoseVector)
 
 

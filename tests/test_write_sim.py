@@ -44,3 +44,26 @@ def test_bad_input_is_named_before_any_simulation():
         simulate_writing(plan, sim="sim")
     with pytest.raises(InputError, match="result must be a WritingResult"):
         plot_ink({"ink": []})
+
+
+def test_the_inked_result_counts_its_coverage(written):
+    assert written.inked and written.covered == pytest.approx(np.mean(written.missed < 2.0))
+    assert f"{written.covered:.0%} of the strokes inked within 2 mm" in written.summary()
+
+
+def test_a_nib_that_never_touches_the_paper_says_so_with_finite_fields():
+    """Issue 17: no ink gave ``inf`` in ``ink_error`` and ``missed``. A sheet planned 3 cm above
+    the scene's paper writes in the air: a warning and the summary say what to check."""
+    from meiosis_lab.errors import MeiosisWarning
+    from meiosis_lab.marker.writing import Sheet
+    from tests.fuzz_values import finite
+
+    paper = Sheet.from_model()
+    raised = Sheet(centre=paper.centre + [0.0, 0.0, 0.03], size=paper.size)
+    with pytest.warns(MeiosisWarning, match="the nib never touched the paper"):
+        result = simulate_writing(plan_writing("I", sheet=raised))
+    assert not result.inked and len(result.ink) == 0 and result.covered == 0.0
+    assert result.ink_error.shape == result.missed.shape == (0,)
+    assert finite(result) and len(result.q) > 0
+    assert result.summary().startswith("no ink: the nib never touched the paper")
+    assert "press=0.002" in result.summary()

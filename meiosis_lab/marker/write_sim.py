@@ -5,16 +5,22 @@ servos (gravity offsets on), and records every contact of the nib with the sheet
 then compared with the target strokes: the distance of each ink point from the nearest stroke
 (is the ink where it belongs?) and of each stroke sample from the nearest ink (was every stroke
 drawn?), in millimetres.
+
+When the nib never touched the paper there is no ink to compare: ``inked`` is False, the two
+distance arrays are empty (never infinite), ``covered`` is 0, and a ``MeiosisWarning`` and
+``summary()`` say what to check.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import itertools
+import warnings
 
 import numpy as np
 
 from ..checks import as_instance
+from ..errors import MeiosisWarning
 from ..sim import SimArm
 from ..trajectory import Trajectory
 from .ink import InkRecorder, distance_to_strokes, hold_marker
@@ -23,10 +29,20 @@ from .writing import WritingPlan
 
 __all__ = ["WritingResult", "simulate_writing", "plot_ink"]
 
+COVERED_WITHIN = 2.0  # [mm] a stroke sample this close to ink counts as inked
+NO_INK = (
+    "the nib never touched the paper, so there is no ink: aim the tip below the sheet "
+    "(plan_writing(..., press=0.002)) or lower the sheet's height, and check that the marker "
+    "is in the gripper"
+)
+
 
 @dataclasses.dataclass
 class WritingResult:
-    """The ink [m] (n, 3), the target strokes, and the distances between them [mm]."""
+    """The ink [m] (n, 3), the target strokes, and the distances between them [mm].
+
+    Without ink (``inked`` False) ``ink_error`` and ``missed`` are empty, shape (0,).
+    """
 
     ink: np.ndarray  # the middle of the inked line, one point per step in contact [m]
     band: np.ndarray  # every contact of the chisel nib with the paper [m]
@@ -36,14 +52,21 @@ class WritingResult:
     ink_times: np.ndarray  # when each ink point was made [s]
     q: np.ndarray  # the simulated joint angles [rad], one row per step
     t: np.ndarray  # [s]
+    inked: bool = True  # the nib touched the paper at least once
+
+    @property
+    def covered(self) -> float:
+        """The fraction of the target strokes' samples with ink within 2 mm, in [0, 1]."""
+        return float(np.mean(self.missed < COVERED_WITHIN)) if self.inked and self.missed.size else 0.0
 
     def summary(self) -> str:
         """One line: mean and max ink error, and how much of the strokes got ink (within 2 mm)."""
-        covered = float(np.mean(self.missed < 2.0)) if self.missed.size else 0.0
+        if not self.inked:
+            return f"no ink: {NO_INK}."
         return (
             f"ink points {len(self.ink)}; distance to the target strokes: mean "
             f"{self.ink_error.mean():.2f} mm, max {self.ink_error.max():.2f} mm; "
-            f"{covered:.0%} of the strokes inked within 2 mm"
+            f"{self.covered:.0%} of the strokes inked within {COVERED_WITHIN:g} mm"
         )
 
 
@@ -78,12 +101,13 @@ def simulate_writing(plan, sim: SimArm | None = None) -> WritingResult:
     ink = recorder.ink()
     targets = [s.points for s in plan.strokes]
     samples = np.concatenate([_densify(s.points[:, :2], 5e-4) for s in plan.strokes])
-    ink_error = distance_to_strokes(ink, targets) * 1e3 if len(ink) else np.array([np.inf])
-    missed = (
-        np.min(np.linalg.norm(samples[:, None] - ink[None, :, :2], axis=-1), axis=1) * 1e3
-        if len(ink)
-        else np.full(len(samples), np.inf)
-    )
+    inked = len(ink) > 0
+    if inked:
+        ink_error = distance_to_strokes(ink, targets) * 1e3
+        missed = np.min(np.linalg.norm(samples[:, None] - ink[None, :, :2], axis=-1), axis=1) * 1e3
+    else:
+        ink_error, missed = np.zeros(0), np.zeros(0)
+        warnings.warn(f"simulate_writing: {NO_INK}.", MeiosisWarning, stacklevel=2)
     t, q, _ = sim.record.arrays() if sim.record is not None else (np.zeros(0), np.zeros((0, 6)), None)
     return WritingResult(
         ink=ink,
@@ -94,6 +118,7 @@ def simulate_writing(plan, sim: SimArm | None = None) -> WritingResult:
         missed=missed,
         q=q[start:],
         t=t[start:],
+        inked=inked,
     )
 
 
