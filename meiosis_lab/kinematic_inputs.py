@@ -80,7 +80,7 @@ def one_pose(p, R, tol: float = 1e-6) -> list:
     return flat
 
 
-def check_pose(p, R):
+def check_pose(p, R) -> tuple[np.ndarray, np.ndarray]:
     """``p`` (..., 3) [m] and rotation ``R`` (..., 3, 3) as float arrays, or ``InputError``."""
     from .rotations import check_rotation
 

@@ -24,6 +24,8 @@ step, not ``C sgn(qd)``; it is off unless ``coulomb=True``.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
+from typing import Literal, NamedTuple, get_args
 
 import numpy as np
 
@@ -35,6 +37,9 @@ from .model import ArmModel, default_model
 
 __all__ = ["StateHistory", "run_derived", "run_mujoco", "side_by_side", "locked_model"]
 
+DerivedIntegrator = Literal["semi_implicit", "rk4"]  # the derived equations' schemes
+MujocoIntegrator = Literal["implicitfast", "euler", "rk4"]  # MuJoCo's
+
 
 @dataclasses.dataclass
 class StateHistory:
@@ -43,6 +48,31 @@ class StateHistory:
     t: np.ndarray
     q: np.ndarray
     qd: np.ndarray
+
+    @classmethod
+    def of(cls, Q: list, QD: list, dt: float) -> StateHistory:
+        """The history of states ``Q`` [rad] and ``QD`` [rad/s] (n+1 rows each), ``dt`` [s] apart."""
+        return cls(np.arange(len(Q)) * dt, np.array(Q), np.array(QD))
+
+
+class _Start(NamedTuple):
+    """A run's checked arguments: the initial state (lists of six floats), its number of steps,
+    the torque of each step (``torque_of(k, t, q, qd)`` [N m]) and the two friction flags."""
+
+    q: list
+    qd: list
+    steps: int
+    torque_of: Callable[[int, float, list, list], list]
+    damping: bool
+    coulomb: bool
+
+
+def _start(q0, qd0, torque, duration, dt, damping, coulomb) -> _Start:
+    """Every argument a run shares, checked (``run_derived``, ``run_mujoco``)."""
+    damping, coulomb = as_flag("damping", damping), as_flag("coulomb", coulomb)
+    q, qd = _state(q0, qd0)
+    n = _steps(duration, dt)
+    return _Start(q, qd, n, _torques(torque, n), damping, coulomb)
 
 
 def _state(q0, qd0) -> tuple:
@@ -97,7 +127,7 @@ def run_derived(
     torque=None,
     duration: float = 2.0,
     dt: float = 0.002,
-    integrator: str = "semi_implicit",
+    integrator: DerivedIntegrator = "semi_implicit",
     damping: bool = True,
     coulomb: bool = True,
     model: ArmModel | None = None,
@@ -114,12 +144,9 @@ def run_derived(
         damping: include viscous damping B qd. coulomb: include C sgn(qd).
         model, fingers: the arm and its fixed finger positions [m].
     """
-    damping, coulomb = as_flag("damping", damping), as_flag("coulomb", coulomb)
-    integrator = as_choice("integrator", integrator, ("semi_implicit", "rk4"))
-    q, qd = _state(q0, qd0)
-    n = _steps(duration, dt)
+    scheme = as_choice("integrator", integrator, get_args(DerivedIntegrator))
+    q, qd, n, tau_of, damping, coulomb = _start(q0, qd0, torque, duration, dt, damping, coulomb)
     dyn = dynamics_for(model, fingers)
-    tau_of = _torques(torque, n)
     mass, bias, solve = dyn.math.mass_matrix, dyn.math.bias, dyn.math.solve
     b = dyn.damping.tolist() if damping else [0.0] * 6
     f = dyn.frictionloss.tolist() if coulomb else [0.0] * 6
@@ -138,14 +165,14 @@ def run_derived(
         return solve(*A, *rhs)
 
     Q, QD = [q], [qd]
-    if integrator == "semi_implicit":
+    if scheme == "semi_implicit":
         for k in range(n):
             a = acc(q, qd, tau_of(k, k * dt, q, qd), dt)
             qd = [qd[i] + dt * a[i] for i in r]
             q = [q[i] + dt * qd[i] for i in r]
             Q.append(q)
             QD.append(qd)
-    elif integrator == "rk4":
+    elif scheme == "rk4":
         h2 = dt / 2
         for k in range(n):
             tau = tau_of(k, k * dt, q, qd)
@@ -162,7 +189,7 @@ def run_derived(
             QD.append(qd)
     else:
         raise InputError(f"integrator must be 'semi_implicit' or 'rk4', got {integrator!r}.")
-    return StateHistory(np.arange(n + 1) * dt, np.array(Q), np.array(QD))
+    return StateHistory.of(Q, QD, dt)
 
 
 def locked_model(model: ArmModel | None = None, fingers=None):
@@ -191,7 +218,7 @@ def run_mujoco(
     torque=None,
     duration: float = 2.0,
     dt: float = 0.002,
-    integrator: str = "implicitfast",
+    integrator: MujocoIntegrator = "implicitfast",
     damping: bool = True,
     coulomb: bool = False,
     model: ArmModel | None = None,
@@ -204,33 +231,29 @@ def run_mujoco(
     """
     import mujoco as mj
 
-    damping, coulomb = as_flag("damping", damping), as_flag("coulomb", coulomb)
-    integrator = as_choice("integrator", integrator, ("implicitfast", "euler", "rk4"))
-    q0, qd0 = _state(q0, qd0)
-    n = _steps(duration, dt)
+    scheme = as_choice("integrator", integrator, get_args(MujocoIntegrator))
+    q, qd, n, tau_of, damping, coulomb = _start(q0, qd0, torque, duration, dt, damping, coulomb)
     m = locked_model(model, fingers)
     m.opt.timestep = dt
     m.opt.integrator = {
         "implicitfast": mj.mjtIntegrator.mjINT_IMPLICITFAST,
         "euler": mj.mjtIntegrator.mjINT_EULER,
         "rk4": mj.mjtIntegrator.mjINT_RK4,
-    }[integrator]
+    }[scheme]
     m.opt.disableflags |= mj.mjtDisableBit.mjDSBL_CONTACT | mj.mjtDisableBit.mjDSBL_LIMIT
     if not coulomb:
         m.opt.disableflags |= mj.mjtDisableBit.mjDSBL_FRICTIONLOSS
     if not damping:
         m.dof_damping[:] = 0.0
     d = mj.MjData(m)
-    d.qpos[:], d.qvel[:] = check_q(q0), check_q(qd0)
-    n = _steps(duration, dt)
-    tau_of = _torques(torque, n)
+    d.qpos[:], d.qvel[:] = q, qd
     Q, QD = [d.qpos.copy()], [d.qvel.copy()]
     for k in range(n):
         d.qfrc_applied[:] = tau_of(k, d.time, d.qpos.tolist(), d.qvel.tolist())
         mj.mj_step(m, d)
         Q.append(d.qpos.copy())
         QD.append(d.qvel.copy())
-    return StateHistory(np.arange(n + 1) * dt, np.array(Q), np.array(QD))
+    return StateHistory.of(Q, QD, dt)
 
 
 def side_by_side(
@@ -239,7 +262,7 @@ def side_by_side(
     torque=None,
     duration: float = 2.0,
     dt: float = 0.002,
-    integrator: str = "semi_implicit",
+    integrator: DerivedIntegrator = "semi_implicit",
     damping: bool = True,
     model: ArmModel | None = None,
 ):
@@ -251,8 +274,8 @@ def side_by_side(
     Returns:
         (derived StateHistory, MuJoCo StateHistory).
     """
-    integrator = as_choice("integrator", integrator, ("semi_implicit", "rk4"))
-    mj_integrator = {"semi_implicit": "implicitfast", "rk4": "rk4"}[integrator]
+    scheme = as_choice("integrator", integrator, get_args(DerivedIntegrator))
+    mj_integrator: MujocoIntegrator = "implicitfast" if scheme == "semi_implicit" else "rk4"
     common: dict = dict(duration=duration, dt=dt, damping=damping, model=model)
     return (
         run_derived(q0, qd0, torque, integrator=integrator, coulomb=False, **common),
