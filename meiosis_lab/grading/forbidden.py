@@ -18,6 +18,19 @@ __all__ = ["FORBIDDEN", "ForbiddenCall", "forbidden_for", "leaf_names", "resolve
 
 _KIN = "meiosis_lab.kinematics"
 _DYN = "meiosis_lab.dynamics.Dynamics"
+_FK = tuple(f"{_KIN}.{name}" for name in ("fk", "fk_frames", "Kinematics.fk", "Kinematics.frames"))
+_IK = tuple(
+    f"{_KIN}.{name}"
+    for name in (
+        "ik",
+        "ik_nearest",
+        "ik_batch",
+        "Kinematics.ik",
+        "Kinematics.ik_nearest",
+        "Kinematics.ik_batch",
+    )
+)
+_TWO_LINK = ("meiosis_lab.grading.two_link.hand_reference", "meiosis_lab.grading.two_link.wrist_reference")
 
 FORBIDDEN: dict[str, tuple[str, ...]] = {
     "rotations": (
@@ -31,22 +44,8 @@ FORBIDDEN: dict[str, tuple[str, ...]] = {
         "meiosis_lab.pose.pose_to_vector",
         "meiosis_lab.pose.vector_to_pose",
     ),
-    "forward_kinematics": (
-        f"{_KIN}.fk",
-        f"{_KIN}.fk_frames",
-        f"{_KIN}.Kinematics.fk",
-        f"{_KIN}.Kinematics.frames",
-        f"{_KIN}.Kinematics.fk_jac",
-        f"{_KIN}.jacobian",
-    ),
-    "inverse_kinematics": (
-        f"{_KIN}.ik",
-        f"{_KIN}.ik_nearest",
-        f"{_KIN}.ik_batch",
-        f"{_KIN}.Kinematics.ik",
-        f"{_KIN}.Kinematics.ik_nearest",
-        f"{_KIN}.Kinematics.ik_batch",
-    ),
+    "forward_kinematics": (*_FK, f"{_KIN}.Kinematics.fk_jac", f"{_KIN}.jacobian"),
+    "inverse_kinematics": _IK,
     "jacobian": (
         f"{_KIN}.jacobian",
         f"{_KIN}.Kinematics.fk_jac",
@@ -74,24 +73,8 @@ FORBIDDEN: dict[str, tuple[str, ...]] = {
         "meiosis_lab.marker.writing.plan_writing",
         "meiosis_lab.grading.writing.place_reference",
     ),
-    "two_link_fk": (
-        f"{_KIN}.fk",
-        f"{_KIN}.fk_frames",
-        f"{_KIN}.Kinematics.fk",
-        f"{_KIN}.Kinematics.frames",
-        "meiosis_lab.grading.two_link.hand_reference",
-        "meiosis_lab.grading.two_link.wrist_reference",
-    ),
-    "two_link_ik": (
-        f"{_KIN}.ik",
-        f"{_KIN}.ik_nearest",
-        f"{_KIN}.ik_batch",
-        f"{_KIN}.Kinematics.ik",
-        f"{_KIN}.Kinematics.ik_nearest",
-        f"{_KIN}.Kinematics.ik_batch",
-        "meiosis_lab.grading.two_link.hand_reference",
-        "meiosis_lab.grading.two_link.wrist_reference",
-    ),
+    "two_link_fk": (*_FK, *_TWO_LINK),
+    "two_link_ik": (*_IK, *_TWO_LINK),
     "pose_vectors": (
         "meiosis_lab.pose.pose_to_vector",
         "meiosis_lab.pose.vector_to_pose",
