@@ -168,7 +168,7 @@ def test_imports_between_subpackages_go_the_stated_way():
 def _fake_package(tmp_path) -> pathlib.Path:
     """A package with the table's layout: driver, emulator and marker with one module each."""
     fake = tmp_path / "meiosis_lab"
-    for folder, module in (("hardware/driver", "bus"), ("hardware/emulator", "pty"), ("marker", "ink")):
+    for folder, module in (("hardware/driver", "bus"), ("hardware/emulator", "pty"), ("marker", "pen")):
         (fake / folder).mkdir(parents=True)
         (fake / folder / "__init__.py").write_text("")
         (fake / folder / f"{module}.py").write_text("")
@@ -180,7 +180,7 @@ FAKE_TABLE = """
 |---|---|---|
 | `hardware/driver/` | the driver | `bus` (the `Bus`) |
 | `hardware/emulator/` | the emulator | `pty` |
-| `marker/` | the marker | `ink` |
+| `marker/` | the marker | `pen` |
 
 - `hardware/driver/` never imports `hardware/emulator/`.
 - `marker/` never imports `hardware/`.
@@ -194,11 +194,11 @@ def test_the_subpackage_check_sees_a_drifted_table(tmp_path):
     fake = _fake_package(tmp_path)
     assert row_problems(FAKE_TABLE, fake) == [] and direction_problems(FAKE_TABLE, fake) == []
     (fake / "hardware" / "driver" / "sag.py").write_text("")
-    (fake / "marker" / "ink.py").unlink()
+    (fake / "marker" / "pen.py").unlink()
     (fake / "hardware" / "driver" / "tools").mkdir()
     (fake / "hardware" / "driver" / "tools" / "__init__.py").write_text("")
     found = "\n".join(row_problems(FAKE_TABLE.replace("`pty` |", "`pty`, `pty` |"), fake))
-    for expected in ("missing from the row: ['sag']", "not in the package: ['ink']", "twice: ['pty']"):
+    for expected in ("missing from the row: ['sag']", "not in the package: ['pen']", "twice: ['pty']"):
         assert expected in found
     assert "hardware/driver/tools/ is a package inside a subpackage without a row" in found
     for line in (
