@@ -67,3 +67,26 @@ def test_a_nib_that_never_touches_the_paper_says_so_with_finite_fields():
     assert finite(result) and len(result.q) > 0
     assert result.summary().startswith("no ink: the nib never touched the paper")
     assert "press=0.002" in result.summary()
+
+
+def test_distance_to_ink_samples_every_stroke_and_refuses_what_it_cannot_measure(rng):
+    from meiosis_lab.errors import InputError
+    from meiosis_lab.marker.ink import distance_to_ink
+
+    square = 0.1 * np.array([[0, 0], [1, 0], [1, 1], [0, 1], [0, 0]], float)  # [m]
+    ink = rng.uniform(-0.05, 0.15, size=(7, 3))
+    side = np.linspace(0, 1, 5)  # every 25 mm along each side, corners once
+    samples = np.concatenate(
+        [[[0.0, 0.0]]] + [a + np.outer(side[1:], b - a) for a, b in zip(square[:-1], square[1:])]
+    )
+    reference = [min(np.hypot(*(s - i[:2])) for i in ink) for s in samples]
+    np.testing.assert_allclose(distance_to_ink([square], ink, step=0.025), reference, atol=1e-16)
+    assert distance_to_ink([square], square, step=0.025)[::4].max() == 0.0  # ink on every corner
+    for strokes, ink_, step, message in (
+        ([square], np.zeros((0, 2)), 0.025, "ink must be one or more points"),
+        ([np.array([[0.0, 0.0], [20.0, 0.0]])], ink, 1e-5, "2e\\+06 samples, more than 1000000"),
+        ([square], ink, float("nan"), "step must be"),
+        ([square[:1]], ink, 0.025, "strokes must hold at least one polyline"),
+    ):
+        with pytest.raises(InputError, match=message):
+            distance_to_ink(strokes, ink_, step)

@@ -14,7 +14,6 @@ deterministic, so the grader's re-judging sees the same ink.
 from __future__ import annotations
 
 import functools
-import itertools
 
 import numpy as np
 
@@ -151,14 +150,11 @@ def _ink_to(ink, target) -> np.ndarray:
     return distance_to_strokes(ink, [target]) * 1e3
 
 
-def _uncovered(target, ink, step: float = 5e-4) -> np.ndarray:
-    """Distance [mm] from each point of the true shape (every ``step`` [m]) to the nearest ink."""
-    samples = [target[:1]]
-    for a, b in itertools.pairwise(target):
-        n = max(1, int(np.ceil(np.linalg.norm(b - a) / step)))
-        samples.append(a + (b - a) * (np.arange(1, n + 1) / n)[:, None])
-    points = np.concatenate(samples)
-    return np.array([np.min(np.linalg.norm(ink - x, axis=1)) for x in points]) * 1e3
+def _uncovered(target, ink) -> np.ndarray:
+    """Distance [mm] from each point of the true shape (every 0.5 mm) to the nearest ink."""
+    from ..marker.ink import distance_to_ink
+
+    return distance_to_ink([target], ink) * 1e3
 
 
 def _width(points) -> float:

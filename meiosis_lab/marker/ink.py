@@ -9,13 +9,18 @@ not what was planned.
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 
 from ..checks import as_array, as_instance, as_items, as_number, as_text
 from ..errors import InputError
 from ..rotations import rotation_cs
 
-__all__ = ["hold_marker", "marker_in_tool", "InkRecorder", "distance_to_strokes"]
+__all__ = ["hold_marker", "marker_in_tool", "InkRecorder", "distance_to_strokes", "distance_to_ink"]
+
+_MOST_SAMPLES = 10**6  # stroke samples distance_to_ink takes at most
+_CHUNK = 10**6  # sample-to-ink distances computed at once
 
 
 def _mujoco_pair(model, data=None):
@@ -154,15 +159,7 @@ def distance_to_strokes(points, strokes) -> np.ndarray:
     if points.shape[1] not in (2, 3):
         raise InputError(f"points must have shape (n, 2) or (n, 3) [m], got {points.shape}.")
     points = points[:, :2]
-    lines = [
-        as_array(f"strokes[{k}]", s, (None, None), "a polyline [m]")
-        for k, s in enumerate(as_items("strokes", strokes, 10_000, "a list of polylines (k, 2 or 3)"))
-    ]
-    if not any(len(s) > 1 and s.shape[1] in (2, 3) for s in lines):
-        raise InputError(
-            "strokes must hold at least one polyline of two points or more, shape (k, 2) or (k, 3) [m]."
-        )
-    segments = [(s[:-1, :2], s[1:, :2]) for s in lines if len(s) > 1 and s.shape[1] in (2, 3)]
+    segments = [(s[:-1], s[1:]) for s in _polylines(strokes)]
     a = np.concatenate([s[0] for s in segments])
     b = np.concatenate([s[1] for s in segments])
     ab = b - a
@@ -171,3 +168,57 @@ def distance_to_strokes(points, strokes) -> np.ndarray:
     )
     closest = a[None] + np.clip(t, 0.0, 1.0)[..., None] * ab[None]
     return np.linalg.norm(points[:, None, :] - closest, axis=-1).min(axis=1)
+
+
+def _polylines(strokes) -> list:
+    """The polylines of ``strokes`` of two points or more, in the sheet's plane (k, 2) [m]."""
+    lines = [
+        as_array(f"strokes[{k}]", s, (None, None), "a polyline [m]")
+        for k, s in enumerate(as_items("strokes", strokes, 10_000, "a list of polylines (k, 2 or 3)"))
+    ]
+    lines = [s[:, :2] for s in lines if len(s) > 1 and s.shape[1] in (2, 3)]
+    if not lines:
+        raise InputError(
+            "strokes must hold at least one polyline of two points or more, shape (k, 2) or (k, 3) [m]."
+        )
+    return lines
+
+
+def distance_to_ink(strokes, ink, step: float = 5e-4) -> np.ndarray:
+    """Distance [m] in the sheet's plane from each sample of the strokes, every ``step`` [m]
+    along each polyline (its corners included), to the nearest ink point: 0 where a stroke got
+    ink, large where it was left undrawn (``distance_to_strokes`` asks the other way round).
+
+    Raises:
+        InputError: strokes as in ``distance_to_strokes``; no ink point (n, 2 or 3) [m]; a step
+            outside [1e-5, 0.1] m or one that makes more than a million samples.
+    """
+    lines = _polylines(strokes)
+    ink = as_array("ink", ink, (None, None), "ink points [m]")
+    if ink.shape[1] not in (2, 3) or not len(ink):
+        raise InputError(f"ink must be one or more points of shape (n, 2) or (n, 3) [m], got {ink.shape}.")
+    step = as_number("step", step, "a sample spacing along the strokes [m]", 1e-5, 0.1)
+    counts = [np.ceil(np.linalg.norm(np.diff(s, axis=0), axis=1) / step) for s in lines]
+    total = sum(float(np.maximum(c, 1).sum()) + 1 for c in counts)
+    if total > _MOST_SAMPLES:
+        raise InputError(
+            f"the strokes sampled every {step:g} m make {total:.3g} samples, more than "
+            f"{_MOST_SAMPLES}; give a larger step."
+        )
+    samples = np.concatenate([_samples(s, c) for s, c in zip(lines, counts)])
+    ink, per = ink[:, :2], max(1, _CHUNK // len(ink))
+    return np.concatenate(
+        [
+            np.linalg.norm(samples[i : i + per, None] - ink[None], axis=-1).min(axis=1)
+            for i in range(0, len(samples), per)
+        ]
+    )
+
+
+def _samples(line, counts) -> np.ndarray:
+    """The points of ``line`` (k, 2) [m] with ``counts[j]`` evenly spaced ones on segment j."""
+    out = [line[:1]]
+    for (a, b), n in zip(itertools.pairwise(line), counts):
+        n = max(1, int(n))
+        out.append(a + (b - a) * (np.arange(1, n + 1) / n)[:, None])
+    return np.concatenate(out)

@@ -14,7 +14,6 @@ distance arrays are empty (never infinite), ``covered`` is 0, and a ``MeiosisWar
 from __future__ import annotations
 
 import dataclasses
-import itertools
 import warnings
 
 import numpy as np
@@ -23,7 +22,7 @@ from ..checks import as_instance
 from ..errors import MeiosisWarning
 from ..sim import SimArm
 from ..trajectory import Trajectory
-from .ink import InkRecorder, distance_to_strokes, hold_marker
+from .ink import InkRecorder, distance_to_ink, distance_to_strokes, hold_marker
 from .pick_place import HOLD_WIDTH
 from .writing import WritingPlan
 
@@ -100,11 +99,10 @@ def simulate_writing(plan, sim: SimArm | None = None) -> WritingResult:
         sim.observers.remove(recorder.sample)
     ink = recorder.ink()
     targets = [s.points for s in plan.strokes]
-    samples = np.concatenate([_densify(s.points[:, :2], 5e-4) for s in plan.strokes])
     inked = len(ink) > 0
     if inked:
         ink_error = distance_to_strokes(ink, targets) * 1e3
-        missed = np.min(np.linalg.norm(samples[:, None] - ink[None, :, :2], axis=-1), axis=1) * 1e3
+        missed = distance_to_ink(targets, ink) * 1e3
     else:
         ink_error, missed = np.zeros(0), np.zeros(0)
         warnings.warn(f"simulate_writing: {NO_INK}.", MeiosisWarning, stacklevel=2)
@@ -120,14 +118,6 @@ def simulate_writing(plan, sim: SimArm | None = None) -> WritingResult:
         t=t[start:],
         inked=inked,
     )
-
-
-def _densify(points, step):
-    out = [points[:1]]
-    for a, b in itertools.pairwise(points):
-        n = max(1, int(np.ceil(np.linalg.norm(b - a) / step)))
-        out.append(a + (b - a) * (np.arange(1, n + 1) / n)[:, None])
-    return np.concatenate(out)
 
 
 def plot_ink(result: WritingResult, ax=None):
