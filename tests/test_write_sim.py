@@ -1,5 +1,7 @@
 """Writing simulated in MuJoCo: the ink is where the nib touched the sheet (4.3.8)."""
 
+import itertools
+
 import numpy as np
 import pytest
 
@@ -77,7 +79,7 @@ def test_distance_to_ink_samples_every_stroke_and_refuses_what_it_cannot_measure
     ink = rng.uniform(-0.05, 0.15, size=(7, 3))
     side = np.linspace(0, 1, 5)  # every 25 mm along each side, corners once
     samples = np.concatenate(
-        [[[0.0, 0.0]]] + [a + np.outer(side[1:], b - a) for a, b in zip(square[:-1], square[1:])]
+        [[[0.0, 0.0]]] + [a + np.outer(side[1:], b - a) for a, b in itertools.pairwise(square)]
     )
     reference = [min(np.hypot(*(s - i[:2])) for i in ink) for s in samples]
     np.testing.assert_allclose(distance_to_ink([square], ink, step=0.025), reference, atol=1e-16)
