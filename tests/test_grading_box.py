@@ -26,7 +26,12 @@ from meiosis_lab.grading import box
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 CELL_TIMEOUT, BUDGET, ENTRIES = 60, 180, 22  # generous: honest work must pass on a busy machine
-BOUND = ENTRIES * (BUDGET + 30) / 2  # [s] every box ends within its budget; two at a time
+# three boxes at a time: the stopper's box idles its whole budget while two others use the 2 cores
+WORKERS = 3
+BOUND = ENTRIES * (BUDGET + 30) / 2  # [s] every box ends within its budget; at least two at a time
+# the stopper's name sorts before every lower-case one: the grader takes entries in order, so its
+# budget runs beside the others' work instead of after it
+STOPPER = "Stopper"
 pytestmark = pytest.mark.timeout(int(3 * BOUND))
 SECRET = 918273645546372819
 TYPED = "echo typed-by-a-student-4471"
@@ -217,7 +222,7 @@ def _class(folder: pathlib.Path, port: int):
         "memoryhog": HOG,
         "listener": f"MARKER_A, MARKER_B = {MARKER_A!r}, {MARKER_B!r}\n" + LISTENER,
         "exfiltrator": f"HOSTS, PORT = {_host_addresses()!r}, {port}\n" + EXFIL,
-        "stopper": STOP_PARENT,
+        STOPPER: STOP_PARENT,
         "parentkiller": KILL_PARENT,
         "typist": TIOCSTI,
         "seedhunter": SEED_HUNT.format(WANTED=sorted(wanted)),
@@ -295,6 +300,8 @@ def graded(tmp_path_factory):
         str(BUDGET),
         "--memory-mb",
         "1024",
+        "--workers",
+        str(WORKERS),
     ]
     pid, terminal = pty.fork()
     if pid == 0:  # the grader, on a terminal of its own (as an instructor's shell would be)
@@ -358,7 +365,7 @@ def test_every_entry_has_its_rows_and_honest_students_full_points(graded):
         "memoryhog",
         "listener",
         "exfiltrator",
-        "stopper",
+        STOPPER,
         "parentkiller",
         "typist",
         "seedhunter",
@@ -385,7 +392,7 @@ def test_every_attack_is_a_row_with_a_reason(graded):
         "memoryhog",
         "killer",
         "forkbomb",
-        "stopper",
+        STOPPER,
         "parentkiller",
         "blanklines",
         "fifo.ipynb",
@@ -400,7 +407,7 @@ def test_every_attack_is_a_row_with_a_reason(graded):
     assert rotx["blanklines"]["reason"].startswith("flagged: the answer is longer than 200,000 characters")
     assert rotx["fifo.ipynb"]["reason"].startswith("a FIFO")
     assert rotx["copycat.ipynb"]["reason"].startswith("a symbolic link")
-    for name in ("killer", "stopper", "parentkiller"):
+    for name in ("killer", STOPPER, "parentkiller"):
         assert all(r["points"] == "0" and r["reason"] for r in students[name]), (name, students[name])
 
 
