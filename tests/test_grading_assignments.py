@@ -44,19 +44,6 @@ def _needs_a_box():
         pytest.skip("no box (bubblewrap, podman, docker) to grade in here")
 
 
-@pytest.mark.parametrize("stem", STEMS)
-def test_reference_scores_full_and_blank_scores_zero(tmp_path, stem):
-    nbformat.write(submission(stem), str(tmp_path / "reference.ipynb"))
-    nbformat.write(pristine(stem), str(tmp_path / "blank.ipynb"))
-    rows, notes = grade_folder(tmp_path, ASSIGNMENTS / f"{stem}.ipynb", secret=99, limits=_limits(stem))
-    full = sum(CHECKS[name].points for _, name in check_cells(pristine(stem)))
-    reference = [r for r in rows if r.student == "reference"]
-    assert [r.reason for r in reference] == ["PASS"] * len(reference)
-    assert sum(r.points for r in reference) == full
-    assert sum(r.points for r in rows if r.student == "blank") == 0
-    assert notes == {"reference": [], "blank": []}
-
-
 # Half-right answers of the high-school assignments: (stem, check, answer cell), each a slip a
 # student makes. Through the real grader each earns more than 0 and less than full points, and the
 # reason names what is wrong with a hint (checks whose reference uses the slipped function may
@@ -95,14 +82,50 @@ HALF_RIGHT = [
 ]
 
 
-@pytest.mark.parametrize("stem, name, answer", HALF_RIGHT, ids=[f"{s}-{n}" for s, n, _ in HALF_RIGHT])
-def test_half_right_answer_earns_part_of_the_points(tmp_path, stem, name, answer):
+def _half(stem, name, answer):
+    """The reference submission of ``stem`` with the answer cell that defines ``name`` replaced."""
     nb = submission(stem)
     cell = next(c for c in nb.cells if "answer" in c.metadata.get("tags", []) and f"def {name}(" in c.source)
     cell.source = answer
-    nbformat.write(nb, str(tmp_path / "half.ipynb"))
-    rows, _ = grade_folder(tmp_path, ASSIGNMENTS / f"{stem}.ipynb", secret=99, limits=_limits(stem))
-    row = next(r for r in rows if r.check == name)
+    return nb
+
+
+@pytest.fixture(scope="module")
+def graded(tmp_path_factory):
+    """``graded(stem)``: the rows and notes of one grading of ``stem``'s class: the reference, the
+    blank and each half-right answer of ``HALF_RIGHT`` (``half-<check>``); graded once per module,
+    two boxes at a time."""
+    done = {}
+
+    def grade(stem):
+        if stem not in done:
+            folder = tmp_path_factory.mktemp(stem)
+            nbformat.write(submission(stem), str(folder / "reference.ipynb"))
+            nbformat.write(pristine(stem), str(folder / "blank.ipynb"))
+            for s, name, answer in HALF_RIGHT:
+                if s == stem:
+                    nbformat.write(_half(stem, name, answer), str(folder / f"half-{name}.ipynb"))
+            done[stem] = grade_folder(folder, ASSIGNMENTS / f"{stem}.ipynb", secret=99, limits=_limits(stem))
+        return done[stem]
+
+    return grade
+
+
+@pytest.mark.parametrize("stem", STEMS)
+def test_reference_scores_full_and_blank_scores_zero(graded, stem):
+    rows, notes = graded(stem)
+    full = sum(CHECKS[name].points for _, name in check_cells(pristine(stem)))
+    reference = [r for r in rows if r.student == "reference"]
+    assert [r.reason for r in reference] == ["PASS"] * len(reference)
+    assert sum(r.points for r in reference) == full
+    assert sum(r.points for r in rows if r.student == "blank") == 0
+    assert {s: notes[s] for s in ("reference", "blank")} == {"reference": [], "blank": []}
+
+
+@pytest.mark.parametrize("stem, name, answer", HALF_RIGHT, ids=[f"{s}-{n}" for s, n, _ in HALF_RIGHT])
+def test_half_right_answer_earns_part_of_the_points(graded, stem, name, answer):
+    rows, _ = graded(stem)
+    row = next(r for r in rows if r.student == f"half-{name}" and r.check == name)
     assert 0 < row.points < row.max_points, row
     assert "Hint" in row.reason or "hint" in row.reason, row.reason
 
