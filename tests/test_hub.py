@@ -166,8 +166,8 @@ def hub(tmp_path_factory):
                 leftover.kill()
 
 
-def log_in_and_run_lab_00(browser, hub, student):
-    """Log ``student`` in, land on lab 00 (the hub's default URL), run all its cells; the page."""
+def log_in(browser, hub, student):
+    """Log ``student`` in (the hub starts their server); the page, not waited on."""
     context = browser.new_context(viewport={"width": 1280, "height": 900})
     page = context.new_page()
     page.set_default_timeout(600_000)
@@ -175,12 +175,28 @@ def log_in_and_run_lab_00(browser, hub, student):
     page.fill("#username_input", student)
     page.fill("#password_input", hub["password"])
     page.click("#login_submit")
+    return page
+
+
+def land_on_lab_00(page, student):
+    """Wait until ``student``'s page shows lab 00 (the hub's default URL) with its kernel idle."""
     page.wait_for_url(f"**/user/{student}/lab/tree/{LAB_00}", timeout=900_000)
     page.wait_for_selector(".jp-Notebook .jp-Cell")
     page.wait_for_selector(".jp-Notebook-ExecutionIndicator[data-status='idle']", state="attached")
-    run_all(page)
-    wait_idle(page)
-    return page
+
+
+def log_in_and_run_lab_00(browser, hub, students):
+    """Log every student in, land on lab 00, run all its cells; their pages. The hub spawns the
+    servers and the kernels run the lab side by side: each step is started for every student
+    before any is waited on."""
+    pages = {s: log_in(browser, hub, s) for s in students}
+    for s in students:
+        land_on_lab_00(pages[s], s)
+    for s in students:
+        run_all(pages[s])
+    for s in students:
+        wait_idle(pages[s])
+    return pages
 
 
 def run_all(page, tries=5):
@@ -271,7 +287,7 @@ def test_two_students_two_arms_views_through_the_proxy_and_nothing_left_running(
     with playwright_api.sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, args=BROWSER_ARGS)
         try:
-            pages = {s: log_in_and_run_lab_00(browser, hub, s) for s in STUDENTS}
+            pages = log_in_and_run_lab_00(browser, hub, STUDENTS)
             frames = {s: viewer_frame(pages[s], s) for s in STUDENTS}
             time.sleep(2)  # the last websocket frames reach the three.js scene
             before = {s: shot(frames[s], SHOTS / f"{s}_before.png") for s in STUDENTS}
