@@ -146,15 +146,20 @@ def test_port_messages_name_the_windows_and_macos_ports():
 
 @pytest.fixture(scope="module")
 def fresh_install(wheel, tmp_path_factory):
-    """A fresh venv with the pinned classroom set and the wheel (pip's cache makes it quick)."""
+    """A fresh venv with the pinned classroom set and the wheel (pip's cache makes it quick).
+
+    The venv gets no pip of its own (ensurepip costs 5 to 20 s, and its bundled pip is older and
+    slower): this run's pip installs into it, running under the venv's Python (``--python``)."""
     venv = tmp_path_factory.mktemp("venv") / "v"
-    subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True)
+    subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(venv)], check=True)
     python = venv / "bin" / "python"
     install = subprocess.run(
         [
-            str(python),
+            sys.executable,
             "-m",
             "pip",
+            "--python",
+            str(python),
             "install",
             "--no-compile",
             "-q",
