@@ -227,7 +227,7 @@ class ArmPhysics:
         """
         q, qd = self.coords(), self.data.qvel[self.dadr]
         ticks = np.clip(np.rint([j.ticks_float(x) for j, x in zip(self.joints, q)]), 0, 1023)
-        horn_rpm = rad_s_to_rpm(self.direction * self.reduction * qd)  # + counter-clockwise
+        horn_rpm = self.direction * self.reduction * qd * rad_s_to_rpm(1.0)  # [rpm] + counter-clockwise
         force = self.data.actuator_force[self.act]
         load = self.direction * force * self.scale / self.reduction / self.stall / LOAD_UNIT
         for k in range(7) if which is None else which:

@@ -20,6 +20,7 @@ import pathlib
 import subprocess
 import sys
 import tempfile
+from typing import IO
 
 from ...errors import HardwareError
 from ..driver.protocol import Packet, parse_one
@@ -64,7 +65,7 @@ class EmulatedBus:
             text=True,
             bufsize=1,
         )
-        line = _readline(self.process, _START_TIMEOUT)
+        line = _readline(self.process.stdout, _START_TIMEOUT)
         if not line.startswith("port: "):
             self.stop()
             raise HardwareError(
@@ -86,7 +87,8 @@ class EmulatedBus:
         if self.process is not None:
             for stream in (self.process.stdin, self.process.stdout):
                 try:
-                    stream.close()
+                    if stream is not None:
+                        stream.close()
                 except OSError:
                     pass
         self._dir.cleanup()
@@ -100,11 +102,11 @@ class EmulatedBus:
     # -- control ---------------------------------------------------------------------------
     def command(self, cmd: str, **fields) -> dict:
         """Send one control command and return its answer (see ``Emulator.command``)."""
-        if self.process is None or self.process.poll() is not None:
+        if self.process is None or self.process.poll() is not None or self.process.stdin is None:
             raise HardwareError("the emulator is not running.")
         self.process.stdin.write(json.dumps({"cmd": cmd, **fields}) + "\n")
         self.process.stdin.flush()
-        answer = json.loads(_readline(self.process, 10.0))
+        answer = json.loads(_readline(self.process.stdout, 10.0))
         if "error" in answer:
             raise HardwareError(f"emulator command {cmd!r} failed: {answer['error']}")
         return answer
@@ -132,14 +134,17 @@ class EmulatedBus:
             return [parse_one(bytes.fromhex(json.loads(line)["raw"])) for line in f if line.strip()]
 
 
-def _readline(process: subprocess.Popen, timeout: float) -> str:
+def _readline(stream: IO[str] | None, timeout: float) -> str:
+    """One line from the child's ``stream`` (its stdout), waiting at most ``timeout`` [s]."""
     import selectors
 
+    if stream is None:  # never: the child is started with stdout=PIPE
+        raise HardwareError("the emulator has no control channel.")
     with selectors.DefaultSelector() as sel:
-        sel.register(process.stdout, selectors.EVENT_READ)
+        sel.register(stream, selectors.EVENT_READ)
         if not sel.select(timeout):
             raise HardwareError(f"the emulator did not answer within {timeout} s.")
-    return process.stdout.readline()
+    return stream.readline()
 
 
 def emulate(config: dict | None = None) -> int:

@@ -215,5 +215,5 @@ class EmulatedServo:
             self.clear_alarm(ErrorBit.OVERLOAD)  # a new torque limit ends an overload shutdown
 
 
-def _value(memory: bytes, reg: Register) -> int:
+def _value(memory: bytes | bytearray, reg: Register) -> int:
     return int.from_bytes(memory[reg.address : reg.address + reg.size], "little")

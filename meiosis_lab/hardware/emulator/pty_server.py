@@ -165,8 +165,8 @@ class Emulator:
                 self._sync_write(listeners, packet.params)
             else:
                 addressed = [s for s in listeners if packet.id in (s.id, BROADCAST_ID)]
-                replies = [(s, s.execute(packet)) for s in addressed]
-                replies = [(s, r) for s, r in replies if r is not None]
+                made = [(s, s.execute(packet)) for s in addressed]
+                replies = [(s, r) for s, r in made if r is not None]
                 if len(replies) > 1:  # one ID, several servos: they talk at once
                     replies = [(replies[0][0], collide([r for _, r in replies]))]
                 for servo, reply in replies:
