@@ -1,5 +1,14 @@
-"""The serial port under the ``Bus``: a ``PortHandler`` that does not spin, what to do with
-replies that come late, and the hints a failed open gets."""
+"""The serial port under the ``Bus``: a ``PortHandler`` that does not spin and opens at every
+speed an AX-12A can run at, what to do with replies that come late, and the hints a failed open
+gets.
+
+Bus speeds: the AX-12A's baud-rate register gives 2 000 000 / (value + 1) bit/s, and most of
+those speeds (250 000, 400 000, 117 647 ...) are no standard POSIX rate. dynamixel-sdk refuses
+them; this handler passes them to pyserial, which sets them on Linux with termios2 (``TCSETS2``
+with ``BOTHER``), then reads back the speed the adapter really took (``line_speed``): one more
+than 3 % away from the asked speed (the UART tolerance the AX-12A e-manual gives) is an error
+that names both.
+"""
 
 from __future__ import annotations
 
@@ -15,9 +24,57 @@ except ImportError:  # pragma: no cover - Windows
     TermiosError = OSError  # type: ignore[misc,assignment]
 import time
 
-__all__ = ["quiet_port_handler", "late_status", "flush", "stray_bytes", "open_hint"]
+from ...errors import InputError
+from .control_table import baud_register_for
+
+__all__ = ["quiet_port_handler", "line_speed", "late_status", "flush", "stray_bytes", "open_hint"]
 
 _READ_WAIT = 0.0005  # [s] longest wait for bytes inside one poll of the SDK's receive loop
+_TOLERANCE = 0.03  # the largest baud-rate error a UART (and the AX-12A) still reads, 3 %
+_TCGETS2 = 0x802C542A  # Linux ioctl: struct termios2 (44 bytes; x86, x86_64, arm, arm64, riscv)
+_OSPEED = 10  # c_ospeed [bit/s]: 32-bit word 10 of termios2 (c_ispeed is word 9)
+
+
+def line_speed(fd: int) -> int | None:
+    """The speed [bit/s] a terminal is set to (its output speed), or None if it cannot be read.
+
+    Linux: termios2's ``c_ospeed`` (``TCGETS2``), which holds the speed in bit/s whether it was
+    set with a ``B`` constant or with ``BOTHER``; a pseudo-terminal keeps it on both of its
+    ends. Elsewhere, and where ``TCGETS2`` is refused: ``tcgetattr``'s output speed, translated
+    from its ``B`` constant where it is one (macOS stores the number itself).
+    """
+    import array
+    import sys
+    import termios
+
+    if sys.platform.startswith("linux") and fcntl is not None:
+        words = array.array("I", [0] * 16)  # 64 bytes: room beyond the 44 of termios2
+        try:
+            fcntl.ioctl(fd, _TCGETS2, words)
+            if words[_OSPEED] > 0:
+                return int(words[_OSPEED])
+        except (OSError, ValueError):  # not a terminal, or a closed or negative descriptor
+            pass
+    try:
+        speed = termios.tcgetattr(fd)[5]
+    except (OSError, ValueError, TermiosError):
+        return None
+    constants = {getattr(termios, n): int(n[1:]) for n in dir(termios) if n[:1] == "B" and n[1:].isdigit()}
+    if speed in constants:
+        return constants[speed]
+    return int(speed) if speed > 50 and not sys.platform.startswith("linux") else None
+
+
+def _ax12_speed(bps) -> bool:
+    """Whether an AX-12A can run at ``bps`` [bit/s] (its baud-rate register gives a speed
+    within 3 % of it)."""
+    if isinstance(bps, bool) or not isinstance(bps, int) or bps <= 0:
+        return False
+    try:
+        baud_register_for(bps, _TOLERANCE)
+    except InputError:
+        return False
+    return True
 
 
 def quiet_port_handler(port: str, exclusive: bool = False):
@@ -31,6 +88,11 @@ def quiet_port_handler(port: str, exclusive: bool = False):
     from dynamixel_sdk import PortHandler
 
     class QuietPortHandler(PortHandler):
+        def getCFlagBaud(self, baudrate):
+            """Every speed an AX-12A can run at, the SDK's standard ones and the rest
+            (pyserial sets those with termios2); -1 for one no servo could use."""
+            return baudrate if _ax12_speed(baudrate) else -1
+
         def setupPort(self, cflag_baud):
             """The SDK's ``setupPort``, with a lock on the port: ``exclusive`` (``RealArm``)
             takes it alone, so a second program gets a clear error instead of half of the
@@ -39,9 +101,16 @@ def quiet_port_handler(port: str, exclusive: bool = False):
 
             if self.is_open:  # type: ignore[has-type]  # the SDK's attribute, set in its __init__
                 self.closePort()
-            self.ser = serial.Serial(
-                port=self.port_name, baudrate=self.baudrate, bytesize=serial.EIGHTBITS, timeout=0
-            )
+            try:
+                self.ser = serial.Serial(
+                    port=self.port_name, baudrate=self.baudrate, bytesize=serial.EIGHTBITS, timeout=0
+                )
+            except ValueError as exc:  # pyserial: the driver refused the speed (or BOTHER)
+                raise serial.SerialException(_speed_refused(self.baudrate, exc)) from exc
+            took = line_speed(self.ser.fileno())
+            if took is not None and abs(took - self.baudrate) > _TOLERANCE * self.baudrate:
+                self.ser.close()
+                raise serial.SerialException(_speed_refused(self.baudrate, f"it runs at {took} bit/s"))
             try:  # exclusive: no one else; shared: any number of shared ones, no exclusive
                 if fcntl is not None:
                     fcntl.flock(
@@ -113,9 +182,19 @@ def stray_bytes(port, wait: float) -> int:
     return count
 
 
+def _speed_refused(bps: int, why) -> str:
+    return (
+        f"the adapter cannot run at {bps} bit/s ({why}); this speed needs a serial driver "
+        f"that takes any speed (termios2 on Linux; FTDI adapters such as the U2D2 do). Use "
+        f"a standard speed the servos can run at, 1000000 or 500000 (baud-rate register 1 or 3)"
+    )
+
+
 def open_hint(port: str, exc: Exception) -> str:
     """What to do about a port that would not open, for the ``PortError`` message."""
     text = str(exc)
+    if "the adapter cannot run at" in text:
+        return f"cannot open {port} at the speed asked: {text}."
     if "ermission" in text:
         return (
             f"cannot open {port}: permission denied. Add yourself to the serial group "

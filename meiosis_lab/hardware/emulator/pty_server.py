@@ -3,8 +3,11 @@
 Run ``python -m meiosis_lab.hardware.emulator [--config JSON]``; it prints ``port: /dev/pts/N``
 once ready and serves until SIGTERM or SIGINT (or, with ``"control": true``, until its standard
 input closes, so it never outlives the process that started it). Any serial client opens the
-port as it would a USB adapter; the emulator reads the client's baud rate off the terminal and
-servos whose baud-rate register differs ignore it, as on a real bus.
+port as it would a USB adapter; the emulator reads the client's baud rate off the terminal
+(termios2's ``c_ospeed``, ``port.line_speed``: a pseudo-terminal keeps a non-standard speed set
+with ``BOTHER`` on both of its ends) and servos whose baud-rate register, 2 000 000 / (value + 1)
+bit/s, is more than 3 % away from it (the UART tolerance in the AX-12A e-manual) hear only noise
+and stay silent, as on a real bus.
 
 Config (JSON object, every key optional): ``model`` (MJCF path), ``ids`` (the seven IDs,
 joint1..joint6 then gripper; default 1..7), ``calibration`` (TOML path: how the emulated
@@ -25,12 +28,12 @@ import os
 import select
 import signal
 import sys
-import termios
 import time
 import tty
 
 from ..driver.control_table import ControlTable as CT
 from ..driver.control_table import baudrate_of
+from ..driver.port import line_speed
 from ..driver.protocol import BROADCAST_ID, Instruction, PacketReader, sync_write_blocks
 from .emu_eeprom import load_eeproms, save_eeproms
 from .emu_priority import RealtimeGuard, raise_priority
@@ -42,7 +45,7 @@ __all__ = ["Emulator", "main"]
 _IDLE = 0.005  # [s] longest wait between physics updates
 _BUSY_STEPS = 2  # physics steps at most before answering a packet (the rest catch up later)
 _STALE = 0.05  # [s] a partial packet older than this is dropped (the servo's receive timeout)
-_SPEEDS = {getattr(termios, n): int(n[1:]) for n in dir(termios) if n.startswith("B") and n[1:].isdigit()}
+_TOLERANCE = 0.03  # a servo reads a host whose speed is within 3 % of its own (the e-manual)
 
 
 class Emulator:
@@ -139,7 +142,7 @@ class Emulator:
 
     def on_bytes(self, data: bytes) -> None:
         """Handle bytes from the client: parse, log, execute, reply."""
-        host_bps = _SPEEDS.get(termios.tcgetattr(self.slave)[4])
+        host_bps = line_speed(self.slave)  # [bit/s] as the host set it, BOTHER speeds included
         for packet in self.reader.feed(data):
             if self.log:
                 self._unlogged.append(
@@ -159,7 +162,7 @@ class Emulator:
                 for s, slot in zip(self.servos, self.slots)
                 if not self.faults.is_missing(slot)
                 and host_bps is not None
-                and abs(baudrate_of(s.get(CT.BAUD_RATE)) - host_bps) < 0.03 * host_bps
+                and abs(baudrate_of(s.get(CT.BAUD_RATE)) - host_bps) <= _TOLERANCE * host_bps
             ]
             if packet.id == BROADCAST_ID and packet.code == Instruction.SYNC_WRITE and packet.checksum_ok:
                 self._sync_write(listeners, packet.params)
