@@ -9,7 +9,7 @@ import time
 
 import pytest
 
-from meiosis_lab.errors import HardwareError
+from meiosis_lab.errors import InputError
 from meiosis_lab.hardware import Bus, EmulatedBus
 from meiosis_lab.hardware.driver.control_table import ControlTable as CT
 from meiosis_lab.hardware.emulator.emu_priority import NICE, POLICIES, RealtimeGuard, raise_priority
@@ -50,10 +50,16 @@ def test_an_unknown_priority_is_refused_before_anything_changes():
     with pytest.raises(ValueError, match="'fastest' is not one of auto, realtime, nice, none"):
         raise_priority("fastest")
     assert os.getpriority(os.PRIO_PROCESS, 0) == before
-    emu = EmulatedBus(priority="fastest")
-    with pytest.raises(HardwareError, match="the emulator did not start"):
-        emu.start()  # the child refuses it: no port, and no orphan
-    assert emu.process.poll() is not None
+    with pytest.raises(InputError, match=r"^config\['priority'\] must be one of \['auto', 'nice'"):
+        EmulatedBus(priority="fastest")  # refused before a child is started
+    config = '{"priority": "fastest"}'  # the command line refuses it too: no port, no orphan
+    run = subprocess.run(
+        [sys.executable, "-m", "meiosis_lab.hardware.emulator", "--config", config],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert run.returncode != 0 and "port:" not in run.stdout and "InputError" in run.stderr
 
 
 def test_the_guard_drops_real_time_from_a_process_that_keeps_a_core_busy():
@@ -92,5 +98,5 @@ def test_the_adapter_latency_holds_every_reply(latency):
 def test_a_latency_out_of_range_is_refused():
     from meiosis_lab.hardware.emulator.pty_server import Emulator
 
-    with pytest.raises(ValueError, match=r"adapter_latency = 2\.0 s; it is 0\.\.1 s"):
+    with pytest.raises(InputError, match=r"^config\['adapter_latency'\] must be .* in \[0, 1\]; got 2"):
         Emulator({"adapter_latency": 2.0})

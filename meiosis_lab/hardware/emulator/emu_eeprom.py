@@ -27,7 +27,7 @@ def load_eeproms(path, servos, slots) -> None:
     try:
         saved = json.loads(path.read_text(encoding="utf-8"))
         blocks = {int(slot): bytes.fromhex(data) for slot, data in saved.items()}
-    except (ValueError, AttributeError) as exc:
+    except (OSError, UnicodeDecodeError, ValueError, AttributeError) as exc:
         raise InputError(
             f"{path} is not an emulator EEPROM file ({{slot: hex}}): {exc}; delete "
             f"it to start from the factory settings."

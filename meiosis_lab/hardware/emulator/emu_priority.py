@@ -21,7 +21,16 @@ from __future__ import annotations
 import os
 import time
 
-__all__ = ["raise_priority", "RealtimeGuard", "POLICIES", "RT_PRIORITY", "NICE", "GUARD_SHARE"]
+__all__ = [
+    "raise_priority",
+    "current_priority",
+    "restore_priority",
+    "RealtimeGuard",
+    "POLICIES",
+    "RT_PRIORITY",
+    "NICE",
+    "GUARD_SHARE",
+]
 
 POLICIES = ("auto", "realtime", "nice", "none")  # what the ``priority`` config key accepts
 RT_PRIORITY = 10  # SCHED_RR priority, 1..99 (low: the kernel's own threads stay above it)
@@ -49,6 +58,32 @@ def raise_priority(policy: str = "auto") -> str:
     if policy in ("auto", "realtime", "nice") and _nice():
         return "nice"
     return "none"
+
+
+def current_priority() -> tuple:
+    """This process's scheduling (policy, its priority, nice), for ``restore_priority``."""
+    policy = os.sched_getscheduler(0) if hasattr(os, "sched_getscheduler") else None
+    param = os.sched_getparam(0).sched_priority if policy is not None else 0
+    try:
+        nice = os.getpriority(os.PRIO_PROCESS, 0)
+    except (OSError, AttributeError):
+        nice = None
+    return policy, param, nice
+
+
+def restore_priority(saved: tuple) -> None:
+    """Put back the scheduling ``current_priority`` returned (as far as it is allowed)."""
+    policy, param, nice = saved
+    if policy is not None:
+        try:
+            os.sched_setscheduler(0, policy, os.sched_param(param))
+        except (PermissionError, OSError):
+            pass
+    if nice is not None:
+        try:
+            os.setpriority(os.PRIO_PROCESS, 0, nice)
+        except (PermissionError, OSError):
+            pass
 
 
 def _realtime() -> bool:

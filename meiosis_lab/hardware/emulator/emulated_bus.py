@@ -24,6 +24,7 @@ from typing import IO
 
 from ...errors import HardwareError
 from ..driver.protocol import Packet, parse_one
+from .emu_config import check_config
 
 __all__ = ["EmulatedBus", "emulate"]
 
@@ -45,10 +46,15 @@ class EmulatedBus:
     def __init__(self, model=None, ids=None, calibration=None, faults=None, **config) -> None:
         self._dir = tempfile.TemporaryDirectory(prefix="meiosis-emu-")
         self.log_path = pathlib.Path(self._dir.name) / "packets.jsonl"
-        self.config = {"control": True, "log": str(self.log_path), **config}
+        config = {"control": True, "log": str(self.log_path), **config}
         for key, value in (("model", model), ("ids", ids), ("calibration", calibration), ("faults", faults)):
             if value is not None:
-                self.config[key] = str(value) if isinstance(value, os.PathLike) else value
+                config[key] = value
+        try:  # a bad setting is an InputError here, not an emulator that fails to start
+            self.config = check_config(config)
+        except BaseException:
+            self._dir.cleanup()
+            raise
         self.process: subprocess.Popen | None = None
         self.port: str | None = None
 
@@ -153,14 +159,6 @@ def emulate(config: dict | None = None) -> int:
     This is what ``meiosis-lab hw emulate`` runs. Args: ``config``, the emulator's config
     (see ``meiosis_lab.hardware.emulator``).
     """
-    from ...checks import as_instance
     from .pty_server import main
 
-    as_instance(
-        "config",
-        config,
-        dict,
-        "a dict of emulator settings (see meiosis_lab.hardware.emulator), or None",
-        allow_none=True,
-    )
-    return main(["--config", json.dumps(config or {})])
+    return main(["--config", json.dumps(check_config(config))])

@@ -16,13 +16,29 @@ from __future__ import annotations
 import dataclasses
 import random
 
+from ...checks import as_instance, as_integer, as_items, as_number
 from ...errors import InputError
 
 __all__ = ["Faults", "collide"]
 
+_LONGEST_WAIT = 10.0  # [s] the longest ``delay`` or ``late`` (a reply later than this is lost)
+_COUNTS = ("drop_next", "corrupt_next", "late_next")
+_RATES = ("drop_rate", "corrupt_rate")
 
-def _ids(mapping) -> dict[int, int]:
-    return {int(k): int(v) for k, v in dict(mapping).items()}
+
+def _servo_id(name: str, value) -> int:
+    if isinstance(value, str) and value.isascii() and value.isdigit():
+        value = int(value)  # a JSON object's key: the ID as text
+    return as_integer(name, value, "a servo ID", 0, 253)
+
+
+def _counts(name: str, mapping) -> dict[int, int]:
+    """{servo ID: count} from a dict whose keys may be the IDs as texts (JSON's)."""
+    mapping = as_instance(name, mapping, dict, "a dict {servo ID: count of replies}")
+    return {
+        _servo_id(f"{name} key {k!r}", k): as_integer(f"{name}[{k!r}]", v, "a count of replies", 0, 10**6)
+        for k, v in mapping.items()
+    }
 
 
 @dataclasses.dataclass
@@ -62,14 +78,20 @@ class Faults:
         unknown = set(fields) - known
         if unknown:
             raise InputError(f"unknown fault(s) {sorted(unknown)}; known: {sorted(known)}.")
-        for name, value in fields.items():
+        new = {f: fields.get(f, getattr(self, f)) for f in known}  # checked before any is set
+        for name in _COUNTS:
+            new[name] = _counts(name, new[name])
+        new["missing"] = sorted(
+            _servo_id(f"missing[{k}]", i)
+            for k, i in enumerate(as_items("missing", new["missing"], 254, "a list of servo IDs"))
+        )
+        for name in _RATES:
+            new[name] = as_number(name, new[name], "a probability", 0.0, 1.0)
+        for name in ("delay", "late"):
+            new[name] = as_number(name, new[name], "a wait [s]", 0.0, _LONGEST_WAIT)
+        new["seed"] = as_integer("seed", new["seed"], "a seed for the fault generator", 0, 2**32)
+        for name, value in new.items():
             setattr(self, name, value)
-        for name in ("drop_next", "corrupt_next", "late_next"):
-            setattr(self, name, _ids(getattr(self, name)))
-        self.missing = sorted(int(i) for i in self.missing)
-        for name in ("drop_rate", "corrupt_rate"):
-            if not 0.0 <= float(getattr(self, name)) <= 1.0:
-                raise InputError(f"{name} = {getattr(self, name)} is not a probability 0..1.")
         if "seed" in fields:
             self._rng = random.Random(self.seed)
 

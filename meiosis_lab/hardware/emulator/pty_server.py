@@ -31,12 +31,14 @@ import sys
 import time
 import tty
 
+from ...errors import InputError
 from ..driver.control_table import ControlTable as CT
 from ..driver.control_table import baudrate_of
 from ..driver.port import line_speed
 from ..driver.protocol import BROADCAST_ID, Instruction, PacketReader, sync_write_blocks
+from .emu_config import check_config
 from .emu_eeprom import load_eeproms, save_eeproms
-from .emu_priority import RealtimeGuard, raise_priority
+from .emu_priority import RealtimeGuard, current_priority, raise_priority, restore_priority
 from .emulated_servo import EmulatedServo
 from .faults import Faults, collide
 
@@ -56,12 +58,8 @@ class Emulator:
         from ..driver.servo_mounting import ServoMounting, load_calibration
         from .arm_physics import ArmPhysics
 
-        self.adapter_latency = float(config.get("adapter_latency", 0.0))  # [s]
-        if not 0.0 <= self.adapter_latency <= 1.0:
-            raise ValueError(
-                f"adapter_latency = {self.adapter_latency} s; it is 0..1 s (an "
-                f"FTDI adapter's timer is 0.001..0.255 s)."
-            )
+        config = check_config(config)
+        self.adapter_latency = config.get("adapter_latency", 0.0)  # [s]
         model = load_model(config.get("model"))
         ids = config.get("ids", [1, 2, 3, 4, 5, 6, 7])
         cal = config.get("calibration")
@@ -84,11 +82,11 @@ class Emulator:
         for kind in ("overload", "overheat"):
             for servo_id in config.get(kind, []):
                 self.command({"cmd": kind, "id": servo_id})
+        self.log = _open_log(config.get("log"))
         self.master, self.slave = os.openpty()
         tty.setraw(self.slave)  # no echo, no line discipline: bytes pass as they are
         self.port = os.ttyname(self.slave)
         self.reader = PacketReader()
-        self.log = open(config["log"], "a") if config.get("log") else None
         self._unlogged: list[str] = []  # written when idle, never between a packet and its reply
         self.control = bool(config.get("control"))
         self.stopping = False
@@ -287,6 +285,16 @@ class Emulator:
         return {"ok": True}
 
 
+def _open_log(path: str | None):
+    """The packet log, opened to append (None without one)."""
+    if path is None:
+        return None
+    try:
+        return open(path, "a", encoding="utf-8")
+    except OSError as exc:
+        raise InputError(f"config['log'] = {path!r} cannot be written: {exc.strerror or exc}.") from exc
+
+
 def _sleep(seconds: float) -> None:
     if seconds > 0:
         end = time.perf_counter() + seconds
@@ -300,20 +308,27 @@ def main(argv=None) -> int:
         prog="python -m meiosis_lab.hardware.emulator", description=__doc__.split("\n\n")[0]
     )
     parser.add_argument("--config", default="{}", help="JSON object (see the module doc)")
-    config = json.loads(parser.parse_args(argv).config)
+    try:
+        config = json.loads(parser.parse_args(argv).config)
+    except json.JSONDecodeError as exc:
+        parser.error(f"--config is not JSON: {exc}")
     emulator = Emulator(config)
 
     def stop(signum, frame):
         emulator.stopping = True
 
-    signal.signal(signal.SIGTERM, stop)
-    signal.signal(signal.SIGINT, stop)
-    emulator.guard = RealtimeGuard(raise_priority(config.get("priority", "auto")))
-    print(f"port: {emulator.port}", flush=True)
+    # called in-process (``emulate``), the caller gets its handlers and its priority back
+    handlers = {s: signal.signal(s, stop) for s in (signal.SIGTERM, signal.SIGINT)}
+    scheduling = current_priority()
     try:
+        emulator.guard = RealtimeGuard(raise_priority(config.get("priority", "auto")))
+        print(f"port: {emulator.port}", flush=True)
         emulator.serve()
     finally:
         emulator.close()
+        for signum, handler in handlers.items():
+            signal.signal(signum, handler)
+        restore_priority(scheduling)
     return 0
 
 
