@@ -63,10 +63,10 @@ NOT_FUZZED = {
     "workspace.plot_cross_section": "draws with matplotlib",
     "write_sim.simulate_writing": "runs a live MuJoCo simulation for seconds "
     "(tests/test_write_sim.py tests its bad input)",
-    "hardware.emulate": "serves an emulated bus until SIGTERM (its bad config: "
-    "test_the_functions_not_fuzzed_check_their_arguments)",
-    "hardware.scan": "opens the serial port it names (its bad input, before the port opens: "
-    "tests/test_hardware_inputs.py)",
+    "hardware.emulate": "serves an emulated bus until SIGTERM: fuzzed in a worker process by "
+    "test_api_fuzz_hardware.py",
+    "hardware.scan": "opens the serial port it names: fuzzed against an emulated bus by "
+    "test_api_fuzz_hardware.py",
     "symbolic.ik_program": "derives and generates the IK program, seconds a call (its bad "
     "input: test_the_functions_not_fuzzed_check_their_arguments)",
     "viz.teach": "starts a meshcat server a call (Teach's methods: test_api_fuzz_methods.py)",
