@@ -129,13 +129,15 @@ def test_the_driver_talks_at_the_speed_it_wrote_and_only_at_it(emu, servo_id, va
 def test_scan_finds_a_servo_at_a_non_standard_speed(emu):
     with Bus(emu.port) as bus:
         bus.write(5, CT.BAUD_RATE, 16)  # 117 647 bit/s: no POSIX rate
+        bus.write(4, CT.BAUD_RATE, 254)  # 7 843 bit/s: the slowest, the e-manual's
     try:
-        hits = scan(emu.port, baudrates=[1_000_000, 117_647], ids=range(1, 8))
+        hits = scan(emu.port, baudrates=[1_000_000, 117_647, 7_843], ids=range(1, 8))
         found = {(h.baudrate, h.id) for h in hits}
-        assert found == {(1_000_000, i) for i in (1, 2, 3, 4, 6, 7)} | {(117_647, 5)}
+        assert found == {(1_000_000, i) for i in (1, 2, 3, 6, 7)} | {(117_647, 5), (7_843, 4)}
     finally:
-        with Bus(emu.port, 117_647) as bus:
-            bus.write(5, CT.BAUD_RATE, 1)
+        for servo_id, bps in ((5, 117_647), (4, 7_843)):
+            with Bus(emu.port, bps) as bus:
+                bus.write(servo_id, CT.BAUD_RATE, 1)
 
 
 def test_every_register_speed_reaches_the_emulator_as_set(emu, rng):

@@ -165,3 +165,26 @@ def test_faults_configured_at_start():
             bus.ping(7)
         with pytest.raises(OverloadError, match="servo 2"):
             bus.ping(2)
+
+
+@pytest.mark.parametrize(
+    "fields, named",
+    [
+        ({"drop_rate": 0.5, "delay": -0.1}, r"^delay must be a wait \[s\] in \[0, 10\]"),
+        ({"drop_rate": 0.5, "drop_next": {"three": 1}}, r"^drop_next key 'three' must be a servo ID"),
+        ({"drop_rate": 0.5, "missing": "7"}, r"^missing must be a list of servo IDs"),
+        ({"drop_rate": 0.5, "late_next": {3: float("nan")}}, r"^late_next\[3\] must be a count"),
+        ({"drop_rate": 0.5, "corrupt_rate": 2}, r"^corrupt_rate must be a probability in \[0, 1\]"),
+        ({"drop_rate": 0.5, "lag": 1}, r"^unknown fault\(s\) \['lag'\]"),
+    ],
+)
+def test_a_bad_fault_is_refused_and_changes_nothing(fields, named):
+    from meiosis_lab.errors import InputError
+    from meiosis_lab.hardware.emulator.faults import Faults
+
+    faults = Faults(drop_next={"3": 2}, missing=[5])  # the IDs as a JSON object's keys, taken
+    before = faults.as_dict()
+    assert before["drop_next"] == {3: 2}
+    with pytest.raises(InputError, match=named):
+        faults.update(**fields)
+    assert faults.as_dict() == before  # all or nothing: drop_rate was not set either

@@ -41,6 +41,7 @@ __all__ = [
 
 _SCAN_LATENCY_MS = 2  # [ms] SDK latency while scanning: a missing ID costs 2 x about 6 ms
 _SCAN_PINGS = 2  # attempts per ID: one late reply on a busy host must not hide a servo
+_SLOWEST_BPS = 7_843  # [bit/s] the AX-12A's slowest speed, baud-rate register 254
 _LONGEST_LATENCY_MS = 255  # [ms] the FTDI latency timer's largest setting
 _MAX_TICK = CT.PRESENT_POSITION.high  # [ticks] the largest position reading
 _REF_RANGE = 4 * math.pi  # [rad] a reference angle beyond two turns is a slip
@@ -192,8 +193,9 @@ def _port_name(port) -> str:
 
 
 def _baudrate(name: str, bps) -> int:
-    """``bps`` [bit/s] as an int that an AX-12A can run at, or ``InputError``."""
-    bps = as_integer(name, bps, "a bus speed [bit/s]", 9600, 1_000_000)
+    """``bps`` [bit/s] as an int that an AX-12A can run at (the e-manual's 7 843 bit/s ..
+    1 Mbps, within 3 % of 2 000 000 / (n + 1)), or ``InputError``."""
+    bps = as_integer(name, bps, "a bus speed [bit/s]", _SLOWEST_BPS, 1_000_000)
     baud_register_for(bps)
     return bps
 
