@@ -27,10 +27,18 @@ import time
 from ...errors import InputError
 from .control_table import baud_register_for
 
-__all__ = ["quiet_port_handler", "line_speed", "late_status", "flush", "stray_bytes", "open_hint"]
+__all__ = [
+    "quiet_port_handler",
+    "line_speed",
+    "SPEED_TOLERANCE",
+    "late_status",
+    "flush",
+    "stray_bytes",
+    "open_hint",
+]
 
 _READ_WAIT = 0.0005  # [s] longest wait for bytes inside one poll of the SDK's receive loop
-_TOLERANCE = 0.03  # the largest baud-rate error a UART (and the AX-12A) still reads, 3 %
+SPEED_TOLERANCE = 0.03  # the largest baud-rate error a UART (and the AX-12A) still reads, 3 %
 _TCGETS2 = 0x802C542A  # Linux ioctl: struct termios2 (44 bytes; x86, x86_64, arm, arm64, riscv)
 _OSPEED = 10  # c_ospeed [bit/s]: 32-bit word 10 of termios2 (c_ispeed is word 9)
 
@@ -71,7 +79,7 @@ def _ax12_speed(bps) -> bool:
     if isinstance(bps, bool) or not isinstance(bps, int) or bps <= 0:
         return False
     try:
-        baud_register_for(bps, _TOLERANCE)
+        baud_register_for(bps, SPEED_TOLERANCE)
     except InputError:
         return False
     return True
@@ -108,7 +116,7 @@ def quiet_port_handler(port: str, exclusive: bool = False):
             except ValueError as exc:  # pyserial: the driver refused the speed (or BOTHER)
                 raise serial.SerialException(_speed_refused(self.baudrate, exc)) from exc
             took = line_speed(self.ser.fileno())
-            if took is not None and abs(took - self.baudrate) > _TOLERANCE * self.baudrate:
+            if took is not None and abs(took - self.baudrate) > SPEED_TOLERANCE * self.baudrate:
                 self.ser.close()
                 raise serial.SerialException(_speed_refused(self.baudrate, f"it runs at {took} bit/s"))
             try:  # exclusive: no one else; shared: any number of shared ones, no exclusive

@@ -36,7 +36,7 @@ import tty
 from ...errors import InputError
 from ..driver.control_table import ControlTable as CT
 from ..driver.control_table import baudrate_of
-from ..driver.port import line_speed
+from ..driver.port import SPEED_TOLERANCE, line_speed
 from ..driver.protocol import BROADCAST_ID, Instruction, PacketReader, sync_write_blocks
 from .emu_config import check_config
 from .emu_eeprom import load_eeproms, save_eeproms
@@ -49,7 +49,6 @@ __all__ = ["Emulator", "main"]
 _IDLE = 0.005  # [s] longest wait between physics updates
 _BUSY_STEPS = 2  # physics steps at most before answering a packet (the rest catch up later)
 _STALE = 0.05  # [s] a partial packet older than this is dropped (the servo's receive timeout)
-_TOLERANCE = 0.03  # a servo reads a host whose speed is within 3 % of its own (the e-manual)
 
 
 class Emulator:
@@ -162,7 +161,7 @@ class Emulator:
                 for s, slot in zip(self.servos, self.slots)
                 if not self.faults.is_missing(slot)
                 and host_bps is not None
-                and abs(baudrate_of(s.get(CT.BAUD_RATE)) - host_bps) <= _TOLERANCE * host_bps
+                and abs(baudrate_of(s.get(CT.BAUD_RATE)) - host_bps) <= SPEED_TOLERANCE * host_bps
             ]
             if packet.id == BROADCAST_ID and packet.code == Instruction.SYNC_WRITE and packet.checksum_ok:
                 self._sync_write(listeners, packet.params)
