@@ -36,6 +36,7 @@ pytestmark = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="pt
 SCAN_EXAMPLES = 40
 EMULATE_EXAMPLES = 40
 COUNTS = {"hardware.scan": 0, "hardware.emulate": 0}
+GOT_THROUGH = {"hardware.scan": 0, "hardware.emulate": 0}  # calls that scanned / served
 SPEEDS = [1_000_000, 500_000, 250_000, 117_647, 57_600, 300_000, 9_600]  # 300 000: no AX-12A's
 
 
@@ -126,6 +127,7 @@ def test_scan_gives_hits_or_a_kit_error_and_leaves_no_port_open(emulated_port, s
         assert threading.active_count() == threads and children() == kids  # (the emulator's)
 
     run()
+    GOT_THROUGH["hardware.scan"] = len(returned)
     assert len(returned) >= SCAN_EXAMPLES // 4 and any(returned)  # many scanned, some found servos
 
 
@@ -280,6 +282,7 @@ def test_emulate_serves_or_gives_a_kit_error_and_leaves_nothing_running(worker):
         served.append(result["served"])
 
     run()
+    GOT_THROUGH["hardware.emulate"] = sum(served)
     assert any(served) and not all(served)  # some configs started the bus, some were refused
     assert process.poll() is None  # the worker lived through every call
 
@@ -288,5 +291,8 @@ def test_examples_per_hardware_function_are_reported():
     """The closing note's figures (run after the two above)."""
     if not any(COUNTS.values()):
         pytest.skip("run together with the fuzz tests")
-    print("\nexamples per function: " + ", ".join(f"{k} {v}" for k, v in COUNTS.items()))
+    print(
+        "\nexamples per function (of them past the checks: scanned, served): "
+        + ", ".join(f"{k} {v} ({GOT_THROUGH[k]})" for k, v in COUNTS.items())
+    )
     assert COUNTS["hardware.scan"] >= SCAN_EXAMPLES and COUNTS["hardware.emulate"] >= EMULATE_EXAMPLES
