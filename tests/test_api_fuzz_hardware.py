@@ -227,7 +227,18 @@ KNOWN = {
     "calibration": st.one_of(st.sampled_from(["arm.toml", "."]), values),
 }
 assert set(KNOWN) == set(CONFIG_KEYS)  # a new config key gets a strategy
+WELL_FORMED = {  # settings the emulator takes, so that a good share of the calls serve
+    "ids": st.permutations(range(1, 8)),
+    "faults": st.fixed_dictionaries({}, optional={"drop_rate": st.floats(0, 1), "late": st.floats(0, 0.1)}),
+    "supply": st.floats(6, 14),
+    "adapter_latency": st.floats(0, 0.005),
+    "overload": st.lists(st.integers(1, 7), max_size=2),
+    "priority": st.sampled_from(POLICIES),
+    "log": st.just("packets.jsonl"),
+    "eeprom": st.just("eeprom.json"),
+}
 configs = st.one_of(
+    st.fixed_dictionaries({}, optional=WELL_FORMED),
     st.fixed_dictionaries({}, optional=KNOWN),
     st.dictionaries(st.text(max_size=8), values, max_size=2),
     st.none(),

@@ -82,7 +82,7 @@ def test_an_adapter_that_refuses_a_speed_is_named(pty, monkeypatch):
     with pytest.raises(PortError, match=r"cannot run at 117647 bit/s.*Invalid argument"):
         Bus(path, 117_647)
     monkeypatch.setattr(serial, "Serial", real)
-    monkeypatch.setattr(port_module, "line_speed", lambda fd: 38_400)  # the driver fell back
+    monkeypatch.setattr(port_module, "_termios2_speed", lambda fd: 38_400)  # the driver fell back
     with pytest.raises(PortError, match=r"cannot run at 250000 bit/s \(it runs at 38400 bit/s\)"):
         Bus(path, 250_000)
     monkeypatch.undo()

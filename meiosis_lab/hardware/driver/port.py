@@ -51,18 +51,12 @@ def line_speed(fd: int) -> int | None:
     ends. Elsewhere, and where ``TCGETS2`` is refused: ``tcgetattr``'s output speed, translated
     from its ``B`` constant where it is one (macOS stores the number itself).
     """
-    import array
     import sys
     import termios
 
-    if sys.platform.startswith("linux") and fcntl is not None:
-        words = array.array("I", [0] * 16)  # 64 bytes: room beyond the 44 of termios2
-        try:
-            fcntl.ioctl(fd, _TCGETS2, words)
-            if words[_OSPEED] > 0:
-                return int(words[_OSPEED])
-        except (OSError, ValueError):  # not a terminal, or a closed or negative descriptor
-            pass
+    exact = _termios2_speed(fd)
+    if exact is not None:
+        return exact
     try:
         speed = termios.tcgetattr(fd)[5]
     except (OSError, ValueError, TermiosError):
@@ -71,6 +65,23 @@ def line_speed(fd: int) -> int | None:
     if speed in constants:
         return constants[speed]
     return int(speed) if speed > 50 and not sys.platform.startswith("linux") else None
+
+
+def _termios2_speed(fd: int) -> int | None:
+    """termios2's ``c_ospeed`` [bit/s] (Linux), or None: another system, or not a terminal.
+    The one reading to check a speed set with ``BOTHER`` by: elsewhere ``tcgetattr`` may show
+    a placeholder (pyserial leaves B38400 there on macOS and sets the speed with an ioctl)."""
+    import array
+    import sys
+
+    if not sys.platform.startswith("linux") or fcntl is None:
+        return None
+    words = array.array("I", [0] * 16)  # 64 bytes: room beyond the 44 of termios2
+    try:
+        fcntl.ioctl(fd, _TCGETS2, words)
+    except (OSError, ValueError):  # not a terminal, or a closed or negative descriptor
+        return None
+    return int(words[_OSPEED]) if words[_OSPEED] > 0 else None
 
 
 def _ax12_speed(bps) -> bool:
@@ -115,7 +126,7 @@ def quiet_port_handler(port: str, exclusive: bool = False):
                 )
             except ValueError as exc:  # pyserial: the driver refused the speed (or BOTHER)
                 raise serial.SerialException(_speed_refused(self.baudrate, exc)) from exc
-            took = line_speed(self.ser.fileno())
+            took = _termios2_speed(self.ser.fileno())  # None: nothing to check it by
             if took is not None and abs(took - self.baudrate) > SPEED_TOLERANCE * self.baudrate:
                 self.ser.close()
                 raise serial.SerialException(_speed_refused(self.baudrate, f"it runs at {took} bit/s"))
