@@ -5,6 +5,7 @@ the driver opens the port at any of them (or says which speed the adapter refuse
 
 Every emulator started here is stopped by its ``with``; every terminal opened is closed."""
 
+import json
 import os
 import sys
 import tty
@@ -108,6 +109,10 @@ def test_the_driver_talks_at_the_speed_it_wrote_and_only_at_it(emu, servo_id, va
             assert bus.read(servo_id, CT.MODEL_NUMBER) == 12
             assert bus.read(servo_id, CT.BAUD_RATE) == value
             assert 0 <= bus.read(servo_id, CT.PRESENT_POSITION) <= 1023
+            emu.state()  # the packet log is written before a command is answered
+            with open(emu.log_path) as log:
+                last = json.loads(log.read().splitlines()[-1])
+            assert last["bps"] == bps  # the speed the emulator heard it at
             with pytest.raises(NoReplyError, match="bus speed"):
                 bus.ping(1)  # still at 1 Mbps
         for neighbour in (value - 1, value + 1):  # the next register speeds are > 3 % away

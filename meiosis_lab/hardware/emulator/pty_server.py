@@ -14,7 +14,7 @@ joint1..joint6 then gripper; default 1..7), ``calibration`` (TOML path: how the 
 servos are mounted; default ``ServoMounting.default``), ``faults`` (``Faults`` fields),
 ``overload`` / ``overheat`` (IDs that start in that alarm), ``overload_after`` [s], ``log``
 (file that gets one JSON line per instruction packet received: ``{"t": s, "raw": hex,
-"ok": checksum ok}``), ``control`` (read JSON commands on stdin, answer on stdout; see
+"ok": checksum ok, "bps": the host's speed}``), ``control`` (read JSON commands on stdin, answer on stdout; see
 ``Emulator.command``), ``eeprom`` (JSON file that keeps the servos' EEPROM across restarts, see
 ``emu_eeprom``), ``supply`` [V] (the supply voltage; default the model's ``ax12a_voltage``),
 ``adapter_latency`` [s] (every reply held this long, as a USB adapter's latency timer does),
@@ -150,6 +150,7 @@ class Emulator:
                             "t": round(time.monotonic() - self._t0, 6),
                             "raw": packet.raw.hex(),
                             "ok": packet.checksum_ok,
+                            "bps": host_bps,
                         }
                     )
                     + "\n"
