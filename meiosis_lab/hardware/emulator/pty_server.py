@@ -14,12 +14,13 @@ joint1..joint6 then gripper; default 1..7), ``calibration`` (TOML path: how the 
 servos are mounted; default ``ServoMounting.default``), ``faults`` (``Faults`` fields),
 ``overload`` / ``overheat`` (IDs that start in that alarm), ``overload_after`` [s], ``log``
 (file that gets one JSON line per instruction packet received: ``{"t": s, "raw": hex,
-"ok": checksum ok, "bps": the host's speed}``), ``control`` (read JSON commands on stdin, answer on stdout; see
-``Emulator.command``), ``eeprom`` (JSON file that keeps the servos' EEPROM across restarts, see
-``emu_eeprom``), ``supply`` [V] (the supply voltage; default the model's ``ax12a_voltage``),
-``adapter_latency`` [s] (every reply held this long, as a USB adapter's latency timer does),
-``priority`` (``emu_priority.POLICIES``). ``emu_config.check_config`` checks them all first.
-Two servos given one ID both obey a packet to it and their replies collide (``faults.collide``).
+"ok": checksum ok, "bps": the host's speed}``), ``control`` (read JSON commands on stdin,
+answer on stdout; see ``Emulator.command``), ``eeprom`` (JSON file that keeps the servos'
+EEPROM across restarts, see ``emu_eeprom``), ``supply`` [V] (the supply voltage; default the
+model's ``ax12a_voltage``), ``adapter_latency`` [s] (every reply held this long, as a USB
+adapter's latency timer does), ``priority`` (``emu_priority.POLICIES``); ``emu_config``
+checks them all first. Two servos given one ID both obey a packet to it and their replies
+collide (``faults.collide``).
 """
 
 from __future__ import annotations
