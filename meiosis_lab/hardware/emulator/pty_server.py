@@ -3,18 +3,24 @@
 Run ``python -m meiosis_lab.hardware.emulator [--config JSON]``; it prints ``port: /dev/pts/N``
 once ready and serves until SIGTERM or SIGINT (or, with ``"control": true``, until its standard
 input closes, so it never outlives the process that started it). Any serial client opens the
-port as it would a USB adapter; the emulator reads the client's baud rate off the terminal and
-servos whose baud-rate register differs ignore it, as on a real bus.
+port as it would a USB adapter; the emulator reads the client's baud rate off the terminal
+(termios2's ``c_ospeed``, ``port.line_speed``: a pseudo-terminal keeps a non-standard speed set
+with ``BOTHER`` on both of its ends) and servos whose baud-rate register, 2 000 000 / (value + 1)
+bit/s, is more than 3 % away from it (the UART tolerance in the AX-12A e-manual) hear only noise
+and stay silent, as on a real bus.
 
 Config (JSON object, every key optional): ``model`` (MJCF path), ``ids`` (the seven IDs,
 joint1..joint6 then gripper; default 1..7), ``calibration`` (TOML path: how the emulated
 servos are mounted; default ``ServoMounting.default``), ``faults`` (``Faults`` fields),
 ``overload`` / ``overheat`` (IDs that start in that alarm), ``overload_after`` [s], ``log``
 (file that gets one JSON line per instruction packet received: ``{"t": s, "raw": hex,
-"ok": checksum ok}``), ``control`` (read JSON commands on stdin, answer on stdout; see
-``Emulator.command``), ``eeprom`` (JSON file that keeps the servos' EEPROM across restarts, see
-``emu_eeprom``), ``supply`` [V] (the supply voltage; default the model's ``ax12a_voltage``).
-Two servos given one ID both obey a packet to it and their replies collide (``faults.collide``).
+"ok": checksum ok, "bps": the host's speed}``), ``control`` (read JSON commands on stdin,
+answer on stdout; see ``Emulator.command``), ``eeprom`` (JSON file that keeps the servos'
+EEPROM across restarts, see ``emu_eeprom``), ``supply`` [V] (the supply voltage; default the
+model's ``ax12a_voltage``), ``adapter_latency`` [s] (every reply held this long, as a USB
+adapter's latency timer does), ``priority`` (``emu_priority.POLICIES``); ``emu_config``
+checks them all first. Two servos given one ID both obey a packet to it and their replies
+collide (``faults.collide``).
 """
 
 from __future__ import annotations
@@ -25,15 +31,17 @@ import os
 import select
 import signal
 import sys
-import termios
 import time
 import tty
 
+from ...errors import InputError
 from ..driver.control_table import ControlTable as CT
 from ..driver.control_table import baudrate_of
+from ..driver.port import SPEED_TOLERANCE, line_speed
 from ..driver.protocol import BROADCAST_ID, Instruction, PacketReader, sync_write_blocks
+from .emu_config import check_config
 from .emu_eeprom import load_eeproms, save_eeproms
-from .emu_priority import RealtimeGuard, raise_priority
+from .emu_priority import RealtimeGuard, current_priority, raise_priority, restore_priority
 from .emulated_servo import EmulatedServo
 from .faults import Faults, collide
 
@@ -42,7 +50,6 @@ __all__ = ["Emulator", "main"]
 _IDLE = 0.005  # [s] longest wait between physics updates
 _BUSY_STEPS = 2  # physics steps at most before answering a packet (the rest catch up later)
 _STALE = 0.05  # [s] a partial packet older than this is dropped (the servo's receive timeout)
-_SPEEDS = {getattr(termios, n): int(n[1:]) for n in dir(termios) if n.startswith("B") and n[1:].isdigit()}
 
 
 class Emulator:
@@ -53,12 +60,8 @@ class Emulator:
         from ..driver.servo_mounting import ServoMounting, load_calibration
         from .arm_physics import ArmPhysics
 
-        self.adapter_latency = float(config.get("adapter_latency", 0.0))  # [s]
-        if not 0.0 <= self.adapter_latency <= 1.0:
-            raise ValueError(
-                f"adapter_latency = {self.adapter_latency} s; it is 0..1 s (an "
-                f"FTDI adapter's timer is 0.001..0.255 s)."
-            )
+        config = check_config(config)
+        self.adapter_latency = config.get("adapter_latency", 0.0)  # [s]
         model = load_model(config.get("model"))
         ids = config.get("ids", [1, 2, 3, 4, 5, 6, 7])
         cal = config.get("calibration")
@@ -81,11 +84,11 @@ class Emulator:
         for kind in ("overload", "overheat"):
             for servo_id in config.get(kind, []):
                 self.command({"cmd": kind, "id": servo_id})
+        self.log = _open_log(config.get("log"))
         self.master, self.slave = os.openpty()
         tty.setraw(self.slave)  # no echo, no line discipline: bytes pass as they are
         self.port = os.ttyname(self.slave)
         self.reader = PacketReader()
-        self.log = open(config["log"], "a") if config.get("log") else None
         self._unlogged: list[str] = []  # written when idle, never between a packet and its reply
         self.control = bool(config.get("control"))
         self.stopping = False
@@ -139,7 +142,7 @@ class Emulator:
 
     def on_bytes(self, data: bytes) -> None:
         """Handle bytes from the client: parse, log, execute, reply."""
-        host_bps = _SPEEDS.get(termios.tcgetattr(self.slave)[4])
+        host_bps = line_speed(self.slave)  # [bit/s] as the host set it, BOTHER speeds included
         for packet in self.reader.feed(data):
             if self.log:
                 self._unlogged.append(
@@ -148,6 +151,7 @@ class Emulator:
                             "t": round(time.monotonic() - self._t0, 6),
                             "raw": packet.raw.hex(),
                             "ok": packet.checksum_ok,
+                            "bps": host_bps,
                         }
                     )
                     + "\n"
@@ -159,14 +163,14 @@ class Emulator:
                 for s, slot in zip(self.servos, self.slots)
                 if not self.faults.is_missing(slot)
                 and host_bps is not None
-                and abs(baudrate_of(s.get(CT.BAUD_RATE)) - host_bps) < 0.03 * host_bps
+                and abs(baudrate_of(s.get(CT.BAUD_RATE)) - host_bps) <= SPEED_TOLERANCE * host_bps
             ]
             if packet.id == BROADCAST_ID and packet.code == Instruction.SYNC_WRITE and packet.checksum_ok:
                 self._sync_write(listeners, packet.params)
             else:
                 addressed = [s for s in listeners if packet.id in (s.id, BROADCAST_ID)]
-                replies = [(s, s.execute(packet)) for s in addressed]
-                replies = [(s, r) for s, r in replies if r is not None]
+                made = [(s, s.execute(packet)) for s in addressed]
+                replies = [(s, r) for s, r in made if r is not None]
                 if len(replies) > 1:  # one ID, several servos: they talk at once
                     replies = [(replies[0][0], collide([r for _, r in replies]))]
                 for servo, reply in replies:
@@ -284,6 +288,16 @@ class Emulator:
         return {"ok": True}
 
 
+def _open_log(path: str | None):
+    """The packet log, opened to append (None without one)."""
+    if path is None:
+        return None
+    try:
+        return open(path, "a", encoding="utf-8")
+    except OSError as exc:
+        raise InputError(f"config['log'] = {path!r} cannot be written: {exc.strerror or exc}.") from exc
+
+
 def _sleep(seconds: float) -> None:
     if seconds > 0:
         end = time.perf_counter() + seconds
@@ -297,20 +311,27 @@ def main(argv=None) -> int:
         prog="python -m meiosis_lab.hardware.emulator", description=__doc__.split("\n\n")[0]
     )
     parser.add_argument("--config", default="{}", help="JSON object (see the module doc)")
-    config = json.loads(parser.parse_args(argv).config)
+    try:
+        config = json.loads(parser.parse_args(argv).config)
+    except json.JSONDecodeError as exc:
+        parser.error(f"--config is not JSON: {exc}")
     emulator = Emulator(config)
 
     def stop(signum, frame):
         emulator.stopping = True
 
-    signal.signal(signal.SIGTERM, stop)
-    signal.signal(signal.SIGINT, stop)
-    emulator.guard = RealtimeGuard(raise_priority(config.get("priority", "auto")))
-    print(f"port: {emulator.port}", flush=True)
+    # called in-process (``emulate``), the caller gets its handlers and its priority back
+    handlers = {s: signal.signal(s, stop) for s in (signal.SIGTERM, signal.SIGINT)}
+    scheduling = current_priority()
     try:
+        emulator.guard = RealtimeGuard(raise_priority(config.get("priority", "auto")))
+        print(f"port: {emulator.port}", flush=True)
         emulator.serve()
     finally:
         emulator.close()
+        for signum, handler in handlers.items():
+            signal.signal(signum, handler)
+        restore_priority(scheduling)
     return 0
 
 
