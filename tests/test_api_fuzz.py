@@ -67,9 +67,10 @@ NOT_FUZZED = {
     "test_api_fuzz_hardware.py",
     "hardware.scan": "opens the serial port it names: fuzzed against an emulated bus by "
     "test_api_fuzz_hardware.py",
-    "symbolic.ik_program": "derives and generates the IK program, seconds a call (its bad "
-    "input: test_the_functions_not_fuzzed_check_their_arguments)",
-    "viz.teach": "starts a meshcat server a call (Teach's methods: test_api_fuzz_methods.py)",
+    "symbolic.ik_program": "derives and generates the IK program, seconds a call: fuzzed with "
+    "fewer examples by test_api_fuzz_slow.py",
+    "viz.teach": "starts a meshcat server a call: fuzzed with fewer examples by test_api_fuzz_slow.py "
+    "(Teach's methods: test_api_fuzz_methods.py)",
 }
 WALKED_MODULES = (
     "accuracy",

@@ -2,6 +2,7 @@
 ``meiosis-lab lab`` with no checkout; the hardware package imports without termios (Windows);
 the extras and the two pinned environments agree."""
 
+import csv
 import json
 import os
 import pathlib
@@ -11,8 +12,11 @@ import subprocess
 import sys
 import zipfile
 
+import nbformat
 import pytest
 
+from instructor.solutions import pristine, submission
+from meiosis_lab.grading import box
 from tests.test_course_copy import _free_port, _wait_for, save_through_server, start_lab
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
@@ -214,6 +218,80 @@ def test_fresh_pip_install_opens_lab_00_with_no_checkout(fresh_install, tmp_path
     )
     assert where.returncode == 0, where.stderr[-2000:]
     assert "site-packages/meiosis_lab/course/assignments/rotations.ipynb" in where.stdout
+
+
+@pytest.fixture(scope="module")
+def grading_install(fresh_install, wheel):
+    """The fresh venv after ``pip install "meiosis-lab[grading]"``: what a teacher adds to grade."""
+    install = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "--python",
+            str(fresh_install),
+            "install",
+            "--no-compile",
+            "-q",
+            "-c",
+            str(ROOT / "environment-dev.txt"),
+            f"meiosis-lab[grading] @ {wheel.as_uri()}",
+        ],
+        capture_output=True,
+        text=True,
+    )
+    assert install.returncode == 0, install.stderr[-3000:]
+    return fresh_install
+
+
+@pytest.mark.timeout(900)
+def test_a_grading_install_grades_a_class_with_no_checkout(grading_install, tmp_path):
+    """``pip install "meiosis-lab[grading]"``, then ``meiosis-lab grade`` from a folder with no
+    checkout: the solved notebook earns every point, the blank one none, each in its own box."""
+    try:
+        box.detect("auto")
+    except box.BackendError:
+        pytest.skip("no box (bubblewrap, podman, docker) to grade in here")
+    tools = subprocess.run(
+        [str(grading_install), "-c", "import pytest, nbval, nbclient, psutil"], capture_output=True, text=True
+    )
+    assert tools.returncode == 0, tools.stderr[-2000:]
+    subs = tmp_path / "subs"
+    subs.mkdir()
+    nbformat.write(submission("rotations"), str(subs / "solved.ipynb"))
+    nbformat.write(pristine("rotations"), str(subs / "blank.ipynb"))
+    (tmp_path / "seed").write_text("4242\n")
+    command = grading_install.parent / "meiosis-lab"
+    run = subprocess.run(
+        [
+            str(command),
+            "grade",
+            str(subs),
+            "--assignment",
+            "rotations",
+            "--out",
+            str(tmp_path / "grades.csv"),
+            "--seed-file",
+            str(tmp_path / "seed"),
+            "--cell-timeout",
+            "30",
+            "--timeout",
+            "300",
+        ],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        env={k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "VIRTUAL_ENV")},
+    )
+    assert run.returncode == 0, (run.stdout + run.stderr)[-3000:]
+    with open(tmp_path / "grades.csv", newline="") as stream:
+        rows = list(csv.DictReader(stream))
+    points = {}
+    for row in rows:
+        points.setdefault(row["student"], []).append((int(row["points"]), int(row["max_points"])))
+    assert set(points) == {"solved", "blank"}, points
+    assert all(got == most > 0 for got, most in points["solved"]), rows
+    assert all(got == 0 for got, _ in points["blank"]), rows
 
 
 def test_a_missing_assignment_lists_every_one():
