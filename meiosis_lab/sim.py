@@ -29,6 +29,9 @@ Gravity compensation, from the derived ``G(q)`` (``meiosis_lab.dynamics``):
 ``G`` is the gravity vector of the simulated model itself (``SimArm(model=...)``), with the held
 ``payload`` [kg] at the tool point (``arm.holding_torque``).
 
+Each physics step (``sim_step``) aims the servos with the compensation, runs the observers and
+keeps the ``Record``.
+
 Arrival (the ``Arm`` contract in ``arm.py``; ``sim_arrival``): after the quintic the arm holds its
 goal until every joint is still (or ``timeout`` passes), corrects the sag of joints at rest and
 raises ``ArrivalError`` for a joint still off. The quintic (``motion_profile``) lasts at least
@@ -49,10 +52,12 @@ finite-difference speeds and accelerations) and ``track``s it.
 from __future__ import annotations
 
 import dataclasses
-import time
+import os
 import warnings
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .arm import (
     STILL_SPEED,
@@ -69,10 +74,14 @@ from .deprecated import renamed_attribute
 from .errors import InputError, JointLimitError, MeiosisWarning
 from .kinematics import check_joint_limits, check_q, ik_nearest
 from .model import JOINTS, load_model, model_path
-from .motion_profile import check_duration, quintic, shortest_duration
+from .motion_profile import check_duration, shortest_duration
 from .pose import vector_to_pose
 from .sim_arrival import PERIODS, SimArrival
-from .sim_compensation import SimCompensation
+
+if TYPE_CHECKING:
+    from .calibration import Calibration
+    from .model import ArmModel
+    from .trajectory import Trajectory
 
 __all__ = ["SimArm", "Record", "Tracking", "COMPENSATIONS"]
 
@@ -83,18 +92,18 @@ COMPENSATIONS = (None, "offset", "feedforward", "torque")
 class Record:
     """What the simulated arm did: one row per physics step."""
 
-    time: list = dataclasses.field(default_factory=list)  # [s]
-    q: list = dataclasses.field(default_factory=list)  # measured joint angles [rad]
-    goal: list = dataclasses.field(default_factory=list)  # commanded joint angles [rad]
-    ctrl: list = dataclasses.field(default_factory=list)  # goal sent, with offsets [rad]
-    force: list = dataclasses.field(default_factory=list)  # actuator torques [N m]
+    time: list[float] = dataclasses.field(default_factory=list)  # [s]
+    q: list[np.ndarray] = dataclasses.field(default_factory=list)  # measured joint angles [rad]
+    goal: list[np.ndarray] = dataclasses.field(default_factory=list)  # commanded joint angles [rad]
+    ctrl: list[np.ndarray] = dataclasses.field(default_factory=list)  # goal sent, with offsets [rad]
+    force: list[np.ndarray] = dataclasses.field(default_factory=list)  # actuator torques [N m]
 
-    def arrays(self):
+    def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(t (n,), q (n, 6), goal (n, 6))`` as numpy arrays."""
         t, q, goal = np.array(self.time), np.array(self.q), np.array(self.goal)
         return t, q.reshape(-1, 6), goal.reshape(-1, 6)
 
-    def joint(self, joint: str = "joint1"):
+    def joint(self, joint: str = "joint1") -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """One joint's columns ``(time, goal, position, load)`` [s, rad, rad, N m], the servo
         CSV's (``servo.write_csv(path, *record.joint("joint2"))``)."""
         j = JOINTS.index(joint)
@@ -102,7 +111,7 @@ class Record:
         return t, goal[:, j], q[:, j], np.array(self.force).reshape(-1, 6)[:, j]
 
 
-class SimArm(SimArrival, SimCompensation, Arm):
+class SimArm(SimArrival, Arm):
     """The MEIOSIS arm simulated by MuJoCo.
 
     Args:
@@ -124,7 +133,6 @@ class SimArm(SimArrival, SimCompensation, Arm):
             angle minus its error (a horn mounted a spline off); None: none.
     """
 
-    arm_model = property(lambda self: self.arm, doc="The ``ArmModel``; ``mj_model``: its MjModel.")
     model = renamed_attribute("model", "mj_model", "SimArm")
 
     def __init__(
@@ -135,9 +143,9 @@ class SimArm(SimArrival, SimCompensation, Arm):
         settle: float = 0.3,
         record: bool = True,
         compensation: str | None = "offset",
-        model=None,
-        kinematic_calibration=None,
-        zero_errors=None,
+        model: ArmModel | None = None,
+        kinematic_calibration: Calibration | str | os.PathLike | None = None,
+        zero_errors: ArrayLike | None = None,
         *,
         timeout: float = 3.0,
         corrections: int = 6,
@@ -161,14 +169,15 @@ class SimArm(SimArrival, SimCompensation, Arm):
         self.arm = model or load_model(model_path("scene.xml") if scene else None)
         self._set_calibration(kinematic_calibration, zero_errors)
         self.mj_model = self.arm.mj_model
-        self.data = mujoco.MjData(self.model)
-        mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key("home").id)
-        mujoco.mj_forward(self.model, self.data)
-        self._act = [self.model.actuator(name).id for name in JOINTS]
-        self._grip = self.model.actuator("gripper").id
-        self.kp = self.model.actuator_gainprm[self._act, 0].copy()  # [N m/rad]
-        self._ctrl_range = self.model.actuator_ctrlrange[self._act].copy()
-        self._force_range = self.model.actuator_forcerange[self._act].copy()
+        mj = self.mj_model
+        self.data = mujoco.MjData(mj)
+        mujoco.mj_resetDataKeyframe(mj, self.data, mj.key("home").id)
+        mujoco.mj_forward(mj, self.data)
+        self._act = [mj.actuator(name).id for name in JOINTS]
+        self._grip = mj.actuator("gripper").id
+        self.kp = mj.actuator_gainprm[self._act, 0].copy()  # [N m/rad]
+        self._ctrl_range = mj.actuator_ctrlrange[self._act].copy()
+        self._force_range = mj.actuator_forcerange[self._act].copy()
         self.max_speed = speed * self.arm.ax12a["no_load_speed"] / self.arm.reductions  # [rad/s]
         self.realtime, self.settle, self.timeout = realtime, settle, timeout
         self.corrections, self.payload = int(corrections), float(payload)
@@ -187,6 +196,11 @@ class SimArm(SimArrival, SimCompensation, Arm):
             self.data.ctrl[self._act] = np.clip(aimed, *self._ctrl_range.T)
 
     @property
+    def arm_model(self) -> ArmModel:
+        """The ``ArmModel``; ``mj_model``: its MjModel."""
+        return self.arm
+
+    @property
     def q(self) -> np.ndarray:
         """Measured joint angles [rad], shape (6,)."""
         return self.data.qpos[self.arm.qpos_ids] + self._shift
@@ -196,7 +210,7 @@ class SimArm(SimArrival, SimCompensation, Arm):
         """Simulated time [s]."""
         return float(self.data.time)
 
-    def check_limits(self, q) -> np.ndarray:
+    def check_limits(self, q: ArrayLike) -> np.ndarray:
         """``q`` [rad] (6,) if every joint is inside its limits, else ``JointLimitError``."""
         with warnings.catch_warnings():  # a degrees slip is out of the limits: the error names it
             warnings.simplefilter("ignore", MeiosisWarning)
@@ -205,7 +219,7 @@ class SimArm(SimArrival, SimCompensation, Arm):
             raise InputError(f"move_joints takes one configuration of shape (6,), got {q.shape}.")
         return check_joint_limits(q, self.arm)
 
-    def move_joints(self, q, duration: float | None = None) -> None:
+    def move_joints(self, q: ArrayLike, duration: float | None = None) -> None:
         """Move to ``q`` [rad] along a quintic in ``duration`` [s] (None: as fast as allowed),
         then arrive (module doc).
 
@@ -229,20 +243,7 @@ class SimArm(SimArrival, SimCompensation, Arm):
             return
         self._arrive(duration, saturated)
 
-    def _travel(self, q, duration: float) -> np.ndarray:
-        """The quintic from the present goal to ``q`` [rad] in ``duration`` [s], the last move's
-        sag correction fading out on the way. Returns which joints saturated (6,) bool."""
-        start, delta = self.goal.copy(), q - self.goal
-        steps = max(1, int(np.ceil(duration / self.model.opt.timestep)))
-        trim, saturated = self._trim.copy(), np.zeros(6, bool)
-        for k in range(1, steps + 1):
-            s = k / steps
-            self._trim = trim * (1 - s)
-            self._step(start + delta * quintic(s))
-            saturated |= self._at_limit
-        return saturated
-
-    def move_to(self, pose_vector, duration: float | None = None) -> None:
+    def move_to(self, pose_vector: ArrayLike, duration: float | None = None) -> None:
         """Move the tool to the pose vector ``[x, y, z, roll, pitch, yaw]`` (mm, deg), through
         the IK solution nearest the last commanded ``goal`` (the ``Arm`` contract)."""
         duration = check_seconds("duration", duration, allow_none=True)
@@ -268,7 +269,7 @@ class SimArm(SimArrival, SimCompensation, Arm):
     def close(self) -> None:
         """Nothing to release for the simulator; kept for the ``Arm`` interface."""
 
-    def track(self, traj, settle: float = 0.0, lead_in: float = 1.0) -> Tracking:
+    def track(self, traj: Trajectory, settle: float = 0.0, lead_in: float = 1.0) -> Tracking:
         """Follow ``traj`` (a ``trajectory.Trajectory``: ``.t`` [s] at the simulator's step,
         ``.q`` [rad]) and measure the tool's error.
 
@@ -291,7 +292,7 @@ class SimArm(SimArrival, SimCompensation, Arm):
             if as_array(f"traj.{a}", getattr(traj, a), None).shape != np.shape(traj.q):
                 raise InputError(f"traj.{a} must have the shape of traj.q, {np.shape(traj.q)}.")
         settle, lead_in = check_seconds("settle", settle), check_seconds("lead_in", lead_in)
-        dt = self.model.opt.timestep
+        dt = self.mj_model.opt.timestep
         if not np.allclose(np.diff(traj.t), dt, rtol=1e-6, atol=1e-12):
             raise InputError(
                 f"the trajectory must be sampled every {dt} s (the simulator's step); make it with dt={dt}."
@@ -309,11 +310,11 @@ class SimArm(SimArrival, SimCompensation, Arm):
         self._trim = np.zeros(6)
         hold = int(round(settle / dt))
         desired = np.vstack([traj.q[1:], np.repeat(traj.q[-1:], hold, axis=0)])
-        offsets = [None] * len(desired)
+        offsets: list[np.ndarray | None] = [None] * len(desired)
         if self.compensation == "feedforward":
             qd = np.vstack([traj.qd[1:], np.zeros((hold, 6))])
             qdd = np.vstack([traj.qdd[1:], np.zeros((hold, 6))])
-            offsets = self._inverse(desired, qd, qdd) / self.kp
+            offsets = list(self._inverse(desired, qd, qdd) / self.kp)
         measured, before = [], self.saturated
         for goal, offset in zip(desired, offsets):
             self._step(goal, offset)
@@ -327,11 +328,13 @@ class SimArm(SimArrival, SimCompensation, Arm):
             self.compensation,
         )
 
-    def path_bounds(self):
+    def path_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """Joint limits [rad] (6, 2) and this arm's speed limit ``max_speed`` [rad/s] (6,)."""
         return self.arm.limits, self.max_speed
 
-    def follow(self, t, q, settle: float | None = None, lead_in: float = 0.0) -> Tracking:
+    def follow(
+        self, t: ArrayLike, q: ArrayLike, settle: float | None = None, lead_in: float = 0.0
+    ) -> Tracking:
         """Track the timed joint path ``t`` [s] (n,), ``q`` [rad] (n, 6), every sample checked
         against the limits and ``max_speed`` first (``arm.check_path``).
 
@@ -354,20 +357,21 @@ class SimArm(SimArrival, SimCompensation, Arm):
 
         settle = check_seconds("settle", settle, allow_none=True)
         lead_in = check_seconds("lead_in", lead_in)
-        t, q = check_path(t, q, *self.path_bounds())
-        for row in q[:: max(1, len(q) // 50)].tolist() + [q[-1]]:
+        times, path = check_path(t, q, *self.path_bounds())
+        for row in path[:: max(1, len(path) // 50)].tolist() + [path[-1]]:
             check_holdable(row, self.arm, self.payload)
-        dt = self.model.opt.timestep
-        times, path = resample_path(t, q, dt)
+        duration = float(times[-1] - times[0])  # [s]
+        dt = self.mj_model.opt.timestep
+        times, path = resample_path(times, path, dt)
         if len(times) == 1:
             times, path = np.array([0.0, dt]), np.repeat(path, 2, axis=0)
         qd = np.gradient(path, dt, axis=0)
         traj = Trajectory(t=times, q=path, qd=qd, qdd=np.gradient(qd, dt, axis=0))
         tracking = self.track(traj, settle=self.settle if settle is None else settle, lead_in=lead_in)
-        self._arrive(float(t[-1] - t[0]), np.zeros(6, bool))
+        self._arrive(duration, np.zeros(6, bool))
         return tracking
 
-    def _set_calibration(self, calibration, zero_errors) -> None:
+    def _set_calibration(self, calibration: Any, zero_errors: ArrayLike | None) -> None:
         """``kinematic_calibration``, ``kinematic_model`` and the boundary ``_shift`` [rad]."""
         errors = np.zeros(6) if zero_errors is None else check_q(zero_errors)
         if errors.shape != (6,):
@@ -381,40 +385,7 @@ class SimArm(SimArrival, SimCompensation, Arm):
         self.zero_errors = errors
         self._shift = offsets - errors  # q = MuJoCo angle + shift; MuJoCo goal = goal - shift
 
-    def _hold(self, seconds: float) -> None:
-        for _ in range(int(round(seconds / self.model.opt.timestep))):
-            self._step(self.goal)
-
-    def _step(self, goal, offset=None) -> None:
-        self.goal = np.asarray(goal, dtype=float)
-        ctrl = self.goal - self._shift + self._trim
-        if self.compensation in ("offset", "feedforward"):
-            if offset is None:
-                offset = self._gravity(self.goal) / self.kp
-            aimed = ctrl + offset
-            ctrl = np.clip(aimed, *self._ctrl_range.T)
-            self.saturated += int(np.any(ctrl != aimed))
-        elif self.compensation == "torque":
-            self.data.qfrc_applied[self.arm.dof_ids] = self._gravity(self.q)
-        self.data.ctrl[self._act] = ctrl
-        wall = time.perf_counter()
-        self._mujoco.mj_step(self.model, self.data)
-        for observe in self.observers:
-            observe(self.data)
-        force = self.data.actuator_force[self._act]
-        self.saturated += int(np.any(self._at_limit))
-        if self.record is not None:
-            self.record.time.append(self.data.time)
-            self.record.q.append(self.q)
-            self.record.goal.append(self.goal.copy())
-            self.record.ctrl.append(np.array(ctrl, dtype=float))
-            self.record.force.append(force.copy())
-        if self.realtime:
-            lag = self.model.opt.timestep - (time.perf_counter() - wall)
-            if lag > 0:
-                time.sleep(lag)
-
-    def advance(self, goal, seconds: float) -> None:
+    def advance(self, goal: ArrayLike, seconds: float) -> None:
         """Hold ``goal`` [rad] (6,), checked against the limits, for ``seconds`` [s] of simulated
         time and return: one tick of a streamed command (the pendant's worker, ``viz.streamer``),
         whose caller ramps ``goal`` at no more than ``max_speed``."""

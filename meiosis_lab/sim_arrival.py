@@ -9,8 +9,8 @@ a quintic over one natural period (a step would set the lightly damped base ring
 ``corrections`` rounds. A joint still more than ``ARRIVAL_TICKS`` off raises ``ArrivalError``
 naming the joint, its error and the reason (saturated servo, friction band, timeout).
 
-``SimArrival`` is a mixin of private methods: ``SimArm`` (``sim.py``) supplies the state they
-use (``goal``, ``q``, ``data``, ``kp``, ``tick``, ``_trim``, ``_step`` ...).
+``SimArrival`` is a mixin of private methods on top of the stepping (``sim_step``); ``SimArm``
+(``sim.py``) supplies the state they use, declared on the class.
 """
 
 from __future__ import annotations
@@ -20,17 +20,26 @@ import numpy as np
 from .arm import CORRECT_TICKS, STILL_WINDOW, MoveRecord, arrival_error
 from .model import JOINTS
 from .motion_profile import quintic
+from .sim_step import SimStepping
 
 __all__ = ["SimArrival", "PERIODS"]
 
 PERIODS = 3.0  # a move takes at least this many natural periods of each joint it turns
 
 
-class SimArrival:
-    """``SimArm``'s arrival: the private methods ``_arrive``, ``_ramp_trim``, ``_wait_still``
-    and ``_at_limit`` (module doc)."""
+class SimArrival(SimStepping):
+    """``SimArm``'s arrival: the private methods ``_arrive``, ``_ramp_trim`` and ``_wait_still``
+    (module doc)."""
 
-    def _arrive(self, duration: float, saturated) -> None:
+    settle: float  # [s] held after the quintic, before the wait
+    timeout: float  # [s] longest wait for the arm to be still
+    corrections: int  # rounds of sag correction at rest
+    tick: np.ndarray  # [rad] (6,) one servo tick at each joint
+    still_speed: np.ndarray  # [rad/s] (6,) a joint slower than this is still
+    _min_time: np.ndarray  # [s] (6,) PERIODS natural periods of each joint
+    last_move: MoveRecord | None  # the last move's arrival
+
+    def _arrive(self, duration: float, saturated: np.ndarray) -> None:
         """Hold the goal until every joint is still (or ``timeout``), correct the sag of joints at
         rest, and raise ``ArrivalError`` if one is still off (the ``Arm`` contract)."""
         if self.settle:
@@ -65,12 +74,12 @@ class SimArrival:
             if miss is not None:
                 raise miss
 
-    def _ramp_trim(self, trim) -> None:
+    def _ramp_trim(self, trim: np.ndarray) -> None:
         """Change the sag correction to ``trim`` [rad] (6,) along a quintic over one natural
         period of the slowest joint: a step would set the lightly damped base ringing, and it
         would stop anywhere in its friction band."""
         start, delta = self._trim.copy(), trim - self._trim
-        steps = max(1, int(np.ceil(self._min_time.max() / PERIODS / self.model.opt.timestep)))
+        steps = max(1, int(np.ceil(self._min_time.max() / PERIODS / self.mj_model.opt.timestep)))
         for k in range(1, steps + 1):
             self._trim = start + delta * quintic(k / steps)
             self._step(self.goal)
@@ -78,7 +87,7 @@ class SimArrival:
     def _wait_still(self) -> bool:
         """Hold the goal until every joint has been slower than ``still_speed`` for
         ``STILL_WINDOW`` [s]; False if ``timeout`` passed first."""
-        dt = self.model.opt.timestep
+        dt = self.mj_model.opt.timestep
         need, run = int(round(STILL_WINDOW / dt)), 0
         for _ in range(int(round(self.timeout / dt))):
             self._step(self.goal)
@@ -87,9 +96,3 @@ class SimArrival:
             if run >= need:
                 return True
         return False
-
-    @property
-    def _at_limit(self) -> np.ndarray:
-        """Which joints' actuators are at their force range now (6,) bool."""
-        force = self.data.actuator_force[self._act]
-        return np.abs(force) >= np.abs(self._force_range[:, 1]) * (1 - 1e-6)

@@ -9,9 +9,9 @@ import inspect
 
 import meiosis_lab as ml
 
-# Classes whose modules other branches rewrote in the same session (SimArm's sim.py, RealArm's
-# real_arm.py): annotated after the merge. The list can only shrink: a test fails when one is complete.
-PENDING = {"SimArm", "RealArm"}
+# Classes whose modules another branch rewrote in the same session (RealArm's real_arm.py):
+# annotated after the merge. The list can only shrink: a test fails when one is complete.
+PENDING = {"RealArm"}
 
 
 def _members(owner: str, cls: type):
