@@ -128,7 +128,7 @@ def test_extras_are_drawn_and_deleted(viewer):
 
 
 def test_bad_input_names_the_value(viewer):
-    with pytest.raises(ValueError, match="joint3"):
+    with pytest.raises(ValueError, match=r"joint 3: .* outside its limits"):
         viewer.set_q(np.zeros(6))  # q3 = 0 is outside -150.6 ... -19.3 deg
     with pytest.raises(ValueError, match="gripper width"):
         viewer.set_q(viewer.model.home, width_mm=1000.0)

@@ -3,9 +3,9 @@
 The geoms are sent once, each under its body's path in the body frame; a pose update is then
 one ``set_transform`` per moving body, the body's world pose from MuJoCo's own kinematics
 (``mj_kinematics`` with the joint angles and finger slides in ``qpos``), so every body, the
-fingers included, sits exactly where the simulation puts it. Frames, the tool path, targets,
-point clouds and ink are extra objects; trajectories play as meshcat animations in the browser
-and export with the scene to one self-contained HTML file that works offline.
+fingers included, sits exactly where the simulation puts it (``bodies``). Frames, the tool
+path, targets, point clouds and ink are extra objects; trajectories play as meshcat animations
+in the browser and export with the scene to one self-contained HTML file that works offline.
 """
 
 from __future__ import annotations
@@ -13,17 +13,20 @@ from __future__ import annotations
 import html
 import os
 import pathlib
+from collections.abc import Callable, Collection
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..checks import as_flag, as_number, as_path, as_text
 from ..deprecated import metres_from_mm
-from ..errors import InputError, JointLimitError
-from ..joint_limits import limit_message
+from ..errors import InputError
+from ..joint_limits import check_within
 from ..kinematics import check_q, fk
-from ..marker.ink import marker_in_tool
-from ..model import JOINTS, default_model
+from ..model import default_model
 from . import camera, inputs
+from .bodies import place_marker, send_bodies, sort_bodies, transform, world_transforms
 from .geometry import VISIBLE_GROUPS, body_shapes, floor_grid, points_material
 from .ghost import GHOST, draw_ghost, ghost_path
 from .ink_view import InkDrawing, _points
@@ -31,19 +34,12 @@ from .server import MeshcatServer, ServerError, visualizer
 from .tool_frame import PATH as TOOL_FRAME
 from .tool_frame import draw_tool_frame, tool_transform
 
+if TYPE_CHECKING:
+    from ..model import ArmModel
+
 __all__ = ["Viewer"]
 
-_LIMIT_TOL = 1e-9  # [rad] angles this close outside a limit count as on it
 CLOUD_OPACITY = 0.35  # a point cloud is this solid (0 invisible, 1 solid): the arm shows through
-
-
-def _transform(p=None, R=None) -> np.ndarray:
-    T = np.eye(4)
-    if R is not None:
-        T[:3, :3] = np.asarray(R, dtype=float).reshape(3, 3)
-    if p is not None:
-        T[:3, 3] = np.asarray(p, dtype=float).reshape(3)
-    return T
 
 
 class Viewer(InkDrawing):
@@ -64,40 +60,39 @@ class Viewer(InkDrawing):
         >>> viewer.set_q(np.radians([30, 60, -100, 0, -50, 0]))
     """
 
-    def __init__(self, model=None, *, zmq_url: str | None = None, groups=VISIBLE_GROUPS):
+    def __init__(
+        self,
+        model: ArmModel | None = None,
+        *,
+        zmq_url: str | None = None,
+        groups: Collection[int] = VISIBLE_GROUPS,
+    ):
         import mujoco
 
         groups = inputs.viewer_args(model, zmq_url, groups)
         self.model = model if model is not None else default_model()
-        self._server = MeshcatServer() if zmq_url is None else None
-        self.vis = visualizer(zmq_url or self._server.zmq_url)
+        self._server: MeshcatServer | None = None
+        if zmq_url is None:
+            self._server = MeshcatServer()
+            zmq_url = self._server.zmq_url
+        self.vis = visualizer(zmq_url)
         mj = self.model.mj_model
         self._data = mujoco.MjData(mj)
         self._fingers = [mj.jnt_qposadr[mj.joint(f).id] for f in ("finger_left", "finger_right")]
         self._shapes = body_shapes(mj, groups)
-        names = [mujoco.mj_id2name(mj, mujoco.mjtObj.mjOBJ_BODY, b) or f"body{b}" for b in range(mj.nbody)]
-        self._paths = {b: f"meiosis/bodies/{names[b]}" for b in self._shapes}
-        self._moving = [b for b in self._shapes if mj.body_weldid[b] != 0]
-        marker = mujoco.mj_name2id(mj, mujoco.mjtObj.mjOBJ_BODY, "marker")
-        self._marker = marker if marker in self._moving else None
+        self._paths, self._moving, self._marker, self._arm = sort_bodies(mj, self._shapes)
         self.marker_held = self._marker is not None
-        tool = mujoco.mj_name2id(mj, mujoco.mjtObj.mjOBJ_SITE, "tool")
-        self._arm = {
-            b
-            for b in self._shapes  # the arm's bodies: those on the tool's root
-            if mj.body_rootid[b] == mj.body_rootid[mj.site_bodyid[tool]]
-        }
         self._ink = 0
         home_finger = mj.key_qpos[mj.key("home").id][self._fingers[0]]
         self.q, self.width = self.model.home.copy(), float(self.model.finger_to_width(home_finger))
-        self.listeners = []  # callables(viewer) run after the arm is posed or animated
+        self.listeners: list[Callable[[Viewer], Any]] = []  # run after the arm is posed or animated
         self._ghost = False  # the ghost's geoms are sent on first use
         self._draw()
         self.set_camera()
         self.set_q(self.q, self.width)
 
     # -- the arm ----------------------------------------------------------------------------
-    def _node(self, path: str):
+    def _node(self, path: str) -> Any:
         """The meshcat node at ``path``, or a clear error once the server is gone."""
         if self._server is not None and not self._server.running:
             raise ServerError(
@@ -111,21 +106,15 @@ class Viewer(InkDrawing):
 
         mj, data = self.model.mj_model, self._data
         mujoco.mj_kinematics(mj, data)
-        for b, shapes in self._shapes.items():
-            for shape in shapes:
-                node = self._node(f"{self._paths[b]}/{shape.name}")
-                node.set_object(shape.obj)
-                node.set_transform(shape.local)
-            if b not in self._moving:
-                T = np.eye(4)
-                T[:3, :3], T[:3, 3] = data.xmat[b].reshape(3, 3), data.xpos[b]
-                self._node(self._paths[b]).set_transform(T)
+        send_bodies(self._node, mj, data, self._shapes, self._paths, self._moving)
         draw_tool_frame(self._node(TOOL_FRAME))
         self._node("/Grid").set_property("visible", False)  # meshcat's grid is not on z = 0
         if 0 not in self._shapes:  # no floor or table in the model: draw a floor grid
             self._node("floor").set_object(floor_grid())
 
-    def body_transforms(self, q, width=None, *, width_mm=None) -> dict:
+    def body_transforms(
+        self, q: ArrayLike, width: float | None = None, *, width_mm: float | None = None
+    ) -> dict[str, np.ndarray]:
         """World transforms (4x4) of the moving bodies at ``q`` [rad] (6,) and finger gap
         ``width_mm`` [mm] (None: unchanged), from MuJoCo's kinematics: ``{meshcat path: T}``.
         (``width`` [m] is the old spelling.)"""
@@ -139,31 +128,11 @@ class Viewer(InkDrawing):
             data.qpos[self._fingers] = self._finger(width)
         mujoco.mj_kinematics(mj, data)
         if self._marker is not None:  # held: on the tool, as ink.hold_marker puts it; else qpos0
-            self._place_marker(mj, data)
+            place_marker(mj, data, self._marker, self.marker_held)
             mujoco.mj_kinematics(mj, data)
-        out = {}
-        for b in self._moving:
-            T = np.eye(4)
-            T[:3, :3] = data.xmat[b].reshape(3, 3)
-            T[:3, 3] = data.xpos[b]
-            out[self._paths[b]] = T
-        return out
+        return world_transforms(data, self._moving, self._paths)
 
-    def _place_marker(self, mj, data) -> None:
-        """Write the marker's free joint: held in the gripper (``marker_held``), else as qpos0."""
-        import mujoco
-
-        adr = mj.jnt_qposadr[mj.body_jntadr[self._marker]]
-        if not self.marker_held:
-            data.qpos[adr : adr + 7] = mj.qpos0[adr : adr + 7]
-            return
-        T = np.eye(4)
-        T[:3, :3], T[:3, 3] = data.site("tool").xmat.reshape(3, 3), data.site("tool").xpos
-        T = T @ marker_in_tool(mj)
-        mujoco.mju_mat2Quat(data.qpos[adr + 3 : adr + 7], T[:3, :3].ravel())
-        data.qpos[adr : adr + 3] = T[:3, 3]
-
-    def set_q(self, q, width=None, *, width_mm=None) -> None:
+    def set_q(self, q: ArrayLike, width: float | None = None, *, width_mm: float | None = None) -> None:
         """Pose the arm: joint angles ``q`` [rad] (6,), finger gap ``width_mm`` [mm], as
         ``Arm.grip`` takes it (None: keep). (``width`` [m] is the old spelling.)"""
         width = metres_from_mm(width, width_mm, "Viewer.set_q(width")
@@ -175,7 +144,7 @@ class Viewer(InkDrawing):
             self.width = float(width)
         self._notify()
 
-    def set_ghost(self, q=None) -> None:
+    def set_ghost(self, q: ArrayLike | None = None) -> None:
         """Draw the goal ``q`` [rad] (6,) as a translucent ghost of the arm; None hides it."""
         if q is None:
             if self._ghost:
@@ -193,18 +162,15 @@ class Viewer(InkDrawing):
         for listener in list(self.listeners):
             listener(self)
 
-    def _check(self, q) -> np.ndarray:
+    def _check(self, q: ArrayLike) -> np.ndarray:
+        """``q`` [rad] (6,) inside the joint limits (``joint_limits.check_within``)."""
         q = check_q(q)
         if q.shape != (6,):
             raise InputError(f"q must have shape (6,) in radians, got {q.shape}.")
-        lo, hi = self.model.limits[:, 0], self.model.limits[:, 1]
-        bad = np.flatnonzero((q < lo - _LIMIT_TOL) | (q > hi + _LIMIT_TOL))
-        if bad.size:
-            j = bad[0]
-            raise JointLimitError(limit_message(JOINTS[j], float(q[j]), lo[j], hi[j]))
-        return q
+        return check_within(q, self.model.limits)
 
-    def _finger(self, width) -> float:
+    def _finger(self, width: float) -> float:
+        """The finger slide [m] for the gap ``width`` [m], inside the gripper's range."""
         w0, w1 = self.model.gripper_width_range
         width = as_number("width", width, "the finger gap [m]")
         if not (min(w0, w1) - 1e-12 <= width <= max(w0, w1) + 1e-12):
@@ -224,7 +190,7 @@ class Viewer(InkDrawing):
         scale = inputs.length("scale", scale, 10.0)
         node = self._node(f"frames/{name}")
         node.set_object(mg.triad(scale))
-        node.set_transform(_transform(p, R))
+        node.set_transform(transform(p, R))
 
     def target(self, name: str, p, R=None, radius: float = 0.008, color: int = 0x20A040) -> None:
         """A target: a sphere of ``radius`` [m] at ``p`` [m], with a frame if ``R`` is given."""
@@ -236,7 +202,7 @@ class Viewer(InkDrawing):
         node["ball"].set_object(mg.Sphere(radius), mg.MeshPhongMaterial(color=color, opacity=0.7))
         if R is not None:
             node["frame"].set_object(mg.triad(4 * radius))
-        node.set_transform(_transform(p, R))
+        node.set_transform(transform(p, R))
 
     def tool_path(self, points, name: str = "tool", color: int = 0xD04010) -> None:
         """A polyline through ``points`` (n, 3) [m], e.g. ``fk(q_trajectory)[0]``."""
