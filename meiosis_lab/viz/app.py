@@ -62,6 +62,7 @@ def connect(arm_spec: str | None = None):
 
     if spec == "emulated":
         bus = EmulatedBus().start()  # stops with this kernel (its stdin closes)
+        assert bus.port is not None  # start() has read it, or raised
         pendant = teach(RealArm(bus.port))
         pendant.emulated_bus = bus
         return pendant

@@ -9,8 +9,13 @@ with the colour MuJoCo renders (the material's rgba when the geom has a material
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Collection
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    import mujoco
 
 __all__ = [
     "GeomShape",
@@ -133,12 +138,14 @@ def meshcat_object(model, g):
     return mg.Mesh(geometry, material), fix
 
 
-def body_shapes(model, groups=VISIBLE_GROUPS) -> dict:
+def body_shapes(
+    model: mujoco.MjModel, groups: Collection[int] = VISIBLE_GROUPS
+) -> dict[int, list[GeomShape]]:
     """Drawable geoms of each body: ``{body_id: [GeomShape, ...]}``, only geoms whose group is
     in ``groups`` and whose alpha is not zero."""
     import mujoco
 
-    shapes = {}
+    shapes: dict[int, list[GeomShape]] = {}
     for g in range(model.ngeom):
         if model.geom_group[g] not in groups or _rgba(model, g)[3] == 0:
             continue

@@ -10,11 +10,19 @@ end, so the ink stays once it is laid).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import InputError
 from ..kinematics import check_q, fk
 from . import inputs
+
+if TYPE_CHECKING:
+    import mujoco
+
+    from ..model import ArmModel
 
 __all__ = ["INK", "INK_LIFT", "InkDrawing", "pieces"]
 
@@ -26,7 +34,9 @@ LIFT_GAPS = 3.0  # a pause of more than this many of the ink's usual time steps 
 _points = inputs.points  # finite points (n, 3) [m], or InputError naming them
 
 
-def pieces(points, times, fps: float, gap: float | None = None) -> list:
+def pieces(
+    points: ArrayLike, times: ArrayLike, fps: float, gap: float | None = None
+) -> list[tuple[int, np.ndarray]]:
     """Cut timed ink into the pieces each animation frame lays down.
 
     Args:
@@ -64,9 +74,20 @@ def pieces(points, times, fps: float, gap: float | None = None) -> list:
 
 
 class InkDrawing:
-    """The ink half of the viewer (see the module docstring)."""
+    """The ink half of the viewer (see the module docstring); ``Viewer`` supplies the state it
+    uses, declared here."""
 
-    def ink(self, points, color: int = INK) -> str:
+    model: ArmModel  # the drawn arm
+    vis: Any  # the meshcat ``Visualizer``
+    _data: mujoco.MjData  # the MuJoCo state the drawing poses
+    _ink: int  # strokes drawn so far (each stroke's path is numbered)
+
+    if TYPE_CHECKING:
+
+        def _node(self, path: str) -> Any:
+            """The meshcat node at ``path`` (``Viewer._node``)."""
+
+    def ink(self, points: ArrayLike, color: int = INK) -> str:
         """Add one stroke of the marker's ink through ``points`` (n, 3) [m]; returns its path."""
         import meshcat.geometry as mg
 
@@ -78,7 +99,9 @@ class InkDrawing:
         )
         return path
 
-    def ink_from(self, q, surface=None, touch: float = 0.001, color: int = INK) -> list:
+    def ink_from(
+        self, q: ArrayLike, surface: float | None = None, touch: float = 0.001, color: int = INK
+    ) -> list[str]:
         """Draw the ink a held marker leaves along a trajectory.
 
         The marker's tip follows ``fk(q, tool="marker_tip")``; wherever it is within ``touch``
@@ -120,7 +143,9 @@ class InkDrawing:
         mujoco.mj_kinematics(mj, self._data)
         return float(self._data.geom_xpos[g][2] + mj.geom_size[g][2])
 
-    def _animate_ink(self, anim, points, times, fps: float, end: int, color: int = INK) -> int:
+    def _animate_ink(
+        self, anim: Any, points: ArrayLike, times: ArrayLike, fps: float, end: int, color: int = INK
+    ) -> int:
         """Draw timed ink hidden, each piece shown from the frame it is laid to the animation's
         last frame ``end`` (module docstring); returns the number of pieces."""
         laid = pieces(points, times, fps)

@@ -8,6 +8,10 @@ played as the viewer's animation when the pendant has no arm.
 
 from __future__ import annotations
 
+import contextlib
+import os
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
 
 from ..arm import check_path
@@ -15,11 +19,38 @@ from ..checks import as_number
 from ..errors import MeiosisError
 from .waypoints import Waypoints
 
+if TYPE_CHECKING:
+    from ..arm import Arm
+    from ..model import ArmModel
+    from .streamer import Streamer
+    from .viewer import Viewer
+
 __all__ = ["WaypointList"]
 
 
 class WaypointList:
-    """The waypoint half of the pendant (see the module docstring)."""
+    """The waypoint half of the pendant (see the module docstring); ``Teach`` supplies the state
+    it uses, declared here."""
+
+    waypoints: Waypoints  # the list
+    goal: np.ndarray  # [rad] (6,) the pendant's joint goal
+    width: float  # [mm] its gripper goal
+    arm: Arm | None  # the live arm, or None
+    model: ArmModel  # the arm's model
+    viewer: Viewer  # the 3-D view
+    streamer: Streamer | None  # the worker driving ``arm`` (None without one)
+    waypoints_list: Any  # the list's ``ipywidgets.Select``
+
+    if TYPE_CHECKING:
+
+        def _say(self, text: str, error: bool = False) -> None:
+            """Show ``text`` in the status line (``Teach._say``)."""
+
+        def _quiet(self) -> contextlib.AbstractContextManager[None]:
+            """Widget changes made inside are not commands (``Teach._quiet``)."""
+
+        def _replay_job(self, t: np.ndarray, q: np.ndarray, grips: np.ndarray) -> None:
+            """Follow the path on the arm in the worker (``live.LiveArm._replay_job``)."""
 
     def add_waypoint(self) -> None:
         """Add the present goal and gripper width to the end of the list."""
@@ -34,11 +65,11 @@ class WaypointList:
         self.waypoints.move(index, to)
         self._render_waypoints(selected=to)
 
-    def save(self, path) -> None:
+    def save(self, path: str | os.PathLike) -> None:
         """Save the waypoints as JSON (``waypoints`` module docstring)."""
         self._say(f"saved {len(self.waypoints)} waypoints to {self.waypoints.save(path)}")
 
-    def load(self, path) -> None:
+    def load(self, path: str | os.PathLike) -> None:
         """Replace the waypoints by those of a JSON file."""
         self.waypoints = Waypoints.load(path)
         self._render_waypoints()
@@ -58,14 +89,14 @@ class WaypointList:
         except MeiosisError as exc:
             self._say(f"cannot replay: {exc}", error=True)
             return False
-        if arm is None:
-            self.viewer.animate(q, t, widths=np.array([self.waypoints[g].gripper for g in grips]) * 1e-3)
+        if self.streamer is None:  # no arm
+            self.viewer.animate(q, t, widths_mm=np.array([self.waypoints[g].gripper for g in grips]))
         else:
             self.streamer.call(self._replay_job, t, q, grips)
         self._say("")
         return True
 
-    def _render_waypoints(self, selected=None) -> None:
+    def _render_waypoints(self, selected: int | None = None) -> None:
         with self._quiet():
             labels = self.waypoints.labels()
             self.waypoints_list.options = labels

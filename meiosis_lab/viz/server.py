@@ -66,8 +66,11 @@ class MeshcatServer:
     def running(self) -> bool:
         return self._proc.poll() is None
 
-    def _read_urls(self, timeout: float) -> dict:
-        urls, text, deadline = {}, b"", time.monotonic() + timeout
+    def _read_urls(self, timeout: float) -> dict[str, str]:
+        """The server's ``zmq_url``, ``web_url`` and ``page_url``, read from its first lines."""
+        urls: dict[str, str] = {}
+        text, deadline = b"", time.monotonic() + timeout
+        assert self._proc.stdout is not None  # started with stdout=PIPE
         fd = self._proc.stdout.fileno()
         with selectors.DefaultSelector() as sel:
             sel.register(fd, selectors.EVENT_READ)
@@ -85,7 +88,7 @@ class MeshcatServer:
                     )
                 text += chunk
                 lines = text.decode().split("\n")[:-1]  # complete lines only
-                urls = dict(m.groups() for m in map(_LINE.match, lines) if m)
+                urls = {m[1]: m[2] for m in map(_LINE.match, lines) if m}
         return urls
 
     def stop(self) -> None:

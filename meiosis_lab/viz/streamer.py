@@ -33,14 +33,22 @@ import inspect
 import queue
 import threading
 import time
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.typing import ArrayLike
+
+if TYPE_CHECKING:
+    from ..arm import Arm
 
 __all__ = ["PERIOD", "Streamer"]
 
 PERIOD = 0.02  # [s] one tick: the rate RealArm streams goals at
 SETTLE = 0.3  # [s] a goal left alone this long gets one blocking move, which corrects sag
 VIEW_PERIOD = 1 / 30  # [s] the view is drawn at most this often: the worker keeps the GIL
+
+OnState = Callable[[np.ndarray, np.ndarray, "Exception | None"], Any]  # (measured, commanded, error)
 
 
 class Streamer:
@@ -54,7 +62,21 @@ class Streamer:
         speed: joint speed limits [rad/s] (6,) (default: ``arm.path_bounds()[1]``).
     """
 
-    def __init__(self, arm, on_state=None, period: float = PERIOD, speed=None):
+    error: Exception | None  # the refusal shown (None when all is well)
+    _goal: np.ndarray | None  # [rad] (6,) the newest goal not reached yet
+    _grip: float | None  # [mm] the newest gripper goal not sent yet
+    _reached: float | None  # [s] (time.monotonic) when a goal was reached, for the settle move
+    _jobs: queue.Queue[tuple[Callable[..., Any], tuple[Any, ...]]]  # job, its arguments
+    _state: tuple[np.ndarray, np.ndarray, Exception | None] | None  # the newest for the view
+    _unseen: Exception | None  # a refusal cleared before the view thread looked
+
+    def __init__(
+        self,
+        arm: Arm,
+        on_state: OnState | None = None,
+        period: float = PERIOD,
+        speed: ArrayLike | None = None,
+    ):
         self.arm, self.on_state, self.period = arm, on_state, float(period)
         self.speed = np.asarray(arm.path_bounds()[1] if speed is None else speed, dtype=float)
         self.measured = np.asarray(arm.q, dtype=float)
@@ -72,7 +94,7 @@ class Streamer:
         self._view.start()
 
     # -- what the kernel calls (each returns at once) ---------------------------------------
-    def goal(self, q) -> None:
+    def goal(self, q: ArrayLike) -> None:
         """Make ``q`` [rad] (6,) the goal; a newer goal replaces one not reached yet."""
         with self._lock:
             self._goal, self._halt = np.array(q, dtype=float), False
@@ -89,7 +111,7 @@ class Streamer:
         with self._lock:
             self._goal, self._halt, self._reached = None, True, None
 
-    def call(self, job, *args) -> None:
+    def call(self, job: Callable[..., Any], *args: Any) -> None:
         """Run ``job(*args)`` in the worker at the next tick (e.g. ``arm.follow``, a torque
         switch); a job that returns joint angles [rad] (6,) leaves the commanded point there,
         else at the measured pose."""
@@ -199,19 +221,21 @@ class Streamer:
             if self._goal is goal:
                 self._goal = None
 
-    def _send(self, q) -> None:
+    def _send(self, q: np.ndarray) -> None:
         if hasattr(self.arm, "advance"):
             self.arm.advance(q, self.period)
         elif self._non_blocking:
-            self.arm.move_joints(q, wait=False)
+            move: Callable[..., None] = self.arm.move_joints  # RealArm's, which takes ``wait``
+            move(q, wait=False)
         else:
             self.arm.move_joints(q)
 
     def _send_grip(self, width_mm: float) -> None:
-        if "wait" in inspect.signature(self.arm.grip).parameters:
-            self.arm.grip(width_mm, wait=False)
+        grip: Callable[..., None] = self.arm.grip
+        if "wait" in inspect.signature(grip).parameters:  # RealArm's
+            grip(width_mm, wait=False)
         else:
-            self.arm.grip(width_mm)
+            grip(width_mm)
 
     def _attempt(self, action, report: bool = True) -> bool:
         try:
