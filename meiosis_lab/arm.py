@@ -339,7 +339,7 @@ class Arm(abc.ABC):
         from .model import default_model
 
         model = default_model()
-        return model.limits, model.ax12a["no_load_speed"] / model.reductions
+        return model.limits, model.joint_speed_limit
 
     def follow(self, t: ArrayLike, q: ArrayLike) -> Tracking | None:
         """Track the timed joint path ``t`` [s] (n,), ``q`` [rad] (n, 6): every sample checked

@@ -54,7 +54,7 @@ from __future__ import annotations
 import dataclasses
 import os
 import warnings
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -178,7 +178,7 @@ class SimArm(SimArrival, Arm):
         self.kp = mj.actuator_gainprm[self._act, 0].copy()  # [N m/rad]
         self._ctrl_range = mj.actuator_ctrlrange[self._act].copy()
         self._force_range = mj.actuator_forcerange[self._act].copy()
-        self.max_speed = speed * self.arm.ax12a["no_load_speed"] / self.arm.reductions  # [rad/s]
+        self.max_speed = speed * self.arm.joint_speed_limit  # [rad/s]
         self.realtime, self.settle, self.timeout = realtime, settle, timeout
         self.corrections, self.payload = int(corrections), float(payload)
         self.compensation = compensation
@@ -297,8 +297,7 @@ class SimArm(SimArrival, Arm):
             raise InputError(
                 f"the trajectory must be sampled every {dt} s (the simulator's step); make it with dt={dt}."
             )
-        top = self.arm.ax12a["no_load_speed"] / self.arm.reductions  # [rad/s] servos' no-load speed
-        check_path(traj.t, traj.q, self.arm.limits, top)
+        check_path(traj.t, traj.q, self.arm.limits, self.arm.joint_speed_limit)  # the servos' no-load speed
         if np.abs(self.goal - traj.q[0]).max() > 1e-9:  # the servo as it is: no arrival
             q0 = self.check_limits(traj.q[0])
             self._travel(q0, shortest_duration(q0 - self.goal, self.max_speed))
@@ -371,7 +370,9 @@ class SimArm(SimArrival, Arm):
         self._arrive(duration, np.zeros(6, bool))
         return tracking
 
-    def _set_calibration(self, calibration: Any, zero_errors: ArrayLike | None) -> None:
+    def _set_calibration(
+        self, calibration: Calibration | str | os.PathLike | None, zero_errors: ArrayLike | None
+    ) -> None:
         """``kinematic_calibration``, ``kinematic_model`` and the boundary ``_shift`` [rad]."""
         errors = np.zeros(6) if zero_errors is None else check_q(zero_errors)
         if errors.shape != (6,):

@@ -35,13 +35,14 @@ _points = inputs.points  # finite points (n, 3) [m], or InputError naming them
 
 
 def pieces(
-    points: ArrayLike, times: ArrayLike, fps: float, gap: float | None = None
+    points: ArrayLike, times: ArrayLike | None, fps: float, gap: float | None = None
 ) -> list[tuple[int, np.ndarray]]:
     """Cut timed ink into the pieces each animation frame lays down.
 
     Args:
         points: ink points [m], shape (n, 3), in the order they were laid.
-        times: when each was laid [s], shape (n,), not decreasing, on the animation's clock.
+        times: when each was laid [s], shape (n,), not decreasing, on the animation's clock
+            (None is refused: timed ink needs its times).
         fps: the animation's frame rate [1/s].
         gap: a pause longer than this [s] lifts the pen: a new stroke starts (default
             ``LIFT_GAPS`` times the median time step of the ink).
@@ -144,7 +145,7 @@ class InkDrawing:
         return float(self._data.geom_xpos[g][2] + mj.geom_size[g][2])
 
     def _animate_ink(
-        self, anim: Any, points: ArrayLike, times: ArrayLike, fps: float, end: int, color: int = INK
+        self, anim: Any, points: ArrayLike, times: ArrayLike | None, fps: float, end: int, color: int = INK
     ) -> int:
         """Draw timed ink hidden, each piece shown from the frame it is laid to the animation's
         last frame ``end`` (module docstring); returns the number of pieces."""

@@ -82,7 +82,7 @@ class WaypointList:
         arm = self.arm
         limits, speed = arm.path_bounds() if arm is not None else (self.model.limits, None)
         if speed is None:
-            speed = self.model.ax12a["no_load_speed"] / self.model.reductions
+            speed = self.model.joint_speed_limit
         try:
             t, q, grips = self.waypoints.timed_path(speed, fraction)
             check_path(t, q, limits, speed)

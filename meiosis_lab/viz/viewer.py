@@ -204,7 +204,7 @@ class Viewer(InkDrawing):
             node["frame"].set_object(mg.triad(4 * radius))
         node.set_transform(transform(p, R))
 
-    def tool_path(self, points, name: str = "tool", color: int = 0xD04010) -> None:
+    def tool_path(self, points: ArrayLike, name: str = "tool", color: int = 0xD04010) -> None:
         """A polyline through ``points`` (n, 3) [m], e.g. ``fk(q_trajectory)[0]``."""
         import meshcat.geometry as mg
 
@@ -217,8 +217,8 @@ class Viewer(InkDrawing):
     def points(
         self,
         name: str,
-        xyz,
-        color=None,
+        xyz: ArrayLike,
+        color: ArrayLike | None = None,
         size: float = 0.005,
         opacity: float = CLOUD_OPACITY,
         fit: bool = True,
@@ -253,17 +253,17 @@ class Viewer(InkDrawing):
     # -- animation and export ---------------------------------------------------------------
     def animate(
         self,
-        q,
-        times=None,
-        widths=None,
+        q: ArrayLike,
+        times: ArrayLike | None = None,
+        widths: ArrayLike | None = None,
         fps: float = 30.0,
         repetitions: int = 1,
         play: bool = True,
-        ink=None,
-        ink_times=None,
+        ink: ArrayLike | None = None,
+        ink_times: ArrayLike | None = None,
         *,
-        widths_mm=None,
-    ):
+        widths_mm: ArrayLike | None = None,
+    ) -> Any:
         """Play a recorded trajectory in the browser with meshcat's animation API.
 
         Args:
@@ -309,14 +309,14 @@ class Viewer(InkDrawing):
         """The scene (and its animation) as one self-contained HTML page, three.js inlined."""
         return self._node("").static_html()
 
-    def export_html(self, path) -> pathlib.Path:
+    def export_html(self, path: str | os.PathLike) -> pathlib.Path:
         """Write ``static_html()`` to ``path``: it opens offline and on JupyterHub."""
         path = as_path("path", path)
         path.write_text(self.static_html(), encoding="utf-8")
         return path
 
     # -- camera and display -----------------------------------------------------------------
-    def set_camera(self, position=None, look_at=None) -> None:
+    def set_camera(self, position: ArrayLike | None = None, look_at: ArrayLike | None = None) -> None:
         """Put the camera at ``position`` [m] (base frame, z up), looking at and orbiting about
         ``look_at`` [m]; by default where the arm, as it stands now, fills the view
         (``camera.fit``)."""
@@ -364,7 +364,7 @@ class Viewer(InkDrawing):
             f'<iframe {src} style="width: 100%; height: 100%; border: none"></iframe></div>'
         )
 
-    def show(self, height: int = 420, static: bool | None = None):
+    def show(self, height: int = 420, static: bool | None = None) -> None:
         """Display the viewer in a notebook cell (see ``iframe`` for ``static``)."""
         from IPython.display import HTML, display
 
