@@ -133,7 +133,6 @@ class Teach(LiveArm, WaypointList):
             )
 
     q = property(lambda self: self.goal.copy(), doc="The pendant's joint goal [rad] (6,).")
-    emulated_bus: object | None = None  # the EmulatedBus app.connect started for ``arm``: kept alive
 
     # -- moves (from widgets and from code alike) ---------------------------------------------
     def move_joints(self, q) -> bool:
