@@ -1,17 +1,20 @@
 """What ``RealArm`` does to its servos when it opens: the tick conversions it speaks through
-(the kinematic zero offsets folded in), the check that every servo is an AX-12A, and the
-EEPROM settings it writes where they differ (angle limits, return delay)."""
+(the kinematic zero offsets folded in), the check that every servo is an AX-12A, the EEPROM
+settings it writes where they differ (angle limits, return delay), and the goals that hold the
+present pose before torque comes on."""
 
 from __future__ import annotations
 
 import dataclasses
 
-from ...errors import HardwareError
+from ...errors import HardwareError, JointLimitError
 from .bus_errors import CorruptReplyError, NoReplyError, ServoError
 from .control_table import MODEL_NUMBER_AX12A
 from .control_table import ControlTable as CT
 
-__all__ = ["with_zero_offsets", "check_models", "configure", "named"]
+__all__ = ["with_zero_offsets", "check_models", "configure", "named", "holding_goals"]
+
+HOLD_SLACK = 10  # [ticks] a present reading may lie past a limit (soft stop) when holding it
 
 
 def with_zero_offsets(servos, offsets):
@@ -57,3 +60,29 @@ def configure(bus, ids, names, servos, return_delay: int) -> None:
         ):
             if named(name, lambda: bus.read(servo_id, reg)) != value:  # noqa: B023 (the function is called at once, in this turn of the loop)
                 named(name, lambda: bus.write(servo_id, reg, value))  # noqa: B023 (the function is called at once, in this turn of the loop)
+
+
+def holding_goals(bus, ids, names, servos) -> dict:
+    """{servo ID: goal [ticks]} that holds every servo where it is, before torque comes on.
+
+    Raises:
+        HardwareError: a servo's torque limit is 0 (it shut down: overload or overheating).
+        JointLimitError: a servo reads more than ``HOLD_SLACK`` ticks outside its range.
+    """
+    for servo_id, name in zip(ids, names):
+        if named(name, lambda: bus.read(servo_id, CT.TORQUE_LIMIT, tolerate=0x7F)) == 0:  # noqa: B023 (the function is called at once, in this turn of the loop)
+            raise HardwareError(
+                f"{name} (servo {servo_id}) has torque limit 0 after a shutdown (overload or "
+                f"overheating): remove the cause, then call restore_torque()."
+            )
+    hold = {}
+    for servo_id, name, servo in zip(ids, names, servos):
+        t = named(name, lambda: bus.read(servo_id, CT.PRESENT_POSITION))  # noqa: B023 (the function is called at once, in this turn of the loop)
+        lo, hi = servo.tick_limits()
+        if not lo - HOLD_SLACK <= t <= hi + HOLD_SLACK:
+            raise JointLimitError(
+                f"{name} reads tick {t}, outside its range {lo}..{hi}; move it inside by hand, "
+                f"or recalibrate."
+            )
+        hold[servo_id] = min(max(t, lo), hi)
+    return hold

@@ -7,10 +7,12 @@ import numpy as np
 
 from ...arm import MoveRecord, arrival_error
 from .control_table import LOAD_UNIT
+from .sag import NEAR_LIMIT
 
 __all__ = ["judge_arrival", "SATURATED_LOAD"]
 
-SATURATED_LOAD = 0.95  # fraction of the maximum torque a servo at its limit reads
+SATURATED_LOAD = NEAR_LIMIT  # fraction of the torque limit a servo at its limit reads (it is
+# not sag-corrected either: the correction would pin it there, and the servo would shut down)
 
 
 def judge_arrival(servos, names, goals, samples, still: bool, rounds: int, duration: float):

@@ -45,15 +45,15 @@ from ...arm import Arm, check_holdable, check_path, check_seconds, resample_path
 from ...checks import as_flag, as_instance, as_integer, as_number
 from ...deprecated import renamed_attribute
 from ...errors import ArrivalError, HardwareError, InputError, JointLimitError, MeiosisError
-from .arm_setup import check_models, named, with_zero_offsets
+from . import holding
+from .arm_setup import check_models, holding_goals, named, with_zero_offsets
 from .arm_setup import configure as configure_servos
-from .arrival import judge_arrival
 from .bus import Bus
 from .control_table import ControlTable as CT
-from .motion import Sample, plan_move, read_motion, shortest_duration, wait_until_still
+from .motion import plan_move, shortest_duration
 from .protocol import BROADCAST_ID
-from .sag import sag_aims
 from .servo_mounting import SERVOS, ServoMounting, load_calibration
+from .settle import settle
 from .status import ServoStatus, read_status
 from .streaming import STREAM_PERIOD, quintic_rows, send_timed
 from .units import speed_to_units
@@ -66,7 +66,6 @@ _PARK_SPEED = 0.25  # fraction of ``max_speed`` a park uses
 # friction holds (0.024 and 0.017 N m against 0.056 N m; arm.holding_torque), so with torque
 # off the arm stays put instead of falling onto the table.
 REST = np.radians([0.0, 130.0, -150.0, 0.0, -80.0, 0.0])
-_HOLD_SLACK = 10  # [ticks] a present reading may lie past a limit (soft stop) when holding it
 
 
 class RealArm(Arm):
@@ -203,9 +202,9 @@ class RealArm(Arm):
         if q.shape != (6,):
             raise InputError(f"q must be six joint angles [rad], got shape {q.shape}.")
         goals = [s.ticks(x) for s, x in zip(self.servos, q)]
-        check_holdable(q, self.model, self.payload)
+        check_holdable(q, self.model, self.payload, holding.HOLD_FRACTION)
         try:
-            self._move(list(range(6)), goals, duration, wait)
+            self._move(list(range(6)), goals, duration, wait, q=q)
         except ArrivalError:
             self.goal = q.copy()  # it was sent: the next move starts from it
             raise
@@ -268,7 +267,7 @@ class RealArm(Arm):
         """
         t, q = check_path(t, q, *self.path_bounds())
         for row in q[:: max(1, len(q) // 50)].tolist() + [q[-1]]:
-            check_holdable(row, self.model, self.payload)
+            check_holdable(row, self.model, self.payload, holding.HOLD_FRACTION)
         _, path = resample_path(t, q, STREAM_PERIOD)
         rows = [[s.ticks(x) for s, x in zip(self.servos, row)] for row in path]
         self.move_joints(q[0])
@@ -285,11 +284,21 @@ class RealArm(Arm):
             "offset",
         )
 
-    def _move(self, index, goals, duration, wait, correct: bool = True) -> None:
+    def _move(self, index, goals, duration, wait, correct: bool = True, q=None) -> None:
+        """Move the servos ``index`` to ``goals`` [ticks]. With ``q`` (the six joints' goal
+        [rad]), the poses along the way are checked first (``holding.check_path``), and a move
+        without ``duration`` is slowed where a servo lifts a heavy load (``holding``)."""
         if self.stopped:
             raise HardwareError("the emergency stop is engaged; call resume() first.")
         present = self._read_ticks(index)
         travel = [abs(g - p) * self.servos[k].resolution for k, g, p in zip(index, goals, present)]
+        if q is not None:
+            here = np.array([self.servos[k].angle(t) for k, t in zip(index, present)])
+            holding.check_path(here, q, self.model, self.payload)
+            if duration is None:
+                loads = holding.path_loads(here, q, self.model, self.payload)
+                no_load = float(self.model.ax12a["no_load_speed"])
+                duration = shortest_duration(travel, holding.lift_speeds(self.speed_limit, no_load, loads))
         plan = plan_move(travel, self.speed_limit, duration, [SERVOS[k] for k in index])
         ids = [self.ids[k] for k in index]
         if not wait or plan.duration < 2 * STREAM_PERIOD:
@@ -301,34 +310,11 @@ class RealArm(Arm):
         self._arrive(index, goals, plan.duration, correct)
 
     def _arrive(self, index, goals, duration: float, correct: bool) -> None:
-        """Wait until the servos ``index`` are still (Moving = 0, speed ~0; ``motion``), aim
-        each one at rest still off its goal [ticks] past it by its error, bounded by what its
-        load explains, up to ``corrections`` rounds, then judge the arrival (the ``Arm``
-        contract). The gripper (``correct`` False) stops on what it holds: no correction, no
-        judgement."""
-        timeout = self.timeout + 0.5 * duration
-        samples, still = wait_until_still(lambda: self._read_motion(index), timeout)
-        aims, rounds = list(goals), 0
-        for _ in range(self.corrections if correct else 0):
-            if not still or not self._correct(index, goals, aims, samples):
-                break
-            rounds += 1
-            samples, still = wait_until_still(lambda: self._read_motion(index), self.timeout)
-        self.last_move, miss = judge_arrival(
-            [self.servos[k] for k in index],
-            [SERVOS[k] for k in index],
-            goals,
-            samples,
-            still,
-            rounds,
-            duration,
-        )
+        """Wait for rest, correct the sag, judge the arrival (``settle``); the gripper
+        (``correct`` False) stops on what it holds: no correction, no judgement."""
+        self.last_move, miss = settle(self, index, goals, duration, correct)
         if correct and miss is not None:
             raise miss
-
-    def _read_motion(self, index) -> list[Sample]:
-        """Position, speed, load and Moving of the servos ``index`` (``motion.read_motion``)."""
-        return [self._named(SERVOS[k], lambda: read_motion(self.bus, self.ids[k])) for k in index]  # noqa: B023 (the function is called at once, in this turn of the loop)
 
     def _stream(self, ids, start, goals, duration: float) -> None:
         """Send the quintic path from ``start`` to ``goals`` [ticks] as a goal about every
@@ -352,39 +338,10 @@ class RealArm(Arm):
         self.bus.sync_write(CT.GOAL_POSITION, dict(zip(self.ids[:6], here)))
         self.goal = np.array([s.angle(t) for s, t in zip(self.servos[:6], here)])
 
-    def _correct(self, index, goals, aims, samples) -> bool:
-        """One round of sag correction (``sag.sag_aims``), sent at the speed limit (a move's own
-        speed may be a crawl for a short one); updates ``aims``. Returns whether any changed."""
-        changed = sag_aims([self.servos[k] for k in index], goals, aims, samples)
-        units = speed_to_units(self.speed_limit)
-        for n, aim in changed.items():
-            aims[n] = aim
-        if changed:
-            self.bus.sync_write(
-                (CT.GOAL_POSITION, CT.MOVING_SPEED),
-                {self.ids[index[n]]: (aim, units) for n, aim in changed.items()},
-            )
-        return bool(changed)
-
     # -- torque ----------------------------------------------------------------------------
     def torque_on(self) -> None:
         """Hold the present pose: goals to the present positions, then torque on."""
-        for k, servo_id in enumerate(self.ids):
-            if self._read(servo_id, CT.TORQUE_LIMIT, tolerate=0x7F) == 0:
-                raise HardwareError(
-                    f"{SERVOS[k]} (servo {servo_id}) has torque limit 0 after a "
-                    f"shutdown (overload or overheating): remove the cause, "
-                    f"then call restore_torque()."
-                )
-        hold = {}
-        for k, t in enumerate(self._read_ticks(range(7))):
-            lo, hi = self.servos[k].tick_limits()
-            if not lo - _HOLD_SLACK <= t <= hi + _HOLD_SLACK:
-                raise JointLimitError(
-                    f"{SERVOS[k]} reads tick {t}, outside its range {lo}..{hi}"
-                    f"; move it inside by hand, or recalibrate."
-                )
-            hold[self.ids[k]] = min(max(t, lo), hi)
+        hold = holding_goals(self.bus, self.ids, SERVOS, self.servos)
         self.bus.sync_write(CT.GOAL_POSITION, hold)
         self.bus.sync_write(CT.TORQUE_ENABLE, dict.fromkeys(self.ids, 1))
         self.goal = np.array([s.angle(hold[i]) for s, i in zip(self.servos[:6], self.ids)])

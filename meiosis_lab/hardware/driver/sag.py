@@ -4,15 +4,43 @@ An AX-12A has no integral action: under a steady load it rests ``|load| x slope`
 its goal past the compliance margin (the torque grows over ``slope`` ticks of error; e-manual,
 compliance). ``RealArm`` corrects this after a move by aiming the servo past its goal by the
 error that remains, round after round; ``sag_aims`` is one round.
+
+A servo engineer's three rules bound it:
+
+- only at rest, and past the goal only on the side its sustained load pushes to (the sag's own
+  cause), never further than that load explains through the compliance curve; a servo resting
+  off its goal with no load behind it sits in its friction band, and gets two ticks at most;
+- never on a servo near its torque limit, and never asking more torque of one than
+  ``DEMAND_CEILING`` of its limit: the aim stays within the error at which the compliance curve
+  reaches that share (``demand_ticks``). Aiming a servo that already holds 90 % of its torque
+  30 ticks past its goal pins it at the limit, and after a second there the AX-12A shuts down
+  with an overload alarm. Such a joint is left where it rests; the move's record names it and
+  the arrival check reports it (``arrival.judge_arrival``), and ``RealArm`` refuses the poses it
+  could not hold with a margin before anything moves (``arm.check_holdable``).
 """
 
 from __future__ import annotations
 
 from .control_table import LOAD_UNIT
+from .control_table import ControlTable as CT
 
-__all__ = ["sag_aims", "COMPLIANCE_SLOPE"]
+__all__ = ["sag_aims", "demand_ticks", "COMPLIANCE_SLOPE", "NEAR_LIMIT", "DEMAND_CEILING"]
 
 COMPLIANCE_SLOPE = 32  # [ticks] CW/CCW compliance slope RealArm leaves at its default
+COMPLIANCE_MARGIN = 1  # [ticks] CW/CCW compliance margin RealArm leaves at its default
+PUNCH = CT.PUNCH.default  # [1/1023 of the limit] the punch RealArm leaves at its default
+NEAR_LIMIT = 0.93  # [fraction of the torque limit] a servo resting at this load is not corrected
+DEMAND_CEILING = 0.95  # [fraction of the torque limit] the most a correction may ask of a servo
+_SUSTAINED = 0.02  # [fraction of the torque limit] less load than this explains no sag
+
+
+def demand_ticks(
+    share: float, slope: float = COMPLIANCE_SLOPE, margin: float = COMPLIANCE_MARGIN, punch: float = PUNCH
+) -> float:
+    """The position error [ticks] at which the compliance curve drives ``share`` of the torque
+    limit: the inverse of ``share = p + (1 - p)(|e| - margin) / slope``, ``p = punch / 1023``."""
+    p = punch / 1023.0
+    return margin + slope * max(0.0, share - p) / (1.0 - p)
 
 
 def sag_aims(servos, goals, aims, samples, slope: float = COMPLIANCE_SLOPE) -> dict:
@@ -21,7 +49,10 @@ def sag_aims(servos, goals, aims, samples, slope: float = COMPLIANCE_SLOPE) -> d
     A servo at rest that reads a tick or more off its goal is aimed past the goal by its
     remaining error, added to its present aim (integrating the error over the rounds). The
     over-aim never passes what the servo's load explains through its compliance,
-    ``|load| x slope + margin + 1`` ticks (margin 1, the default), nor the joint's limits.
+    ``|load| x slope + margin + 1`` ticks on the side the load pushes to (``margin + 1`` on the
+    other side, and on both without a load), nor the joint's limits; the aim never lies further
+    from where the servo rests than ``demand_ticks(DEMAND_CEILING)``; and a servo loaded to
+    ``NEAR_LIMIT`` or more keeps its aim.
 
     Args:
         servos: each servo's ``ServoJoint`` (its tick limits).
@@ -34,12 +65,20 @@ def sag_aims(servos, goals, aims, samples, slope: float = COMPLIANCE_SLOPE) -> d
         {position in the lists: new aim [ticks]} for the aims that change.
     """
     changed = {}
+    reach = demand_ticks(DEMAND_CEILING, slope)  # [ticks] from the rest position
     for n, (servo, g, s) in enumerate(zip(servos, goals, samples)):
-        if abs(g - s.position) >= 1:
-            cap = abs(s.load) * LOAD_UNIT * slope + 1 + 1  # [ticks]
-            lo, hi = servo.tick_limits()
-            aim = min(max(aims[n] + g - s.position, g - cap), g + cap)
-            aim = int(round(min(max(aim, lo), hi)))
-            if aim != aims[n]:
-                changed[n] = aim
+        off = g - s.position  # [ticks] + when the goal lies CCW (ticks grow CCW)
+        load = s.load * LOAD_UNIT  # [fraction of the limit] + when the servo pushes CCW
+        if abs(off) < 1 or abs(load) >= NEAR_LIMIT:
+            continue
+        # past the goal on the side the load pushes: by what the load explains; else two ticks
+        least = COMPLIANCE_MARGIN + 1  # [ticks]
+        explained = abs(load) * slope + least if abs(load) >= _SUSTAINED else least
+        below, above = (least, explained) if load > 0 else (explained, least)
+        lo, hi = servo.tick_limits()
+        aim = min(max(aims[n] + off, g - below), g + above)
+        aim = min(max(aim, s.position - reach), s.position + reach)
+        aim = int(round(min(max(aim, lo), hi)))
+        if aim != aims[n]:
+            changed[n] = aim
     return changed
