@@ -2,6 +2,8 @@
 (the resync marker drains it), and ``scan`` reports a corrupt or duplicated ID instead of
 aborting. Against the emulated bus, whose registers are read back through its control channel."""
 
+import time
+
 import pytest
 
 from meiosis_lab.hardware import Bus, EmulatedBus, NoReplyError, scan
@@ -38,11 +40,31 @@ def test_a_late_reply_is_drained_and_the_next_read_gets_its_own_answer(emu):
 
 
 def test_without_the_drain_the_late_reply_answers_the_next_read(emu, monkeypatch):
-    """The hazard the drain removes, shown with it switched off."""
-    monkeypatch.setattr(bus_module, "resync", lambda port, ph, servo_id: (False, 0))
+    """The hazard the drain removes, shown with it switched off (the marker "comes back" at
+    once, and nothing is dropped)."""
+    monkeypatch.setattr(bus_module, "resync", lambda port, ph, servo_id: (True, 0))
     assert emu.register(3, CT.PRESENT_POSITION) > 300  # joint 3 is far from tick 12
     value, _ = _stall_then_read(emu, 3)
     assert value > 300  # an old position (the arm may have moved since), not the model number
+
+
+def test_a_servo_whose_marker_never_comes_back_is_not_asked_again(emu, monkeypatch):
+    """A drain that fails (the marker's reply lost too) leaves the late reply possible: the
+    next request raises ``NoReplyError`` instead of taking whatever comes."""
+    tries = []
+    monkeypatch.setattr(bus_module, "resync", lambda port, ph, servo_id: tries.append(servo_id) or (False, 0))
+    emu.inject(late_next={6: 1}, late=LATE)
+    with Bus(emu.port, retries=1) as bus:
+        with pytest.raises(NoReplyError):
+            bus.read(6, CT.PRESENT_POSITION)
+        bus.retries = 3
+        with pytest.raises(NoReplyError, match="servo 6, reading model number"):
+            bus.read(6, CT.MODEL_NUMBER)
+        assert tries == [6, 6, 6]  # one drain per attempt, and nothing asked of the servo
+        time.sleep(LATE)  # the late reply has gone by (a serial line keeps the replies' order)
+        assert bus.read(5, CT.MODEL_NUMBER) == 12  # another servo is not held up
+        monkeypatch.undo()
+        assert bus.read(6, CT.MODEL_NUMBER) == 12  # with a working drain it answers again
 
 
 def test_every_request_after_a_stall_gets_its_own_answer(emu):

@@ -3,7 +3,9 @@
 Every call goes through ``_transact``, which owns the SDK's pitfalls (reference/ax12a.md):
 
 - a bounded number of attempts on a missing or corrupt reply, and on the servo's checksum
-  error (our instruction was garbled on the way), with the input flushed in between;
+  error (our instruction was garbled on the way), with the input flushed in between
+  (``attempts``); a reply late on a busy machine is waited for, longer at each attempt, and
+  the stalls of the reader do not count against its timeout (``reply_wait``);
 - the SDK's ``is_using`` flag, left set by an exception inside a write, is cleared before and
   after every call (this object serialises its calls with a lock, so a set flag is stale);
 - reads go through ``readTxRx`` and are checked for length, because ``read2ByteTxRx`` raises
@@ -12,7 +14,9 @@ Every call goes through ``_transact``, which owns the SDK's pitfalls (reference/
 - the receive loop waits on the port instead of spinning a core (``port.quiet_port_handler``);
 - after a timeout, the replies a servo may still owe are drained before anything else is asked
   of it (``resync``: a marker READ, and everything before its reply dropped), so a late reply
-  is never taken for the next request's answer.
+  is never taken for the next request's answer; a servo whose marker does not come back is
+  not asked anything else (``NoReplyError``), and ``close`` drains what is owed, so that the
+  next program on the port does not get it.
 
 dynamixel-sdk is imported when a ``Bus`` opens, never at ``import meiosis_lab``.
 """
@@ -29,16 +33,17 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 from ...errors import InputError
-from .bus_errors import CorruptReplyError, NoReplyError, PortError, ServoError
-from .control_table import ControlTable, ErrorBit, Register
+from .attempts import Tally, attempt
+from .bus_errors import NoReplyError, PortError
+from .control_table import ControlTable, Register
 from .latency import SYSFS_USB_SERIAL, sdk_latency_for, set_sdk_latency
-from .port import flush, late_status, open_hint, quiet_port_handler, stray_bytes
+from .port import open_hint, quiet_port_handler, stray_bytes
 from .protocol import BROADCAST_ID, Instruction
+from .reply_wait import stall_aware
 from .resync import resync
 
 __all__ = ["Bus"]
 
-_RETRY_PAUSE = 0.002  # [s] wait for a late reply to land before flushing it
 _STRAY_WAIT = 0.003  # [s] for a second reply to land after the first (return delay <= 0.5 ms)
 
 
@@ -99,6 +104,7 @@ class Bus:
         set_sdk_latency(self.latency_ms)
         if self._port is None:
             self._port = quiet_port_handler(self.port_name, self.exclusive)
+        stall_aware(self._port)
         self._ph = sdk.Protocol1PacketHandler()
         self.set_baudrate(baudrate)
 
@@ -125,9 +131,12 @@ class Bus:
         return self._port is not None and self._port.is_open
 
     def close(self) -> None:
-        """Close the port (idempotent; never raises, even with the adapter gone)."""
+        """Drain the replies servos still owe (``resync``), then close the port (idempotent;
+        never raises, even with the adapter gone)."""
         with self._lock:
             if self.is_open:
+                for servo_id in list(self._owed):
+                    self._resync(servo_id)
                 try:
                     self._port.closePort()
                 except (OSError, TermiosError):
@@ -314,103 +323,40 @@ class Bus:
         """
         if not self.is_open:
             raise PortError(f"{self.port_name} is closed; open the Bus again.")
-        self._resync(servo_id)  # replies owed from an earlier timeout go first
-        attempt = _Attempts()
+        for _ in range(self.retries):  # replies owed from an earlier timeout go first
+            if self._resync(servo_id):
+                break
+        else:  # its marker never came back: a reply now could be an old one
+            raise NoReplyError(servo_id, register, action, self.retries)
+        tally = Tally()
         try:
-            return self._attempt(call, servo_id, register, action, tolerate, late, attempt)
+            return attempt(self, call, servo_id, register, action, tolerate, late, tally)
         finally:
-            if attempt.owed and servo_id != BROADCAST_ID:
-                self._owed[servo_id] = self._owed.get(servo_id, 0) + attempt.owed
-                if attempt.answered:  # the servo is there: drain now, while it answers
+            if tally.owed and servo_id != BROADCAST_ID:
+                self._owed[servo_id] = self._owed.get(servo_id, 0) + tally.owed
+                if tally.answered:  # the servo is there: drain now, while it answers
                     self._resync(servo_id)
 
-    def _resync(self, servo_id: int) -> None:
+    def _resync(self, servo_id: int) -> bool:
         """If ``servo_id`` may still owe replies (it timed out before), drain them with the
         marker READ (``resync``); on success it owes nothing. Replies are owed only for reads
-        at status return level 1 or more (a PING's reply carries no data to mistake)."""
+        at status return level 1 or more (a PING's reply carries no data to mistake). Returns
+        whether the line is in step with the servo (nothing owed)."""
         if not self._owed.get(servo_id) or self.status_return_level < 1:
             self._owed.pop(servo_id, None)
-            return
+            return True
         with self._lock:
             self._port.is_using = False
             try:
                 in_step, dropped = resync(self._port, self._ph, servo_id)
             except (OSError, TermiosError):
-                return  # the transaction that follows reports the lost adapter
+                return True  # the transaction that follows reports the lost adapter
             finally:
                 self._port.is_using = False
         self.dropped += dropped
         if in_step:
             del self._owed[servo_id]
-
-    def _attempt(self, call, servo_id, register, action, tolerate, late, attempt):
-        sdk = _sdk()
-        failure = sdk.COMM_RX_TIMEOUT
-        for attempt.number in range(1, self.retries + 1):
-            with self._lock:
-                self._port.is_using = False  # a stale flag from an exception: recover it
-                try:
-                    value, comm, error = call()
-                except IndexError:  # read*ByteTxRx on an error status without data
-                    value, comm, error = None, sdk.COMM_RX_CORRUPT, 0
-                except (OSError, TermiosError) as exc:  # serial.SerialException is an OSError
-                    raise PortError(
-                        f"{self.port_name} failed while {action} servo "
-                        f"{servo_id}: the adapter was unplugged or lost power "
-                        f"({exc}); plug it in, power the servos, and open the "
-                        f"arm again."
-                    ) from exc
-                finally:
-                    self._port.is_using = False
-            if comm == sdk.COMM_SUCCESS:
-                attempt.answered = True
-                if error & ErrorBit.CHECKSUM and attempt.number < self.retries:
-                    continue  # the servo saw a garbled instruction: send it again
-                return self._checked(value, error, servo_id, register, action, tolerate)
-            if comm in (sdk.COMM_TX_FAIL, sdk.COMM_TX_ERROR, sdk.COMM_NOT_AVAILABLE):
-                raise PortError(
-                    f"{self.port_name}: could not send to servo {servo_id} while "
-                    f"{action} ({self._ph.getTxRxResult(comm)})."
-                )
-            failure = comm
-            pause = _RETRY_PAUSE
-            attempt.owed += comm == sdk.COMM_RX_TIMEOUT
-            if comm == sdk.COMM_RX_TIMEOUT and late is not None:
-                with self._lock:
-                    status = late_status(self._port, self._ph, servo_id, pause)
-                taken = late(status) if status is not None else None
-                if taken is not None:
-                    attempt.owed -= 1
-                    attempt.answered = True
-                    late_value, late_error = taken
-                    return self._checked(late_value, late_error, servo_id, register, action, tolerate)
-                pause = 0.0  # late_status has waited already
-            with self._lock:
-                try:
-                    flush(self._port, pause)
-                except TermiosError as exc:
-                    raise PortError(
-                        f"{self.port_name} failed while {action} servo "
-                        f"{servo_id}: the adapter was unplugged or lost power "
-                        f"({exc})."
-                    ) from exc
-        cls = CorruptReplyError if failure == sdk.COMM_RX_CORRUPT else NoReplyError
-        raise cls(servo_id, register, action, self.retries)
-
-    @staticmethod
-    def _checked(value, error, servo_id, register, action, tolerate):
-        if error & ~tolerate & 0x7F:
-            exc = ServoError.from_status(servo_id, register, action, error)
-            exc.value = value
-            raise exc
-        return value
-
-
-class _Attempts:
-    """One transaction's tally: attempt number, replies still owed, whether the servo answered."""
-
-    def __init__(self) -> None:
-        self.number, self.owed, self.answered = 0, 0, False
+        return in_step
 
 
 def _check_id(servo_id: int, broadcast: bool = True) -> int:
