@@ -306,7 +306,7 @@ class RealArm(Arm):
             if not wait:
                 return
         else:
-            self._stream(ids, present, goals, plan.duration)
+            self._stream(ids, self._aims(ids), goals, plan.duration)
         self._arrive(index, goals, plan.duration, correct)
 
     def _arrive(self, index, goals, duration: float, correct: bool) -> None:
@@ -412,6 +412,13 @@ class RealArm(Arm):
     def _read(self, servo_id, reg, tolerate=0):
         name = SERVOS[self.ids.index(servo_id)]
         return self._named(name, lambda: self.bus.read(servo_id, reg, tolerate=tolerate))
+
+    def _aims(self, ids) -> list[int]:
+        """Where the servos ``ids`` are aimed [ticks] (their goal registers), where a streamed
+        path starts: a sag-corrected servo is aimed past where it rests, and a path from its
+        present position would drop it by its sag at once, to lift it again from a standstill
+        (near its stall torque, that pins it at its limit until it shuts down)."""
+        return [self._read(i, CT.GOAL_POSITION) for i in ids]
 
     def _read_ticks(self, index) -> list[int]:
         return [self._read(self.ids[k], CT.PRESENT_POSITION) for k in index]

@@ -10,13 +10,15 @@ A servo engineer's three rules bound it:
 - only at rest, and past the goal only on the side its sustained load pushes to (the sag's own
   cause), never further than that load explains through the compliance curve; a servo resting
   off its goal with no load behind it sits in its friction band, and gets two ticks at most;
-- never on a servo near its torque limit, and never asking more torque of one than
-  ``DEMAND_CEILING`` of its limit: the aim stays within the error at which the compliance curve
-  reaches that share (``demand_ticks``). Aiming a servo that already holds 90 % of its torque
-  30 ticks past its goal pins it at the limit, and after a second there the AX-12A shuts down
-  with an overload alarm. Such a joint is left where it rests; the move's record names it and
-  the arrival check reports it (``arrival.judge_arrival``), and ``RealArm`` refuses the poses it
-  could not hold with a margin before anything moves (``arm.check_holdable``).
+- never on a servo near its torque limit, and never aimed so far past its goal that, once there,
+  it would hold with more than ``DEMAND_CEILING`` of its torque (the error at which the
+  compliance curve reaches that share, ``demand_ticks``): a servo held at its limit for a
+  second shuts down with an overload alarm. A joint near its limit is left where it rests; the
+  move's record names it and the arrival check reports it (``arrival.judge_arrival``), and
+  ``RealArm`` refuses the poses it could not hold with a margin before anything moves
+  (``holding``). (On its way back up a sagged servo may drive its full torque for a moment,
+  as in any step; the path of the next move starts from its aim, not where it rests, so it is
+  never dropped by its sag to lift the load again from a standstill: ``RealArm._aims``.)
 """
 
 from __future__ import annotations
@@ -50,9 +52,8 @@ def sag_aims(servos, goals, aims, samples, slope: float = COMPLIANCE_SLOPE) -> d
     remaining error, added to its present aim (integrating the error over the rounds). The
     over-aim never passes what the servo's load explains through its compliance,
     ``|load| x slope + margin + 1`` ticks on the side the load pushes to (``margin + 1`` on the
-    other side, and on both without a load), nor the joint's limits; the aim never lies further
-    from where the servo rests than ``demand_ticks(DEMAND_CEILING)``; and a servo loaded to
-    ``NEAR_LIMIT`` or more keeps its aim.
+    other side, and on both without a load), nor ``demand_ticks(DEMAND_CEILING)``, nor the
+    joint's limits; and a servo loaded to ``NEAR_LIMIT`` or more keeps its aim.
 
     Args:
         servos: each servo's ``ServoJoint`` (its tick limits).
@@ -65,7 +66,7 @@ def sag_aims(servos, goals, aims, samples, slope: float = COMPLIANCE_SLOPE) -> d
         {position in the lists: new aim [ticks]} for the aims that change.
     """
     changed = {}
-    reach = demand_ticks(DEMAND_CEILING, slope)  # [ticks] from the rest position
+    reach = demand_ticks(DEMAND_CEILING, slope)  # [ticks] past the goal
     for n, (servo, g, s) in enumerate(zip(servos, goals, samples)):
         off = g - s.position  # [ticks] + when the goal lies CCW (ticks grow CCW)
         load = s.load * LOAD_UNIT  # [fraction of the limit] + when the servo pushes CCW
@@ -74,10 +75,9 @@ def sag_aims(servos, goals, aims, samples, slope: float = COMPLIANCE_SLOPE) -> d
         # past the goal on the side the load pushes: by what the load explains; else two ticks
         least = COMPLIANCE_MARGIN + 1  # [ticks]
         explained = abs(load) * slope + least if abs(load) >= _SUSTAINED else least
-        below, above = (least, explained) if load > 0 else (explained, least)
+        below, above = (least, min(explained, reach)) if load > 0 else (min(explained, reach), least)
         lo, hi = servo.tick_limits()
         aim = min(max(aims[n] + off, g - below), g + above)
-        aim = min(max(aim, s.position - reach), s.position + reach)
         aim = int(round(min(max(aim, lo), hi)))
         if aim != aims[n]:
             changed[n] = aim
