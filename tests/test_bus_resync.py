@@ -8,6 +8,7 @@ import pytest
 
 from meiosis_lab.hardware import Bus, EmulatedBus, NoReplyError, scan
 from meiosis_lab.hardware.driver import bus as bus_module
+from meiosis_lab.hardware.driver.arm_setup import check_models
 from meiosis_lab.hardware.driver.bringup import CORRUPT_ID, DUPLICATE_ID
 from meiosis_lab.hardware.driver.control_table import ControlTable as CT
 
@@ -65,6 +66,32 @@ def test_a_servo_whose_marker_never_comes_back_is_not_asked_again(emu, monkeypat
         assert bus.read(5, CT.MODEL_NUMBER) == 12  # another servo is not held up
         monkeypatch.undo()
         assert bus.read(6, CT.MODEL_NUMBER) == 12  # with a working drain it answers again
+
+
+def _left_by_another_program(emu, servo_id):
+    """A position read whose reply comes ``LATE`` s late, on a bus closed without draining it
+    (a program that exits, or crashes, mid-wait): the reply lands on the next program's bus."""
+    emu.inject(late_next={servo_id: 1}, late=LATE)
+    with Bus(emu.port, retries=1) as bus:
+        with pytest.raises(NoReplyError):
+            bus.read(servo_id, CT.PRESENT_POSITION)
+        bus._owed.clear()  # the drain ``close`` would do, skipped
+
+
+def test_a_late_reply_from_another_program_is_not_taken_for_the_model_number(emu):
+    """``RealArm``'s model check reads the model number with the ID register (four bytes): the
+    late two-byte position reply cannot pass for it, and is dropped."""
+    _left_by_another_program(emu, 1)
+    with Bus(emu.port, retries=6) as bus:
+        check_models(bus, [1, 2], ["joint1", "joint2"])  # no "model 5xx, not an AX-12A"
+
+
+def test_a_plain_model_number_read_takes_it(emu):
+    """The hazard the four-byte read removes: a two-byte read gets the old position."""
+    assert emu.register(3, CT.PRESENT_POSITION) > 300
+    _left_by_another_program(emu, 3)
+    with Bus(emu.port, retries=6) as bus:
+        assert bus.read(3, CT.MODEL_NUMBER) > 300
 
 
 def test_every_request_after_a_stall_gets_its_own_answer(emu):

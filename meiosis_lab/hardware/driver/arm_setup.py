@@ -38,9 +38,18 @@ def named(name: str, call):
 
 def check_models(bus, ids, names) -> None:
     """Raise ``HardwareError`` unless every servo ``ids`` answers with the AX-12A's model
-    number (a wrong ID finds another device, or nothing)."""
+    number (a wrong ID finds another device, or nothing).
+
+    The model number is read together with the ID register, addresses 0 to 3 in one READ: a
+    four-byte reply that carries its servo's ID, which no late reply to another request can
+    pass for (a late two-byte position read once came back as "model 512")."""
     for servo_id, name in zip(ids, names):
-        number = named(name, lambda: bus.read(servo_id, CT.MODEL_NUMBER, tolerate=0x7F))  # noqa: B023 (the function is called at once, in this turn of the loop)
+        number, echoed = named(name, lambda: bus.read_span(servo_id, (CT.MODEL_NUMBER, CT.ID), tolerate=0x7F))  # noqa: B023 (the function is called at once, in this turn of the loop)
+        if echoed != servo_id:
+            raise HardwareError(
+                f"{name} (servo {servo_id}) answered with ID {echoed}; two servos may share an ID, "
+                f"or the line is noisy (`hw scan`)."
+            )
         if number != MODEL_NUMBER_AX12A:
             raise HardwareError(
                 f"{name} (servo {servo_id}) is model {number}, not an AX-12A "

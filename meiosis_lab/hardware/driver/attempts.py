@@ -16,6 +16,8 @@ try:  # a POSIX serial port fails with TermiosError; Windows has no termios
 except ImportError:  # pragma: no cover - Windows
     TermiosError = OSError  # type: ignore[misc,assignment]
 
+import time
+
 from .bus_errors import CorruptReplyError, NoReplyError, PortError, ServoError
 from .control_table import ErrorBit
 from .port import flush, late_status
@@ -90,10 +92,8 @@ def attempt(bus, call, servo_id, register, action, tolerate, late, tally: Tally)
         failure = comm
         tally.owed += comm == COMM_RX_TIMEOUT
         with bus._lock:
-            status, waited = None, comm == COMM_RX_TIMEOUT and late is not None
-            if waited and wait_for_bytes(port, late_wait(tally.number)):
-                status = late_status(port, bus._ph, servo_id, 0.0)
-            taken = late(status) if status is not None else None
+            waited = comm == COMM_RX_TIMEOUT and late is not None
+            taken = _late_reply(port, bus._ph, servo_id, late, late_wait(tally.number)) if waited else None
             if taken is not None:
                 tally.owed -= 1
                 tally.answered = True
@@ -104,6 +104,21 @@ def attempt(bus, call, servo_id, register, action, tolerate, late, tally: Tally)
                 raise lost_adapter(bus.port_name, action, servo_id, exc) from exc
     cls = CorruptReplyError if failure == COMM_RX_CORRUPT else NoReplyError
     raise cls(servo_id, register, action, bus.retries)
+
+
+def _late_reply(port, ph, servo_id, late, wait: float):
+    """The first status packet from ``servo_id`` within ``wait`` [s] that ``late`` accepts (a
+    reply of the expected length), as ``(value, error byte)``; packets it does not accept (a
+    reply to some older request) are dropped. None if none comes."""
+    deadline = time.monotonic() + wait
+    while wait_for_bytes(port, max(0.0, deadline - time.monotonic())):
+        status = late_status(port, ph, servo_id, 0.0)
+        taken = late(status) if status is not None else None
+        if taken is not None:
+            return taken
+        if time.monotonic() >= deadline:
+            break
+    return None
 
 
 def checked(value, error, servo_id, register, action, tolerate):
