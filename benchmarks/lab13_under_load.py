@@ -2,7 +2,10 @@
 
 Runs ``pytest --nbval-lax notebooks/13_real_arm.ipynb`` N times with two CPU burners running
 (plain ``while True`` loops, started here and stopped by their process IDs), then M times with
-the notebook and the burners all pinned to one core (``taskset -c 0``), and prints the counts.
+the notebook and the burners all pinned to one core (``taskset -c 0``), and prints the counts
+and the load average (the machine's, burners and everyone else's) before and after each run.
+Every process it starts (burners, pytest and the kernel and emulator under it) is stopped
+before it returns, by an error or Ctrl-C too.
 
     python benchmarks/lab13_under_load.py [--runs 10] [--pinned 5]
 """
@@ -13,6 +16,7 @@ import argparse
 import os
 import pathlib
 import shutil
+import signal
 import subprocess
 import sys
 import time
@@ -27,24 +31,38 @@ def burners(pin: bool, n: int = 2) -> list[subprocess.Popen]:
     return [subprocess.Popen(prefix + [sys.executable, "-c", BURN]) for _ in range(n)]
 
 
+def load() -> str:
+    """The 1-minute load average, and the number of cores, for the log."""
+    return f"load {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores"
+
+
 def run_lab(pin: bool) -> tuple[bool, float, str]:
     """One nbval run of lab 13: (passed, seconds, last line of pytest's output)."""
     prefix = ["taskset", "-c", "0"] if pin else []
     env = dict(os.environ, MUJOCO_GL="egl")
     began = time.monotonic()
-    done = subprocess.run(
-        prefix
-        + [sys.executable, "-m", "pytest", "--nbval-lax", str(NOTEBOOK), "-p", "no:cacheprovider", "-q"],
-        cwd=ROOT,
-        env=env,
-        capture_output=True,
-        text=True,
-    )
-    lines = [x for x in done.stdout.splitlines() if x.strip()]
-    if done.returncode:  # what failed, for the log: the failing cells and their assertions
+    command = [sys.executable, "-m", "pytest", "--nbval-lax", str(NOTEBOOK), "-p", "no:cacheprovider", "-q"]
+    # its own session: on the way out, the kernel and the emulator under it go with it
+    with subprocess.Popen(
+        prefix + command, cwd=ROOT, env=env, stdout=subprocess.PIPE, text=True, start_new_session=True
+    ) as child:
+        try:
+            out, _ = child.communicate()
+        finally:
+            _stop_group(child)
+    lines = [x for x in out.splitlines() if x.strip()]
+    if child.returncode:  # what failed, for the log: the failing cells and their assertions
         why = [x for x in lines if x.startswith(("FAILED", "E ")) or "Error" in x][:12]
         print("\n".join("      " + x[:300] for x in why), flush=True)
-    return done.returncode == 0, time.monotonic() - began, lines[-1] if lines else ""
+    return child.returncode == 0, time.monotonic() - began, lines[-1] if lines else ""
+
+
+def _stop_group(child: subprocess.Popen) -> None:
+    """Kill what is left of ``child``'s process group (its own session), by its ID."""
+    try:
+        os.killpg(child.pid, signal.SIGKILL)
+    except (ProcessLookupError, PermissionError):
+        pass
 
 
 def series(runs: int, pin: bool) -> int:
@@ -52,9 +70,14 @@ def series(runs: int, pin: bool) -> int:
     hogs = burners(pin)
     try:
         for k in range(runs):
+            before = load()
             ok, took, last = run_lab(pin)
             passed += ok
-            print(f"  run {k + 1}: {'pass' if ok else 'FAIL'} in {took:.0f} s ({last})", flush=True)
+            print(
+                f"  run {k + 1}: {'pass' if ok else 'FAIL'} in {took:.0f} s ({last}); {before} "
+                f"before, {load()} after",
+                flush=True,
+            )
     finally:
         for hog in hogs:
             hog.kill()

@@ -341,7 +341,7 @@ class Arm(abc.ABC):
         model = default_model()
         return model.limits, model.ax12a["no_load_speed"] / model.reductions
 
-    def follow(self, t: ArrayLike, q: ArrayLike) -> None:
+    def follow(self, t: ArrayLike, q: ArrayLike) -> Tracking | None:
         """Track the timed joint path ``t`` [s] (n,), ``q`` [rad] (n, 6): every sample checked
         against the limits and the servos' speed before anything moves (``check_path``).
 
@@ -356,6 +356,7 @@ class Arm(abc.ABC):
         self.move_joints(path[0])
         for k in range(1, len(times)):
             self.move_joints(path[k], PEAK * float(times[k] - times[k - 1]))
+        return None
 
     def __enter__(self):
         return self

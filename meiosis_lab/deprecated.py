@@ -15,6 +15,7 @@ import importlib
 import importlib.machinery
 import sys
 import warnings
+from typing import Any
 
 from .errors import InputError, MeiosisDeprecationWarning
 
@@ -132,7 +133,7 @@ def renamed_attribute(old: str, new: str, owner: str) -> property:
     """A read-only property ``old`` that returns the attribute ``new``: code outside the package
     gets a warning naming ``owner.new``; the kit's own modules read it silently."""
 
-    def get(self):
+    def get(self) -> Any:
         warn_outside(f"{owner}.{old}", f"{owner}.{new}", depth=1)
         return getattr(self, new)
 

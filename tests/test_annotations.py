@@ -11,7 +11,7 @@ import meiosis_lab as ml
 
 # Classes whose modules other branches rewrote in the same session (SimArm's sim.py, RealArm's
 # real_arm.py): annotated after the merge. The list can only shrink: a test fails when one is complete.
-PENDING = {"SimArm", "RealArm"}
+PENDING = {"SimArm"}
 
 
 def _members(owner: str, cls: type):

@@ -18,6 +18,7 @@ from meiosis_lab.hardware import (
     PortError,
     ServoError,
 )
+from meiosis_lab.hardware.driver.bus import RETRIES
 from meiosis_lab.hardware.driver.control_table import ControlTable as CT
 from meiosis_lab.hardware.driver.control_table import ErrorBit, Register
 from meiosis_lab.hardware.driver.latency import ftdi_latency_timer
@@ -131,9 +132,9 @@ def test_stuck_is_using_flag_is_recovered(bus, handler):
 
 
 def test_missing_servo_times_out_after_the_retries(bus, handler):
-    with pytest.raises(NoReplyError, match=r"servo 9, reading ID .* after 3 attempt") as info:
+    with pytest.raises(NoReplyError, match=rf"servo 9, reading ID .* after {RETRIES} attempt") as info:
         bus.read(9, CT.ID)
-    assert info.value.attempts == 3 and len(handler.sent) == 3
+    assert info.value.attempts == RETRIES and len(handler.sent) == RETRIES
     assert "meiosis-lab hw scan" in str(info.value)
 
 

@@ -97,7 +97,8 @@ def attempt(bus, call, servo_id, register, action, tolerate, late, tally: Tally)
             if taken is not None:
                 tally.owed -= 1
                 tally.answered = True
-                return checked(*taken, servo_id, register, action, tolerate)
+                late_value, late_error = taken
+                return checked(late_value, late_error, servo_id, register, action, tolerate)
             try:
                 flush(port, 0.0 if waited else RETRY_PAUSE)
             except TermiosError as exc:

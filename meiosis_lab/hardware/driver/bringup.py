@@ -18,7 +18,7 @@ from collections.abc import Callable, Iterable
 
 from ...checks import as_callable, as_choice, as_instance, as_integer, as_items, as_number, as_text
 from ...errors import HardwareError, InputError
-from .bus import Bus
+from .bus import RETRIES, Bus
 from .bus_errors import CorruptReplyError, NoReplyError
 from .control_table import ControlTable as CT
 from .control_table import baud_register_for
@@ -170,7 +170,7 @@ def scan(
                     hits.append(ScanHit(bps, servo_id, None, CORRUPT_ID))
                 else:
                     problem = DUPLICATE_ID if bus.stray_bytes() else None
-                    bus.retries = 3  # a servo is there: be patient with it
+                    bus.retries = RETRIES  # a servo is there: be patient with it
                     try:
                         model = bus.read(servo_id, CT.MODEL_NUMBER, tolerate=0x7F)
                     except HardwareError:

@@ -42,7 +42,10 @@ from .protocol import BROADCAST_ID, Instruction
 from .reply_wait import stall_aware
 from .resync import resync
 
-__all__ = ["Bus"]
+__all__ = ["Bus", "RETRIES"]
+
+RETRIES = 5  # attempts per transaction: under two CPU burners a reply was 0.4 to 0.7 s late
+# about once in 4,000 reads, past three attempts (reply_wait.late_wait: 2, 24, 300, 300, 300 ms)
 
 _STRAY_WAIT = 0.003  # [s] for a second reply to land after the first (return delay <= 0.5 ms)
 
@@ -60,7 +63,8 @@ class Bus:
         port: serial device, e.g. ``/dev/ttyUSB0`` (Linux), ``COM3`` (Windows),
                 ``/dev/tty.usbserial-*`` (macOS), or an emulated bus's ``/dev/pts/N``.
         baudrate: bus speed [bit/s]; one dynamixel-sdk accepts (AX-12A default 1 000 000).
-        retries: attempts per transaction on a missing or corrupt reply (at least 1).
+        retries: attempts per transaction on a missing or corrupt reply (at least 1); a
+            missing servo is reported after about 1 s with the default ``RETRIES``.
         latency_ms: dynamixel-sdk's ``LATENCY_TIMER`` [ms]; None chooses from the adapter.
         status_return_level: what the servos answer (0 ping only, 1 ping + read, 2 all); writes
             wait for a status packet only at level 2.
@@ -76,7 +80,7 @@ class Bus:
         port: str,
         baudrate: int = 1_000_000,
         *,
-        retries: int = 3,
+        retries: int = RETRIES,
         latency_ms: int | None = None,
         status_return_level: int = 2,
         sysfs_root=SYSFS_USB_SERIAL,

@@ -33,39 +33,44 @@ so checked) before the first is sent, then sync-written at its time.
 
 from __future__ import annotations
 
-try:  # a POSIX serial port fails with TermiosError; Windows has no termios
-    from termios import error as TermiosError
-except ImportError:  # pragma: no cover - Windows
-    TermiosError = OSError  # type: ignore[misc,assignment]
+import os
 import time
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from ...arm import Arm, check_holdable, check_path, check_seconds, resample_path, tracking_of
+from ...arm import (
+    Arm,
+    MoveRecord,
+    Tracking,
+    check_holdable,
+    check_path,
+    check_seconds,
+    resample_path,
+    tracking_of,
+)
 from ...checks import as_flag, as_instance, as_integer, as_number
 from ...deprecated import renamed_attribute
-from ...errors import ArrivalError, HardwareError, InputError, JointLimitError, MeiosisError
+from ...errors import ArrivalError, HardwareError, InputError, JointLimitError
 from . import holding
 from .arm_setup import check_models, holding_goals, named, with_zero_offsets
 from .arm_setup import configure as configure_servos
 from .bus import Bus
 from .control_table import ControlTable as CT
 from .motion import plan_move, shortest_duration
-from .protocol import BROADCAST_ID
 from .servo_mounting import SERVOS, ServoMounting, load_calibration
 from .settle import settle
 from .status import ServoStatus, read_status
+from .stopping import REST, broadcast_torque_off, close_safely, park_duration
 from .streaming import STREAM_PERIOD, quintic_rows, send_timed
 from .units import speed_to_units
 
-__all__ = ["RealArm", "REST"]
+if TYPE_CHECKING:
+    from ...calibration import Calibration
+    from ...model import ArmModel
 
-_PARK_SPEED = 0.25  # fraction of ``max_speed`` a park uses
-# The rest pose (chosen): upper arm leaning back, elbow folded onto its stop. There gravity
-# presses the elbow into its stop and needs less torque at joints 2 and 5 than their gearbox
-# friction holds (0.024 and 0.017 N m against 0.056 N m; arm.holding_torque), so with torque
-# off the arm stays put instead of falling onto the table.
-REST = np.radians([0.0, 130.0, -150.0, 0.0, -80.0, 0.0])
+__all__ = ["RealArm", "REST"]  # REST: the rest pose ``close`` parks on (``stopping``)
 
 
 class RealArm(Arm):
@@ -97,9 +102,9 @@ class RealArm(Arm):
         self,
         port: str,
         baudrate: int = 1_000_000,
-        calibration=None,
+        calibration: ServoMounting | str | os.PathLike | None = None,
         *,
-        model=None,
+        model: ArmModel | None = None,
         speed: float = 0.5,
         speed_limit: float | None = None,
         torque: bool = True,
@@ -108,8 +113,8 @@ class RealArm(Arm):
         corrections: int = 6,
         timeout: float = 3.0,
         payload: float = 0.0,
-        kinematic_calibration=None,
-        **bus_options,
+        kinematic_calibration: Calibration | str | os.PathLike | None = None,
+        **bus_options: Any,
     ) -> None:
         from ...calibration import for_arm
         from ...model import ArmModel, default_model
@@ -145,8 +150,8 @@ class RealArm(Arm):
         self.max_speed = self.speed_limit / np.asarray(self.model.reductions)  # [rad/s] joints
         self.corrections, self.timeout, self.payload = int(corrections), timeout, float(payload)
         self.tick = np.array([s.resolution / s.reduction for s in self.servos[:6]])  # [rad]
-        self.goal = None  # [rad] (6,) the last commanded joint angles
-        self.last_move = None
+        self.goal: np.ndarray | None = None  # [rad] (6,) the last commanded joint angles
+        self.last_move: MoveRecord | None = None
         self.stopped = False
         self.bus = Bus(port, baudrate, **{"exclusive": True, **bus_options})
         try:
@@ -183,7 +188,7 @@ class RealArm(Arm):
         return [read_status(self.bus, i, n) for i, n in zip(self.ids, SERVOS)]
 
     # -- motion ----------------------------------------------------------------------------
-    def move_joints(self, q, duration: float | None = None, wait: bool = True) -> None:
+    def move_joints(self, q: ArrayLike, duration: float | None = None, wait: bool = True) -> None:
         """Move to joint angles ``q`` [rad], shape (6,), in ``duration`` [s] (None: as fast as
         ``speed_limit`` allows), all joints arriving together.
 
@@ -210,7 +215,7 @@ class RealArm(Arm):
             raise
         self.goal = q.copy()
 
-    def move_to(self, pose_vector, duration: float | None = None, wait: bool = True) -> None:
+    def move_to(self, pose_vector: ArrayLike, duration: float | None = None, wait: bool = True) -> None:
         """Move the tool to the pose vector ``[x, y, z] mm, [roll, pitch, yaw] deg`` (report
         4.4.2.a) through the IK solution nearest the last commanded ``goal`` (the ``Arm``
         contract; the measured ``q`` before the first move)."""
@@ -242,11 +247,11 @@ class RealArm(Arm):
         """Move to the model's ``home`` keyframe."""
         self.move_joints(self.model.home)
 
-    def path_bounds(self):
+    def path_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """Joint limits [rad] (6, 2) and ``speed_limit`` at the joints [rad/s] (6,)."""
         return self.model.limits, self.speed_limit / np.asarray(self.model.reductions)
 
-    def follow(self, t, q):
+    def follow(self, t: ArrayLike, q: ArrayLike) -> Tracking:
         """Track the timed joint path ``t`` [s] (n,), ``q`` [rad] (n, 6).
 
         Every sample is checked against the limits and the speed limit (``arm.check_path``)
@@ -265,19 +270,20 @@ class RealArm(Arm):
             HardwareError: the emergency stop is (or gets) engaged.
             ArrivalError: the end of the path was missed.
         """
-        t, q = check_path(t, q, *self.path_bounds())
-        for row in q[:: max(1, len(q) // 50)].tolist() + [q[-1]]:
+        times, path_q = check_path(t, q, *self.path_bounds())
+        for row in path_q[:: max(1, len(path_q) // 50)].tolist() + [path_q[-1]]:
             check_holdable(row, self.model, self.payload, holding.HOLD_FRACTION)
-        _, path = resample_path(t, q, STREAM_PERIOD)
+        _, path = resample_path(times, path_q, STREAM_PERIOD)
         rows = [[s.ticks(x) for s, x in zip(self.servos, row)] for row in path]
-        self.move_joints(q[0])
+        self.move_joints(path_q[0])
         began = time.monotonic()
         self._send_timed(self.ids[:6], rows, STREAM_PERIOD)
-        self.goal = q[-1].copy()
-        self._arrive(list(range(6)), rows[-1], float(t[-1] - t[0]), True)
+        self.goal = path_q[-1].copy()
+        self._arrive(list(range(6)), rows[-1], float(times[-1] - times[0]), True)
+        assert self.last_move is not None  # set by _arrive
         return tracking_of(
             [time.monotonic() - began],
-            q[-1],
+            path_q[-1],
             self.q,
             self.kinematic_model,
             len(self.last_move.saturated),
@@ -355,11 +361,7 @@ class RealArm(Arm):
         """Torque off on every servo on the bus with one broadcast packet (sent twice), and
         refuse motion until ``resume``. Never raises while the port is open."""
         self.stopped = True
-        for _ in range(2):
-            try:
-                self.bus.write(BROADCAST_ID, CT.TORQUE_ENABLE, 0)
-            except HardwareError:
-                pass
+        broadcast_torque_off(self.bus, times=2)
 
     def resume(self) -> None:
         """Leave the emergency stop: hold the present pose with torque on."""
@@ -371,42 +373,19 @@ class RealArm(Arm):
             limit = self._read(servo_id, CT.MAX_TORQUE, tolerate=0x7F)
             self._named(name, lambda: self.bus.write(servo_id, CT.TORQUE_LIMIT, limit))  # noqa: B023 (the function is called at once, in this turn of the loop)
 
-    def park(self, q=None) -> None:
+    def park(self, q: ArrayLike | None = None) -> None:
         """Move slowly (a quarter of ``speed``) to the rest pose ``q`` [rad] (default
         ``REST``) so that torque can go off safely."""
         from ...kinematics import check_q
 
-        q = REST if q is None else check_q(q)
-        if q.shape != (6,):
-            raise InputError(f"q must be six joint angles [rad], got shape {q.shape}.")
-        present = self.q
-        slow = self.max_speed * _PARK_SPEED  # [rad/s]
-        duration = max(1.0, shortest_duration(q - present, slow))
-        self.move_joints(q, duration)
+        goal = REST if q is None else check_q(q)
+        self.move_joints(goal, park_duration(goal, self.q, self.max_speed))
 
     def close(self) -> None:
         """Park the arm slowly on its rest pose (``park``), then torque off and close the port.
         Safe to call twice, after an emergency stop (no parking then), and after any failure
-        (an unplugged adapter): it never raises."""
-        if not self.bus.is_open:
-            return
-        try:
-            if not self.stopped and self._torque_is_on():
-                try:
-                    self.park()
-                except MeiosisError:
-                    pass  # parking failed (a fault, a refusal): torque off all the same
-            self.bus.write(BROADCAST_ID, CT.TORQUE_ENABLE, 0)
-        except (MeiosisError, OSError, TermiosError):
-            pass
-        finally:
-            try:
-                self.bus.close()
-            except (MeiosisError, OSError, TermiosError):
-                pass
-
-    def _torque_is_on(self) -> bool:
-        return all(self._read(i, CT.TORQUE_ENABLE) for i in self.ids[:6])
+        (an unplugged adapter): it never raises (``stopping.close_safely``)."""
+        close_safely(self)
 
     # -- internals -------------------------------------------------------------------------
     def _read(self, servo_id, reg, tolerate=0):

@@ -11,8 +11,10 @@ in a millisecond. Two remedies, so that a busy machine costs time, not a failure
   the port longer than ``STALL_GAP`` (the reader was not running: the OS scheduled it late),
   by ``MOST_STALL`` at most, so that a missing servo is still reported;
 - ``late_wait(attempt)``: after the SDK's timeout the reply still owed is waited for, longer at
-  each attempt (``LATE_WAIT x LATE_GROWTH ** (attempt - 1)``), before the instruction is sent
-  again; a reply that comes meanwhile is taken (``port.late_status``).
+  each attempt (``LATE_WAIT x LATE_GROWTH ** (attempt - 1)``, ``LATE_MOST`` at most: 2, 24 and
+  300 ms), before the instruction is sent again; a reply that comes meanwhile is taken
+  (``port.late_status``). A missing servo is reported after about 0.4 s (three attempts),
+  not 0.06 s: the price of not failing a busy machine's slow reply.
 """
 
 from __future__ import annotations
@@ -32,7 +34,8 @@ __all__ = [
 STALL_GAP = 0.003  # [s] a pause between two looks at the port longer than this was a stall
 MOST_STALL = 1.0  # [s] the most one wait is lengthened by stalls
 LATE_WAIT = 0.002  # [s] the wait for a late reply after the first attempt's timeout ...
-LATE_GROWTH = 4  # ... and how many times longer each later attempt waits
+LATE_GROWTH = 12  # ... how many times longer each later attempt waits ...
+LATE_MOST = 0.3  # [s] ... and the longest (under two CPU burners, replies came up to 0.32 s late)
 _POLL = 0.0005  # [s] between looks at the port while waiting for a late reply
 
 
@@ -46,7 +49,7 @@ def stall_aware(port):
     if getattr(port, "_stall_aware", False):
         return port
     check = port.isPacketTimeout
-    state = {"start": None, "last": 0.0, "added": 0.0}  # [ms], as the SDK counts
+    state = {"start": -1.0, "last": 0.0, "added": 0.0}  # [ms], as the SDK counts
 
     def is_packet_timeout() -> bool:
         now = port.getCurrentTime()  # [ms]
@@ -67,7 +70,7 @@ def stall_aware(port):
 
 def late_wait(attempt: int) -> float:
     """How long [s] to wait for the reply owed after attempt ``attempt`` (1, 2, ...) timed out."""
-    return LATE_WAIT * LATE_GROWTH ** (attempt - 1)
+    return min(LATE_MOST, LATE_WAIT * LATE_GROWTH ** (attempt - 1))
 
 
 def wait_for_bytes(port, wait: float) -> bool:
