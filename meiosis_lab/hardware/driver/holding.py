@@ -21,8 +21,17 @@ from __future__ import annotations
 import numpy as np
 
 from ...arm import available_torque, check_holdable, holding_torque
+from ...motion_profile import shortest_duration
 
-__all__ = ["HOLD_FRACTION", "LIFT_MARGIN", "path_samples", "path_loads", "check_path", "lift_speeds"]
+__all__ = [
+    "HOLD_FRACTION",
+    "LIFT_MARGIN",
+    "path_samples",
+    "path_loads",
+    "check_path",
+    "lift_speeds",
+    "checked_duration",
+]
 
 HOLD_FRACTION = 0.85  # of the stall torque a pose may need: the sag correction needs the rest
 LIFT_MARGIN = 0.1  # of the stall torque kept free to accelerate while lifting
@@ -57,3 +66,16 @@ def lift_speeds(limit: float, no_load: float, loads) -> np.ndarray:
     ``_SLOWEST x limit``."""
     line = no_load * (1.0 - np.asarray(loads, float) - LIFT_MARGIN)
     return np.clip(line, _SLOWEST * limit, limit)
+
+
+def checked_duration(here, q, travel, duration: float | None, arm) -> float | None:
+    """The duration [s] of ``arm``'s move from ``here`` to ``q`` [rad] (6,), after checking the
+    poses along it (``check_path``, with ``arm.payload``): ``duration`` if given, else the
+    shortest in which each servo's travel ``travel`` [rad at the horn] keeps to its
+    ``lift_speeds`` (under ``arm.speed_limit`` [rad/s])."""
+    model = arm.model
+    check_path(here, q, model, arm.payload)
+    if duration is not None:
+        return duration
+    loads = path_loads(here, q, model, arm.payload)
+    return shortest_duration(travel, lift_speeds(arm.speed_limit, float(model.ax12a["no_load_speed"]), loads))

@@ -58,7 +58,7 @@ from .arm_setup import check_models, holding_goals, named, with_zero_offsets
 from .arm_setup import configure as configure_servos
 from .bus import Bus
 from .control_table import ControlTable as CT
-from .motion import plan_move, shortest_duration
+from .motion import plan_move
 from .servo_mounting import SERVOS, ServoMounting, load_calibration
 from .settle import settle
 from .status import ServoStatus, read_status
@@ -281,14 +281,8 @@ class RealArm(Arm):
         self.goal = path_q[-1].copy()
         self._arrive(list(range(6)), rows[-1], float(times[-1] - times[0]), True)
         assert self.last_move is not None  # set by _arrive
-        return tracking_of(
-            [time.monotonic() - began],
-            path_q[-1],
-            self.q,
-            self.kinematic_model,
-            len(self.last_move.saturated),
-            "offset",
-        )
+        took, saturated = time.monotonic() - began, len(self.last_move.saturated)
+        return tracking_of([took], path_q[-1], self.q, self.kinematic_model, saturated, "offset")
 
     def _move(self, index, goals, duration, wait, correct: bool = True, q=None) -> None:
         """Move the servos ``index`` to ``goals`` [ticks]. With ``q`` (the six joints' goal
@@ -300,11 +294,7 @@ class RealArm(Arm):
         travel = [abs(g - p) * self.servos[k].resolution for k, g, p in zip(index, goals, present)]
         if q is not None:
             here = np.array([self.servos[k].angle(t) for k, t in zip(index, present)])
-            holding.check_path(here, q, self.model, self.payload)
-            if duration is None:
-                loads = holding.path_loads(here, q, self.model, self.payload)
-                no_load = float(self.model.ax12a["no_load_speed"])
-                duration = shortest_duration(travel, holding.lift_speeds(self.speed_limit, no_load, loads))
+            duration = holding.checked_duration(here, q, travel, duration, self)
         plan = plan_move(travel, self.speed_limit, duration, [SERVOS[k] for k in index])
         ids = [self.ids[k] for k in index]
         if not wait or plan.duration < 2 * STREAM_PERIOD:
