@@ -8,11 +8,19 @@ import pytest
 
 from meiosis_lab.hardware import Bus, EmulatedBus, NoReplyError, scan
 from meiosis_lab.hardware.driver import bus as bus_module
+from meiosis_lab.hardware.driver import reply_wait
 from meiosis_lab.hardware.driver.arm_setup import check_models
 from meiosis_lab.hardware.driver.bringup import CORRUPT_ID, DUPLICATE_ID
 from meiosis_lab.hardware.driver.control_table import ControlTable as CT
 
 LATE = 0.12  # [s] a stalled reply: past the timeout of several attempts (about 20 ms each)
+
+
+@pytest.fixture(autouse=True)
+def reader_stalls_count(monkeypatch):
+    """These tests need their timeouts to happen: a busy machine's stalls of the reader would
+    otherwise be left out of the wait and the late reply taken (``test_reply_wait`` tests that)."""
+    monkeypatch.setattr(reply_wait, "MOST_STALL", 0.0)
 
 
 @pytest.fixture(scope="module")

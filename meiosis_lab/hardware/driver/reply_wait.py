@@ -48,21 +48,27 @@ def stall_aware(port):
     """
     if getattr(port, "_stall_aware", False):
         return port
-    check = port.isPacketTimeout
-    state = {"start": -1.0, "last": 0.0, "added": 0.0}  # [ms], as the SDK counts
+    check, set_bytes, set_ms = port.isPacketTimeout, port.setPacketTimeout, port.setPacketTimeoutMillis
+    state = {"last": 0.0, "added": 0.0}  # [ms], as the SDK counts: the last look, the time left out
+
+    def fresh(setter):
+        def begin(value) -> None:  # a new wait: from now, nothing left out yet
+            setter(value)
+            state.update(last=port.packet_start_time, added=0.0)
+
+        return begin
 
     def is_packet_timeout() -> bool:
         now = port.getCurrentTime()  # [ms]
-        if state["start"] != port.packet_start_time:  # a new wait began (setPacketTimeout)
-            state.update(last=port.packet_start_time, added=0.0)
         gap = now - state["last"]
         if gap > 1e3 * STALL_GAP and state["added"] < 1e3 * MOST_STALL:
             push = min(gap, 1e3 * MOST_STALL - state["added"])
             port.packet_start_time += push
             state["added"] += push
-        state["start"], state["last"] = port.packet_start_time, now
+        state["last"] = now
         return bool(check())
 
+    port.setPacketTimeout, port.setPacketTimeoutMillis = fresh(set_bytes), fresh(set_ms)
     port.isPacketTimeout = is_packet_timeout
     port._stall_aware = True
     return port
