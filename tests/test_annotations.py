@@ -9,9 +9,9 @@ import inspect
 
 import meiosis_lab as ml
 
-# Classes whose modules another branch rewrote in the same session (RealArm's real_arm.py):
-# annotated after the merge. The list can only shrink: a test fails when one is complete.
-PENDING = {"RealArm"}
+# Classes whose modules another branch was rewriting in the same session, annotated after the
+# merge. Empty now that SimArm and RealArm are annotated; it can only shrink: a test fails when one is complete.
+PENDING: set[str] = set()
 
 
 def _members(owner: str, cls: type):

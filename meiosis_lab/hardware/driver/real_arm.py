@@ -33,40 +33,44 @@ so checked) before the first is sent, then sync-written at its time.
 
 from __future__ import annotations
 
-try:  # a POSIX serial port fails with TermiosError; Windows has no termios
-    from termios import error as TermiosError
-except ImportError:  # pragma: no cover - Windows
-    TermiosError = OSError  # type: ignore[misc,assignment]
+import os
 import time
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from ...arm import Arm, check_holdable, check_path, check_seconds, resample_path, tracking_of
+from ...arm import (
+    Arm,
+    MoveRecord,
+    Tracking,
+    check_holdable,
+    check_path,
+    check_seconds,
+    resample_path,
+    tracking_of,
+)
 from ...checks import as_flag, as_instance, as_integer, as_number
 from ...deprecated import renamed_attribute
-from ...errors import ArrivalError, HardwareError, InputError, JointLimitError, MeiosisError
-from .arm_setup import check_models, named, with_zero_offsets
+from ...errors import ArrivalError, HardwareError, InputError, JointLimitError
+from . import holding
+from .arm_setup import check_models, holding_goals, named, with_zero_offsets
 from .arm_setup import configure as configure_servos
-from .arrival import judge_arrival
 from .bus import Bus
 from .control_table import ControlTable as CT
-from .motion import Sample, plan_move, read_motion, shortest_duration, wait_until_still
-from .protocol import BROADCAST_ID
-from .sag import sag_aims
+from .motion import plan_move
 from .servo_mounting import SERVOS, ServoMounting, load_calibration
+from .settle import settle
 from .status import ServoStatus, read_status
+from .stopping import REST, broadcast_torque_off, close_safely, park_duration
 from .streaming import STREAM_PERIOD, quintic_rows, send_timed
 from .units import speed_to_units
 
-__all__ = ["RealArm", "REST"]
+if TYPE_CHECKING:
+    from ...calibration import Calibration
+    from ...model import ArmModel
 
-_PARK_SPEED = 0.25  # fraction of ``max_speed`` a park uses
-# The rest pose (chosen): upper arm leaning back, elbow folded onto its stop. There gravity
-# presses the elbow into its stop and needs less torque at joints 2 and 5 than their gearbox
-# friction holds (0.024 and 0.017 N m against 0.056 N m; arm.holding_torque), so with torque
-# off the arm stays put instead of falling onto the table.
-REST = np.radians([0.0, 130.0, -150.0, 0.0, -80.0, 0.0])
-_HOLD_SLACK = 10  # [ticks] a present reading may lie past a limit (soft stop) when holding it
+__all__ = ["RealArm", "REST"]  # REST: the rest pose ``close`` parks on (``stopping``)
 
 
 class RealArm(Arm):
@@ -98,9 +102,9 @@ class RealArm(Arm):
         self,
         port: str,
         baudrate: int = 1_000_000,
-        calibration=None,
+        calibration: ServoMounting | str | os.PathLike | None = None,
         *,
-        model=None,
+        model: ArmModel | None = None,
         speed: float = 0.5,
         speed_limit: float | None = None,
         torque: bool = True,
@@ -109,8 +113,8 @@ class RealArm(Arm):
         corrections: int = 6,
         timeout: float = 3.0,
         payload: float = 0.0,
-        kinematic_calibration=None,
-        **bus_options,
+        kinematic_calibration: Calibration | str | os.PathLike | None = None,
+        **bus_options: Any,
     ) -> None:
         from ...calibration import for_arm
         from ...model import ArmModel, default_model
@@ -146,8 +150,8 @@ class RealArm(Arm):
         self.max_speed = self.speed_limit / np.asarray(self.model.reductions)  # [rad/s] joints
         self.corrections, self.timeout, self.payload = int(corrections), timeout, float(payload)
         self.tick = np.array([s.resolution / s.reduction for s in self.servos[:6]])  # [rad]
-        self.goal = None  # [rad] (6,) the last commanded joint angles
-        self.last_move = None
+        self.goal: np.ndarray | None = None  # [rad] (6,) the last commanded joint angles
+        self.last_move: MoveRecord | None = None
         self.stopped = False
         self.bus = Bus(port, baudrate, **{"exclusive": True, **bus_options})
         try:
@@ -184,7 +188,7 @@ class RealArm(Arm):
         return [read_status(self.bus, i, n) for i, n in zip(self.ids, SERVOS)]
 
     # -- motion ----------------------------------------------------------------------------
-    def move_joints(self, q, duration: float | None = None, wait: bool = True) -> None:
+    def move_joints(self, q: ArrayLike, duration: float | None = None, wait: bool = True) -> None:
         """Move to joint angles ``q`` [rad], shape (6,), in ``duration`` [s] (None: as fast as
         ``speed_limit`` allows), all joints arriving together.
 
@@ -203,15 +207,15 @@ class RealArm(Arm):
         if q.shape != (6,):
             raise InputError(f"q must be six joint angles [rad], got shape {q.shape}.")
         goals = [s.ticks(x) for s, x in zip(self.servos, q)]
-        check_holdable(q, self.model, self.payload)
+        check_holdable(q, self.model, self.payload, holding.HOLD_FRACTION)
         try:
-            self._move(list(range(6)), goals, duration, wait)
+            self._move(list(range(6)), goals, duration, wait, q=q)
         except ArrivalError:
             self.goal = q.copy()  # it was sent: the next move starts from it
             raise
         self.goal = q.copy()
 
-    def move_to(self, pose_vector, duration: float | None = None, wait: bool = True) -> None:
+    def move_to(self, pose_vector: ArrayLike, duration: float | None = None, wait: bool = True) -> None:
         """Move the tool to the pose vector ``[x, y, z] mm, [roll, pitch, yaw] deg`` (report
         4.4.2.a) through the IK solution nearest the last commanded ``goal`` (the ``Arm``
         contract; the measured ``q`` before the first move)."""
@@ -243,11 +247,11 @@ class RealArm(Arm):
         """Move to the model's ``home`` keyframe."""
         self.move_joints(self.model.home)
 
-    def path_bounds(self):
+    def path_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """Joint limits [rad] (6, 2) and ``speed_limit`` at the joints [rad/s] (6,)."""
         return self.model.limits, self.speed_limit / np.asarray(self.model.reductions)
 
-    def follow(self, t, q):
+    def follow(self, t: ArrayLike, q: ArrayLike) -> Tracking:
         """Track the timed joint path ``t`` [s] (n,), ``q`` [rad] (n, 6).
 
         Every sample is checked against the limits and the speed limit (``arm.check_path``)
@@ -266,30 +270,31 @@ class RealArm(Arm):
             HardwareError: the emergency stop is (or gets) engaged.
             ArrivalError: the end of the path was missed.
         """
-        t, q = check_path(t, q, *self.path_bounds())
-        for row in q[:: max(1, len(q) // 50)].tolist() + [q[-1]]:
-            check_holdable(row, self.model, self.payload)
-        _, path = resample_path(t, q, STREAM_PERIOD)
+        times, path_q = check_path(t, q, *self.path_bounds())
+        for row in path_q[:: max(1, len(path_q) // 50)].tolist() + [path_q[-1]]:
+            check_holdable(row, self.model, self.payload, holding.HOLD_FRACTION)
+        _, path = resample_path(times, path_q, STREAM_PERIOD)
         rows = [[s.ticks(x) for s, x in zip(self.servos, row)] for row in path]
-        self.move_joints(q[0])
+        self.move_joints(path_q[0])
         began = time.monotonic()
         self._send_timed(self.ids[:6], rows, STREAM_PERIOD)
-        self.goal = q[-1].copy()
-        self._arrive(list(range(6)), rows[-1], float(t[-1] - t[0]), True)
-        return tracking_of(
-            [time.monotonic() - began],
-            q[-1],
-            self.q,
-            self.kinematic_model,
-            len(self.last_move.saturated),
-            "offset",
-        )
+        self.goal = path_q[-1].copy()
+        self._arrive(list(range(6)), rows[-1], float(times[-1] - times[0]), True)
+        assert self.last_move is not None  # set by _arrive
+        took, saturated = time.monotonic() - began, len(self.last_move.saturated)
+        return tracking_of([took], path_q[-1], self.q, self.kinematic_model, saturated, "offset")
 
-    def _move(self, index, goals, duration, wait, correct: bool = True) -> None:
+    def _move(self, index, goals, duration, wait, correct: bool = True, q=None) -> None:
+        """Move the servos ``index`` to ``goals`` [ticks]. With ``q`` (the six joints' goal
+        [rad]), the poses along the way are checked first (``holding.check_path``), and a move
+        without ``duration`` is slowed where a servo lifts a heavy load (``holding``)."""
         if self.stopped:
             raise HardwareError("the emergency stop is engaged; call resume() first.")
         present = self._read_ticks(index)
         travel = [abs(g - p) * self.servos[k].resolution for k, g, p in zip(index, goals, present)]
+        if q is not None:
+            here = np.array([self.servos[k].angle(t) for k, t in zip(index, present)])
+            duration = holding.checked_duration(here, q, travel, duration, self)
         plan = plan_move(travel, self.speed_limit, duration, [SERVOS[k] for k in index])
         ids = [self.ids[k] for k in index]
         if not wait or plan.duration < 2 * STREAM_PERIOD:
@@ -297,38 +302,15 @@ class RealArm(Arm):
             if not wait:
                 return
         else:
-            self._stream(ids, present, goals, plan.duration)
+            self._stream(ids, self._aims(ids), goals, plan.duration)
         self._arrive(index, goals, plan.duration, correct)
 
     def _arrive(self, index, goals, duration: float, correct: bool) -> None:
-        """Wait until the servos ``index`` are still (Moving = 0, speed ~0; ``motion``), aim
-        each one at rest still off its goal [ticks] past it by its error, bounded by what its
-        load explains, up to ``corrections`` rounds, then judge the arrival (the ``Arm``
-        contract). The gripper (``correct`` False) stops on what it holds: no correction, no
-        judgement."""
-        timeout = self.timeout + 0.5 * duration
-        samples, still = wait_until_still(lambda: self._read_motion(index), timeout)
-        aims, rounds = list(goals), 0
-        for _ in range(self.corrections if correct else 0):
-            if not still or not self._correct(index, goals, aims, samples):
-                break
-            rounds += 1
-            samples, still = wait_until_still(lambda: self._read_motion(index), self.timeout)
-        self.last_move, miss = judge_arrival(
-            [self.servos[k] for k in index],
-            [SERVOS[k] for k in index],
-            goals,
-            samples,
-            still,
-            rounds,
-            duration,
-        )
+        """Wait for rest, correct the sag, judge the arrival (``settle``); the gripper
+        (``correct`` False) stops on what it holds: no correction, no judgement."""
+        self.last_move, miss = settle(self, index, goals, duration, correct)
         if correct and miss is not None:
             raise miss
-
-    def _read_motion(self, index) -> list[Sample]:
-        """Position, speed, load and Moving of the servos ``index`` (``motion.read_motion``)."""
-        return [self._named(SERVOS[k], lambda: read_motion(self.bus, self.ids[k])) for k in index]  # noqa: B023 (the function is called at once, in this turn of the loop)
 
     def _stream(self, ids, start, goals, duration: float) -> None:
         """Send the quintic path from ``start`` to ``goals`` [ticks] as a goal about every
@@ -352,39 +334,10 @@ class RealArm(Arm):
         self.bus.sync_write(CT.GOAL_POSITION, dict(zip(self.ids[:6], here)))
         self.goal = np.array([s.angle(t) for s, t in zip(self.servos[:6], here)])
 
-    def _correct(self, index, goals, aims, samples) -> bool:
-        """One round of sag correction (``sag.sag_aims``), sent at the speed limit (a move's own
-        speed may be a crawl for a short one); updates ``aims``. Returns whether any changed."""
-        changed = sag_aims([self.servos[k] for k in index], goals, aims, samples)
-        units = speed_to_units(self.speed_limit)
-        for n, aim in changed.items():
-            aims[n] = aim
-        if changed:
-            self.bus.sync_write(
-                (CT.GOAL_POSITION, CT.MOVING_SPEED),
-                {self.ids[index[n]]: (aim, units) for n, aim in changed.items()},
-            )
-        return bool(changed)
-
     # -- torque ----------------------------------------------------------------------------
     def torque_on(self) -> None:
         """Hold the present pose: goals to the present positions, then torque on."""
-        for k, servo_id in enumerate(self.ids):
-            if self._read(servo_id, CT.TORQUE_LIMIT, tolerate=0x7F) == 0:
-                raise HardwareError(
-                    f"{SERVOS[k]} (servo {servo_id}) has torque limit 0 after a "
-                    f"shutdown (overload or overheating): remove the cause, "
-                    f"then call restore_torque()."
-                )
-        hold = {}
-        for k, t in enumerate(self._read_ticks(range(7))):
-            lo, hi = self.servos[k].tick_limits()
-            if not lo - _HOLD_SLACK <= t <= hi + _HOLD_SLACK:
-                raise JointLimitError(
-                    f"{SERVOS[k]} reads tick {t}, outside its range {lo}..{hi}"
-                    f"; move it inside by hand, or recalibrate."
-                )
-            hold[self.ids[k]] = min(max(t, lo), hi)
+        hold = holding_goals(self.bus, self.ids, SERVOS, self.servos)
         self.bus.sync_write(CT.GOAL_POSITION, hold)
         self.bus.sync_write(CT.TORQUE_ENABLE, dict.fromkeys(self.ids, 1))
         self.goal = np.array([s.angle(hold[i]) for s, i in zip(self.servos[:6], self.ids)])
@@ -398,11 +351,7 @@ class RealArm(Arm):
         """Torque off on every servo on the bus with one broadcast packet (sent twice), and
         refuse motion until ``resume``. Never raises while the port is open."""
         self.stopped = True
-        for _ in range(2):
-            try:
-                self.bus.write(BROADCAST_ID, CT.TORQUE_ENABLE, 0)
-            except HardwareError:
-                pass
+        broadcast_torque_off(self.bus, times=2)
 
     def resume(self) -> None:
         """Leave the emergency stop: hold the present pose with torque on."""
@@ -414,47 +363,31 @@ class RealArm(Arm):
             limit = self._read(servo_id, CT.MAX_TORQUE, tolerate=0x7F)
             self._named(name, lambda: self.bus.write(servo_id, CT.TORQUE_LIMIT, limit))  # noqa: B023 (the function is called at once, in this turn of the loop)
 
-    def park(self, q=None) -> None:
+    def park(self, q: ArrayLike | None = None) -> None:
         """Move slowly (a quarter of ``speed``) to the rest pose ``q`` [rad] (default
         ``REST``) so that torque can go off safely."""
         from ...kinematics import check_q
 
-        q = REST if q is None else check_q(q)
-        if q.shape != (6,):
-            raise InputError(f"q must be six joint angles [rad], got shape {q.shape}.")
-        present = self.q
-        slow = self.max_speed * _PARK_SPEED  # [rad/s]
-        duration = max(1.0, shortest_duration(q - present, slow))
-        self.move_joints(q, duration)
+        goal = REST if q is None else check_q(q)
+        self.move_joints(goal, park_duration(goal, self.q, self.max_speed))
 
     def close(self) -> None:
         """Park the arm slowly on its rest pose (``park``), then torque off and close the port.
         Safe to call twice, after an emergency stop (no parking then), and after any failure
-        (an unplugged adapter): it never raises."""
-        if not self.bus.is_open:
-            return
-        try:
-            if not self.stopped and self._torque_is_on():
-                try:
-                    self.park()
-                except MeiosisError:
-                    pass  # parking failed (a fault, a refusal): torque off all the same
-            self.bus.write(BROADCAST_ID, CT.TORQUE_ENABLE, 0)
-        except (MeiosisError, OSError, TermiosError):
-            pass
-        finally:
-            try:
-                self.bus.close()
-            except (MeiosisError, OSError, TermiosError):
-                pass
-
-    def _torque_is_on(self) -> bool:
-        return all(self._read(i, CT.TORQUE_ENABLE) for i in self.ids[:6])
+        (an unplugged adapter): it never raises (``stopping.close_safely``)."""
+        close_safely(self)
 
     # -- internals -------------------------------------------------------------------------
     def _read(self, servo_id, reg, tolerate=0):
         name = SERVOS[self.ids.index(servo_id)]
         return self._named(name, lambda: self.bus.read(servo_id, reg, tolerate=tolerate))
+
+    def _aims(self, ids) -> list[int]:
+        """Where the servos ``ids`` are aimed [ticks] (their goal registers), where a streamed
+        path starts: a sag-corrected servo is aimed past where it rests, and a path from its
+        present position would drop it by its sag at once, to lift it again from a standstill
+        (near its stall torque, that pins it at its limit until it shuts down)."""
+        return [self._read(i, CT.GOAL_POSITION) for i in ids]
 
     def _read_ticks(self, index) -> list[int]:
         return [self._read(self.ids[k], CT.PRESENT_POSITION) for k in index]
