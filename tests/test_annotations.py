@@ -10,7 +10,8 @@ import inspect
 import meiosis_lab as ml
 
 # Classes whose modules another branch was rewriting in the same session, annotated after the
-# merge. Empty now that SimArm and RealArm are annotated; it can only shrink: a test fails when one is complete.
+# merge. Empty now that SimArm and RealArm are annotated; it can only shrink: a test fails
+# when one is complete.
 PENDING: set[str] = set()
 
 
