@@ -6,6 +6,9 @@ address); this one binds the ZeroMQ command port and the web port to 127.0.0.1 o
 ports the operating system picks, and exits within ``--poll`` seconds once its parent process
 (the Jupyter kernel or the Python that started it) is gone, even after a SIGKILL.
 
+A ``batch`` request (``viz/batch.py``) carries several meshcat commands as one msgpack list of
+``[type, path, data]``; they are applied in order, as if sent one by one, with one answer.
+
 It prints ``zmq_url=...``, ``web_url=...`` and ``page_url=...`` on stdout, one a line.
 """
 
@@ -17,6 +20,7 @@ import tornado.httpserver
 import tornado.ioloop
 import tornado.netutil
 import tornado.web
+import umsgpack
 import zmq
 from meshcat.servers import zmqserver
 
@@ -71,9 +75,30 @@ class LoopbackBridge(zmqserver.ZMQWebSocketBridge):
             ]
         )
 
+    def handle_zmq(self, frames):
+        if frames[0] != b"batch":
+            return super().handle_zmq(frames)
+        socket, self.zmq_socket = self.zmq_socket, _Mute()
+        try:
+            for kind, path, data in umsgpack.unpackb(frames[2])["commands"]:
+                super().handle_zmq([kind.encode("utf-8"), path.encode("utf-8"), data])
+        except Exception as exc:  # a malformed batch: the client gets an error, not a hang
+            socket.send(f"error: {type(exc).__name__}: {exc}".encode())
+        else:
+            socket.send(b"ok")
+        finally:
+            self.zmq_socket = socket
+
     def setup_zmq(self, url):
         socket, stream, _ = super().setup_zmq(url)
         return socket, stream, socket.getsockopt_string(zmq.LAST_ENDPOINT)
+
+
+class _Mute:
+    """Stands in for the ZeroMQ socket while a batch's commands are applied: one answer only."""
+
+    def send(self, data):
+        pass
 
 
 def parent_alive(pid):
