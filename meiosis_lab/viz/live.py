@@ -13,21 +13,24 @@ from __future__ import annotations
 import itertools
 import time
 import weakref
+from typing import Any
 
 import numpy as np
 
 from ..checks import as_flag
 from ..kinematics import fk
 from ..pose import pose_to_vector
+from .batch import batched
+from .pendant_state import PendantState
 from .readout import readout_html
 from .waypoints import Waypoints
 
-__all__ = ["GHOST_AT", "LiveArm", "take_over"]
+__all__ = ["GHOST_AT", "LiveArm", "take_over", "warm_up"]
 
 GHOST_AT = np.radians(0.5)  # [rad] measured this far from the goal: the goal shows as a ghost
 READOUT_PERIOD = 0.1  # [s] the live read-out is refreshed at most this often
 _MOVED = 1e-6  # [rad] a measured change smaller than this is not drawn again
-_DRIVERS = weakref.WeakKeyDictionary()  # arm -> the pendant driving it
+_DRIVERS: weakref.WeakKeyDictionary[Any, Any] = weakref.WeakKeyDictionary()  # arm -> the pendant driving it
 
 
 def take_over(arm, pendant) -> None:
@@ -41,7 +44,19 @@ def take_over(arm, pendant) -> None:
         previous.close()
 
 
-class LiveArm:
+def warm_up(arm) -> None:
+    """Build what ``arm``'s first streamed goal would otherwise build, before the worker starts:
+    ``RealArm`` checks every goal with ``check_holdable``, whose generated dynamics take 0.35 s
+    to make on first use (load 14, 2 cores) and several seconds on a busier machine; made in the
+    first tick of a drag, they held the whole drag back that long."""
+    from ..dynamics import dynamics_for
+
+    model = getattr(arm, "arm_model", None)
+    if model is not None:
+        dynamics_for(model)
+
+
+class LiveArm(PendantState):
     """The live-arm half of the pendant (see the module docstring)."""
 
     def stop(self) -> None:
@@ -58,7 +73,7 @@ class LiveArm:
             with self._quiet():
                 self.torque.value = True
             return
-        self.streamer.call(self._torque_job, bool(on))
+        self._worker.call(self._torque_job, bool(on))
 
     def record_by_hand(self, on: bool = True) -> None:
         """Teach by hand: torque off and record the measured pose every ``1 / rate`` s into a
@@ -90,13 +105,14 @@ class LiveArm:
         if self.streamer is None:
             return  # the worker's first ticks, before the pendant holds it
         goal, limits = self.goal, self.model.limits.T
-        if np.max(np.abs(measured - self._drawn)) > _MOVED:
-            self._drawn = measured
-            self.viewer.set_q(np.clip(measured, *limits))
-        far = bool(np.max(np.abs(goal - measured)) > GHOST_AT)
-        if far or far != self._ghost_shown:
-            self.viewer.set_ghost(goal if far else None)
-            self._ghost_shown = far
+        with batched(self.viewer):  # one request to the meshcat server per look
+            if np.max(np.abs(measured - self._drawn)) > _MOVED:
+                self._drawn = measured
+                self.viewer.set_q(np.clip(measured, *limits))
+            far = bool(np.max(np.abs(goal - measured)) > GHOST_AT)
+            if far or far != self._ghost_shown:
+                self.viewer.set_ghost(goal if far else None)
+                self._ghost_shown = far
         with self._lock:
             self.measured = measured
             if self._recording is not None:
@@ -121,15 +137,18 @@ class LiveArm:
     def _record(self, measured) -> None:
         """Record ``measured`` [rad] (6,) if ``1 / rate`` s have passed since the last pose; a
         pose a hand pushed past a joint limit is recorded at the limit, and counted."""
-        start, last = self._recording[:2]
+        recording = self._recording
+        if recording is None:
+            return
+        start, last = recording[:2]
         now = time.monotonic()
         if now - last >= 1.0 / self.rate - 1e-3:
             inside = np.clip(measured, *self.model.limits.T)
             past = float(np.abs(inside - measured).max())
             if past > 0:
-                self._recording[2] += 1
-                self._recording[3] = max(self._recording[3], past)
-            self._recording[1] = now
+                recording[2] += 1
+                recording[3] = max(recording[3], past)
+            recording[1] = now
             self.waypoints.add(inside, self.width, t=round(now - start, 3))
 
     def _torque_job(self, on: bool) -> None:
@@ -137,7 +156,7 @@ class LiveArm:
             self.arm.torque_on()
         else:
             self.arm.torque_off()
-        self.streamer.torque = on
+        self._worker.torque = on
         with self._quiet():
             self.torque.value = on
             self.torque.description = "torque on" if on else "torque off"

@@ -34,12 +34,14 @@ from ..model import default_model
 from ..orientation import pointing
 from ..pose import pose_to_vector, vector_to_pose
 from . import jog, panel
+from .batch import batched
 from .echo import Shown
-from .live import LiveArm, take_over
+from .live import LiveArm, take_over, warm_up
 from .readout import readout_html
 from .recording import WaypointList
 from .streamer import Streamer
 from .waypoints import Waypoints
+from .widget_events import WidgetEvents
 
 __all__ = ["Teach", "teach"]
 
@@ -61,7 +63,7 @@ _SHOWN = (
 )  # widgets as attributes
 
 
-class Teach(LiveArm, WaypointList):
+class Teach(LiveArm, WaypointList, WidgetEvents):
     """The teach pendant: widgets bound to a ``Viewer`` and, optionally, a live ``Arm``.
 
     Attributes:
@@ -119,6 +121,7 @@ class Teach(LiveArm, WaypointList):
             self._render()
         if arm is not None:  # from here on only the worker draws this pendant's view
             take_over(arm, self)
+            warm_up(arm)
             self.streamer = Streamer(arm, self._on_arm)
         outside = [
             f"q{k + 1} reads {np.degrees(v):.1f}°, outside [{np.degrees(a):.1f}, {np.degrees(b):.1f}]°"
@@ -197,7 +200,7 @@ class Teach(LiveArm, WaypointList):
                     self._draw(self.viewer.q, width_mm * 1e-3)
                 else:
                     self.viewer._finger(width_mm * 1e-3)  # the range check, nothing drawn
-                    self.streamer.grip(width_mm)
+                    self._worker.grip(width_mm)
             except MeiosisError as exc:
                 self._say(str(exc), error=True)
                 return False
@@ -232,7 +235,7 @@ class Teach(LiveArm, WaypointList):
                 if self.arm is None:
                     self._draw(q)
                 else:
-                    self.streamer.goal(q)
+                    self._worker.goal(q)
             except (MeiosisError, ValueError) as exc:
                 self._say(f"{type(exc).__name__}: {exc}", error=True)
                 self._render()
@@ -246,7 +249,8 @@ class Teach(LiveArm, WaypointList):
     def _draw(self, q, width=None) -> None:
         self._drawing = True
         try:
-            self.viewer.set_q(q, width)
+            with batched(self.viewer):
+                self.viewer.set_q(q, width)
         finally:
             self._drawing = False
 
@@ -278,112 +282,6 @@ class Teach(LiveArm, WaypointList):
             yield
         finally:
             self._busy = busy
-
-    # -- from the widgets ---------------------------------------------------------------------
-    def _wire(self) -> None:
-        self.waypoints_list = self.ui.waypoints
-        for slider in self.joints:
-            slider.observe(self._on_joint, names="value")
-        self.gripper.observe(self._on_gripper, names="value")
-        for box in self.pose:
-            box.observe(self._on_pose, names="value")
-        self.preset.observe(self._on_preset, names="value")
-        self.jog_mode.observe(lambda _: self._label_jog(), names="value")
-        self._label_jog()
-        for row, (minus, plus) in enumerate(zip(self.jog_minus, self.jog_plus)):
-            minus.on_click(lambda _, r=row: self._jog_row(r, -1))
-            plus.on_click(lambda _, r=row: self._jog_row(r, +1))
-        self.keys.observe(self._on_keys, names="value")
-        self.ui.home.on_click(lambda _: self.home())
-        self.ui.stop.on_click(lambda _: self.stop())
-        self.torque.observe(lambda c: None if self._busy else self.set_torque(c["new"]), "value")
-        self.ui.add.on_click(lambda _: self.add_waypoint())
-        self.ui.delete.on_click(lambda _: self._on_selected(self.delete_waypoint))
-        self.ui.up.on_click(lambda _: self._on_selected(lambda i: self.move_waypoint(i, max(0, i - 1))))
-        self.ui.down.on_click(
-            lambda _: self._on_selected(lambda i: self.move_waypoint(i, min(len(self.waypoints) - 1, i + 1)))
-        )
-        self.ui.save.on_click(lambda _: self._guard(lambda: self.save(self.ui.file.value)))
-        self.ui.load.on_click(lambda _: self._guard(lambda: self.load(self.ui.file.value)))
-        self.ui.replay.on_click(lambda _: self.replay())
-        self.ui.record.observe(lambda c: None if self._busy else self.record_by_hand(c["new"]), "value")
-
-    def _changed(self, widgets, shown) -> list:
-        """Indices of ``widgets`` whose value is a person's change; echoes change nothing, and
-        a stale echo (a value shown before) gets the present value shown again."""
-        moved, stale = [], []
-        for k, (widget, record) in enumerate(zip(widgets, shown)):
-            if not record.is_current(widget.value):
-                (stale if record.is_echo(widget.value) else moved).append(k)
-        with self._quiet():
-            for k in stale:
-                widgets[k].value = shown[k].current
-        for k in moved:
-            shown[k].sent(widgets[k].value)
-        return moved
-
-    def _on_joint(self, change) -> None:
-        self._on_row(self.joints, self._shown_joints, self.goal, np.radians, self._command)
-
-    def _on_pose(self, change) -> None:
-        self._on_row(self.pose, self._shown_pose, self.vector, np.asarray, self.move_to)
-
-    def _on_row(self, widgets, shown, state, unit, move) -> None:
-        """A person changed one of a row of six widgets (the joint sliders [deg] or the pose
-        boxes [mm, deg]): the changed entries of ``state``, converted by ``unit`` to the state's
-        units, go to ``move``; echoes change nothing."""
-        if self._busy:
-            return
-        moved = self._changed(widgets, shown)
-        if moved:
-            target = np.array(state, dtype=float)
-            target[moved] = unit([widgets[k].value for k in moved])
-            move(target)
-
-    def _on_gripper(self, change) -> None:
-        if not self._busy and self._changed([self.gripper], [self._shown_width]):
-            self.grip(self.gripper.value)
-
-    def _on_preset(self, change) -> None:
-        if self._busy or change["new"] == panel.PRESETS[0]:
-            return
-        self.point(change["new"])
-        with self._quiet():
-            self.preset.value = panel.PRESETS[0]
-
-    def _label_jog(self) -> None:
-        mode = self.jog_mode.value
-        names = [f"q{k + 1}" for k in range(6)] if mode == "joints" else list(jog.AXES)
-        unit = "°" if mode == "joints" else ""
-        for label, name, (up, down) in zip(self.jog_labels, names, panel.KEYS):
-            label.value = f"{name}{unit}  [{up} / {down}]"
-
-    def _jog_row(self, row: int, sign: int) -> None:
-        mode = self.jog_mode.value
-        self.jog(row if mode == "joints" else jog.AXES[row], sign * self.jog_step.value, mode)
-
-    def _on_keys(self, change) -> None:
-        if self._busy or not change["new"]:
-            return
-        for key in change["new"]:
-            for row, (up, down) in enumerate(panel.KEYS):
-                if key.lower() in (up, down):
-                    self._jog_row(row, +1 if key.lower() == up else -1)
-        with self._quiet():
-            self.keys.value = ""
-
-    def _on_selected(self, action) -> None:
-        index = self.waypoints_list.index
-        if index is None:
-            self._say("select a waypoint in the list first.", error=True)
-        else:
-            action(index)
-
-    def _guard(self, action) -> None:
-        try:
-            action()
-        except MeiosisError as exc:
-            self._say(str(exc), error=True)
 
     # -- from the viewer and the arm (the worker thread) ---------------------------------------
     def _on_viewer(self, viewer) -> None:
