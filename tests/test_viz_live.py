@@ -101,6 +101,28 @@ def test_a_slider_drag_moves_the_arm_and_it_follows_within_the_servos_speed(live
     assert pendant.message == ""
 
 
+@pytest.mark.parametrize("every", [0.02, 0.002])  # [s] a drag at the bus's rate, and faster
+def test_the_last_value_of_a_drag_is_always_sent_and_reached(live, emu, rng, every):
+    """Latest goal wins, so values the worker had no tick for are dropped, but never the last:
+    random drags (back and forth, values met before among them) end with the arm at it. (The
+    sag correction after arriving may report another joint held short by friction: that is the
+    emulated servos' friction band, not the drag.)"""
+    pendant, _arm = live
+    home = np.degrees(pendant.model.home[1])  # q2 near home: every pose holdable
+    lo, hi = home - 20.0, home + 20.0
+    for _ in range(3):
+        walk = np.round(np.clip(np.cumsum(rng.uniform(-3.0, 3.0, 20)) + rng.uniform(lo, hi), lo, hi), 1)
+        for value in walk:
+            pendant.joints[1].value = float(value)
+            time.sleep(every)
+        goal = np.radians(walk[-1])
+        _, q = watch(emu, lambda q: not pendant.streamer.moving and abs(q[1] - goal) < TICKS)  # noqa: B023 (called at once, in this turn of the loop)
+        assert abs(q[-1, 1] - goal) < TICKS, (walk, pendant.message)
+        assert pendant.goal[1] == pytest.approx(goal, abs=1e-9)
+        assert pendant.streamer.commanded[1] == pytest.approx(goal, abs=1e-9)  # it was sent
+        assert pendant.joints[1].value == pytest.approx(walk[-1])
+
+
 def test_three_waypoints_saved_reloaded_and_replayed_pass_through(live, emu, tmp_path):
     pendant, _arm = live
     for q1 in (10.0, 30.0, -10.0):
