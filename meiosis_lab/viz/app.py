@@ -20,6 +20,17 @@ arm that moves sends widget updates, which count as activity, so a replay is not
 The arm is chosen by the environment variable ``MEIOSIS_TEACH_ARM`` that this command sets for
 the kernel: a serial port (the real arm), ``emulated`` (the emulated servo bus, started in the
 kernel and stopped with it), or empty (the simulated arm).
+
+**A page reloaded on a real port** starts its new kernel while the old one still holds the
+port (``RealArm`` locks it exclusively), until the old kernel has shut down on the page's
+shutdown beacon. The new kernel **waits** for it: it tries again every ``RETRY`` seconds for up
+to ``HANDOVER`` seconds, saying "the arm is still held by the previous page; retrying" once, and
+then gives up with an error that names the port. The old kernel's lock goes with its process
+(the system drops a ``flock`` when the process ends, even killed), so a reload gets the arm as
+soon as the old kernel is gone. The app does not end the old kernel instead: the kernel holding
+the port may be a second tab still in use (mid-replay), or another program altogether (`hw
+scan`, a notebook), which a new page must not take the arm from; waiting is right in every case,
+and bounded.
 """
 
 from __future__ import annotations
@@ -30,16 +41,30 @@ import signal
 import subprocess
 import sys
 import tempfile
+import time
 
 from ..checks import as_number
-from ..errors import MeiosisError
+from ..errors import HardwareError, MeiosisError
 
-__all__ = ["ARM_VARIABLE", "HOST", "add_arguments", "app_notebook", "connect", "run"]
+__all__ = [
+    "ARM_VARIABLE",
+    "HANDOVER",
+    "HELD",
+    "HOST",
+    "add_arguments",
+    "app_notebook",
+    "connect",
+    "open_held",
+    "run",
+]
 
 ARM_VARIABLE = "MEIOSIS_TEACH_ARM"
 HOST = "127.0.0.1"
 DEFAULT_PORT = 8866  # [tcp] Voilà's own default
 CULL_AFTER = 60  # [s] a kernel with no page and no activity this long is shut down
+HANDOVER = 30.0  # [s] how long a new page waits for the previous page's kernel to free the port
+RETRY = 0.5  # [s] between two tries to open a port another kernel holds
+HELD = "the arm is still held by the previous page; retrying"
 
 _CELLS = [
     "import os\nos.environ.setdefault('MUJOCO_GL', 'egl')\n"
@@ -49,9 +74,10 @@ _CELLS = [
 ]
 
 
-def connect(arm_spec: str | None = None):
+def connect(arm_spec: str | None = None, handover: float = HANDOVER):
     """The pendant on the arm named by ``arm_spec`` (default: ``$MEIOSIS_TEACH_ARM``): a port,
-    ``"emulated"``, or ``""`` for the simulated arm. Returns the ``Teach`` pendant."""
+    ``"emulated"``, or ``""`` for the simulated arm; a port another kernel holds is waited for
+    up to ``handover`` [s] (``open_held``). Returns the ``Teach`` pendant."""
     from ..sim import SimArm
     from .teach import teach
 
@@ -65,7 +91,48 @@ def connect(arm_spec: str | None = None):
         pendant = teach(RealArm(bus.port))
         pendant.emulated_bus = bus
         return pendant
-    return teach(RealArm(spec))
+    return teach(open_held(spec, handover))
+
+
+def open_held(port: str, handover: float = HANDOVER, **options):
+    """``RealArm(port, **options)``, waiting up to ``handover`` [s] while another process holds the port
+    (the module docstring: a reloaded page's old kernel); says ``HELD`` once while it waits.
+
+    Raises:
+        HardwareError: the port still held after ``handover`` seconds.
+        PortError: any other reason the port would not open (at once, no retry).
+    """
+    from ..hardware import PortError, RealArm
+
+    handover = as_number("handover", handover, "a time [s]", 0.0, 600.0)
+    deadline, told = time.monotonic() + handover, False
+    while True:
+        try:
+            return RealArm(port, **options)
+        except PortError as exc:
+            if not _held(exc):
+                raise
+            if time.monotonic() >= deadline:
+                raise HardwareError(
+                    f"the arm on {port} is still held by another page or program after "
+                    f"{handover:.0f} s: close the other page (or the notebook or `meiosis-lab hw` "
+                    f"command that has it open), then reload this one."
+                ) from exc
+            if not told:
+                print(HELD, flush=True)
+                told = True
+            time.sleep(RETRY)
+
+
+def _held(exc: BaseException) -> bool:
+    """Whether a port failed to open because another process holds its lock (``flock`` with
+    ``LOCK_NB`` raises ``BlockingIOError``, somewhere in the exception's causes)."""
+    cause: BaseException | None = exc
+    while cause is not None:
+        if isinstance(cause, BlockingIOError):
+            return True
+        cause = cause.__cause__ or cause.__context__
+    return False
 
 
 def app_notebook(folder) -> pathlib.Path:
