@@ -113,3 +113,25 @@ def test_a_viewer_on_another_server_is_not_batched(viewer):
     send = viewer.vis.window.send
     with batched(outside):
         assert viewer.vis.window.send is send
+
+
+def test_blocks_in_two_threads_lose_nothing_and_leave_the_window_as_it_was(viewer, browser, rng):
+    """The pendant's view thread and the kernel may both draw: every update arrives, and the
+    window's own ``send`` is back in place afterwards."""
+    send = viewer.vis.window.send
+    poses = random_q(viewer.model, rng, 40)
+    viewer.set_q(poses[0])
+    per_update = len(received(viewer, browser))
+
+    def draw(part):
+        for q in part:
+            with batched(viewer):
+                viewer.set_q(q)
+
+    threads = [threading.Thread(target=draw, args=(poses[k::2],)) for k in range(2)]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join(timeout=120)
+    assert viewer.vis.window.send is send
+    assert len(received(viewer, browser)) == len(poses) * per_update

@@ -53,19 +53,28 @@ class _Request:
         return {"type": BATCH, "path": "", "commands": self.commands}
 
 
+_SWAP = threading.Lock()  # one block at a time swaps a window's ``send`` in or out
+
+
 @contextlib.contextmanager
 def batched(viewer: Any) -> Iterator[None]:
     """Send the meshcat commands of the block as one request (see the module docstring);
-    nested blocks join the outer one."""
+    nested blocks join the outer one, and a block another thread opens meanwhile sends as
+    usual."""
     window = viewer.vis.window
-    if getattr(viewer, "_server", None) is None or isinstance(window.send, _Batch):
+    with _SWAP:
+        if getattr(viewer, "_server", None) is None or isinstance(window.send, _Batch):
+            batch = None
+        else:
+            batch = _Batch(window.send)
+            window.send = batch
+    if batch is None:
         yield
         return
-    batch = _Batch(window.send)
-    window.send = batch
     try:
         yield
     finally:
-        window.send = batch.send
+        with _SWAP:
+            window.send = batch.send
     if batch.commands:
         batch.send(_Request(batch.commands))
