@@ -15,6 +15,7 @@ It prints ``zmq_url=...``, ``web_url=...`` and ``page_url=...`` on stdout, one a
 import argparse
 import os
 import sys
+from typing import Any
 
 import tornado.httpserver
 import tornado.ioloop
@@ -62,6 +63,8 @@ class LoopbackApp(tornado.web.Application):
 
 
 class LoopbackBridge(zmqserver.ZMQWebSocketBridge):
+    zmq_socket: Any  # set by meshcat's bridge (setup_zmq); a batch swaps in _Mute for a moment
+
     def make_app(self):
         return LoopbackApp(
             [
