@@ -45,6 +45,8 @@ __all__ = [
     "verdict_pass",
     "as_array",
     "judge_number",
+    "judge_array",
+    "judge_points",
     "fmt",
 ]
 
@@ -117,6 +119,51 @@ def judge_number(
     if not abs(value - expected) <= max(atol, rel * abs(expected)):
         raise Failure(f"{wrong}: got {value:.{digits}g}{unit}, expected {expected:.{digits}g}{unit}")
     return value
+
+
+def judge_array(
+    output,
+    expected,
+    what: str,
+    wrong: str | Callable[[int], str],
+    *,
+    atol: float,
+    rel: float = 0.0,
+    unit: str,
+    scale: float = 1.0,
+    rows: bool = False,
+) -> np.ndarray:
+    """``output`` as a float array of ``expected``'s shape, or ``Failure`` at its first entry (or
+    row) off by more than ``atol + rel |expected|``.
+
+    Args:
+        what: names the output in a shape failure, e.g. ``"gravity_torque at q = [...] deg"``.
+        wrong: the failure's words before ``: got ..., expected ... (unit)``; a function of the
+            index of the first wrong entry (or row) when the words name it.
+        atol, rel: the absolute tolerance (in the output's unit) and the relative one.
+        unit: written in brackets after the numbers, e.g. ``"N m"``.
+        scale: the numbers are shown times this (``1000``: metres shown in mm).
+        rows: judge each row by the length of its error (``rel`` unused) and show the first wrong
+            row alone; a vector is then judged as one point.
+    """
+    expected = np.asarray(expected, dtype=float)
+    got = as_array(output, expected.shape, what)
+    if rows:
+        bad = np.flatnonzero(np.linalg.norm(got - expected, axis=-1) > atol)
+    else:
+        bad = np.flatnonzero(np.abs(got - expected) > atol + rel * np.abs(expected))
+    if len(bad):
+        k = int(bad[0])
+        shown = (got[k], expected[k]) if rows and got.ndim == 2 else (got, expected)
+        words = wrong(k) if callable(wrong) else wrong
+        raise Failure(f"{words}: got {fmt(shown[0], scale)}, expected {fmt(shown[1], scale)} ({unit})")
+    return got
+
+
+def judge_points(output, expected, what: str, wrong: str | Callable[[int], str], tol: float) -> np.ndarray:
+    """``judge_array`` for a point (3,) or points (k, 3) [m]: each judged by its distance [m] from
+    the expected one, within ``tol``, and shown in mm."""
+    return judge_array(output, expected, what, wrong, atol=tol, unit="mm", scale=1000, rows=True)
 
 
 def fmt(value, scale: float = 1.0) -> str:

@@ -11,7 +11,7 @@ import numpy as np
 from .. import kinematics as reference
 from ..model import default_model
 from ..rotations import eigen_angle
-from .core import Failure, as_array, check, fmt
+from .core import Failure, as_array, check, fmt, judge_points
 from .rotations import judge_rotation
 
 __all__ = [
@@ -46,12 +46,6 @@ def where_q(q) -> str:
     return f"q = {fmt(q, 180 / np.pi)} deg"
 
 
-def _judge_point(name, q, got, expected):
-    p = as_array(got, (3,), f"{name} at {where_q(q)}")
-    if np.linalg.norm(p - expected) > POSITION_TOL:
-        raise Failure(f"wrong point at {where_q(q)}: got {fmt(p, 1000)}, expected {fmt(expected, 1000)} (mm)")
-
-
 @check(2, configurations)
 def check_tool_orientation(args, output):
     (q,) = args
@@ -61,7 +55,10 @@ def check_tool_orientation(args, output):
 @check(2, configurations)
 def check_wrist_centre(args, output):
     (q,) = args
-    _judge_point("wrist_centre", q, output, reference.fk_frames(q)[0][4])
+    expected = reference.fk_frames(q)[0][4]
+    judge_points(
+        output, expected, f"wrist_centre at {where_q(q)}", f"wrong point at {where_q(q)}", POSITION_TOL
+    )
 
 
 @check(3, configurations)
@@ -70,7 +67,9 @@ def check_fk(args, output):
     if not isinstance(output, (tuple, list)) or len(output) != 2:
         raise Failure("fk should return two things, (p, R)")
     p, R = reference.fk(q)
-    _judge_point("fk: tool point", q, output[0], p)
+    judge_points(
+        output[0], p, f"fk: tool point at {where_q(q)}", f"wrong point at {where_q(q)}", POSITION_TOL
+    )
     judge_rotation("fk: R", where_q(q), output[1], R)
 
 
@@ -89,12 +88,10 @@ def _pose_text(p, R) -> str:
 def check_wrist_centre_of(args, output):
     p, R = args
     expected = p - default_model().lengths["l5"] * R[:, 1]
-    got = as_array(output, (3,), f"wrist_centre_of at {_pose_text(p, R)}")
-    if np.linalg.norm(got - expected) > POSITION_TOL:
-        raise Failure(
-            f"wrong wrist centre for {_pose_text(p, R)}: got {fmt(got, 1000)}, "
-            f"expected {fmt(expected, 1000)} (mm)"
-        )
+    where = _pose_text(p, R)
+    judge_points(
+        output, expected, f"wrist_centre_of at {where}", f"wrong wrist centre for {where}", POSITION_TOL
+    )
 
 
 def _judge_solution(name, q, p, R):

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import kinematics as reference
-from .core import Failure, as_array, check, fmt
+from .core import Failure, as_array, check, fmt, judge_array
 from .kinematics import configurations, random_q, where_q
 
 __all__ = ["check_jacobian", "check_joint_rates", "check_manipulability"]
@@ -46,13 +46,17 @@ def _away_from_singularities(rng, n=6):
 @check(2, _away_from_singularities)
 def check_joint_rates(args, output):
     q, twist = args
-    qd = as_array(output, (6,), f"joint_rates at {where_q(q)}")
     expected = np.linalg.solve(reference.jacobian(q), twist)
-    if not np.allclose(qd, expected, atol=TOL, rtol=1e-6):
-        raise Failure(
-            f"wrong joint rates at {where_q(q)} for [v; w] = {fmt(twist)}: got "
-            f"{fmt(qd)}, expected {fmt(expected)} (rad/s)"
-        )
+    where = f"at {where_q(q)} for [v; w] = {fmt(twist)}"
+    judge_array(
+        output,
+        expected,
+        f"joint_rates at {where_q(q)}",
+        f"wrong joint rates {where}",
+        atol=TOL,
+        rel=1e-6,
+        unit="rad/s",
+    )
 
 
 @check(2, configurations)

@@ -15,7 +15,7 @@ import numpy as np
 
 from ..marker import writing as reference
 from ..model import default_model
-from .core import Failure, as_array, check, fmt, judge_number
+from .core import Failure, as_array, check, fmt, judge_number, judge_points
 from .rotations import judge_rotation
 
 __all__ = [
@@ -26,8 +26,7 @@ __all__ = [
     "check_stroke_time",
 ]
 
-POSITION_TOL = 1e-9  # [m]
-ANGLE_TOL = 1e-9  # [rad]
+TOL = 1e-9  # [m] and [rad]: the references are exact, this is room for rounding
 LETTERS = "aegmorsBCGJOPRS235&"
 
 
@@ -67,13 +66,9 @@ def check_place_on_sheet(args, output):
     points, height, origin, _z = args
     expected = place_reference(*args)
     where = f"a letter of {len(points)} points, height {height * 1000:.1f} mm, origin {fmt(origin, 1000)} mm"
-    got = as_array(output, expected.shape, f"place_on_sheet for {where}")
-    wrong = np.flatnonzero(np.linalg.norm(got - expected, axis=1) > POSITION_TOL)
-    if len(wrong):
-        k = wrong[0]
-        raise Failure(
-            f"wrong point {k} for {where}: got {fmt(got[k], 1000)}, expected {fmt(expected[k], 1000)} (mm)"
-        )
+    judge_points(
+        output, expected, f"place_on_sheet for {where}", lambda k: f"wrong point {k} for {where}", TOL
+    )
 
 
 def _points(rng, n=6):
@@ -85,7 +80,7 @@ def check_azimuth(args, output):
     (p,) = args
     expected = float(np.arctan2(-p[0], p[1]))
     value = float(as_array(output, (), f"azimuth at {_where(p)}"))
-    if abs(np.angle(np.exp(1j * (value - expected)))) > ANGLE_TOL:
+    if abs(np.angle(np.exp(1j * (value - expected)))) > TOL:
         raise Failure(
             f"wrong azimuth at {_where(p)}: got {np.degrees(value):.4f} deg, expected "
             f"{np.degrees(expected) + 0.0:.4f} deg"
@@ -106,12 +101,8 @@ def _tip_and_rotation(rng, n=6):
 def check_tool_point(args, output):
     tip, R = args
     expected = tip - R @ default_model().marker_tip
-    got = as_array(output, (3,), f"tool_point for the tip at {_where(tip)}")
-    if np.linalg.norm(got - expected) > POSITION_TOL:
-        raise Failure(
-            f"wrong tool point for the tip at {_where(tip)}: got {fmt(got, 1000)}, "
-            f"expected {fmt(expected, 1000)} (mm)"
-        )
+    where = f"for the tip at {_where(tip)}"
+    judge_points(output, expected, f"tool_point {where}", f"wrong tool point {where}", TOL)
 
 
 def _strokes(rng, n=5):
