@@ -13,7 +13,7 @@ import numpy as np
 
 from .. import kinematics
 from ..dynamics import dynamics_for
-from .core import Failure, as_array, check, fmt, judge_number
+from .core import check, fmt, judge_array, judge_number
 from .kinematics import configurations, random_q, where_q
 
 __all__ = [
@@ -30,77 +30,49 @@ TORQUE_TOL = 1e-6  # [N m]: room for a central difference of U with h ~ 1e-6 rad
 INERTIA_TOL = 1e-9  # [kg m^2]
 
 
-def _scalar(name, q, output, expected, tol, unit, what, extra=""):
-    """Judge one number at ``q`` [rad] within ``tol * max(1, |expected|)`` (in ``unit``)."""
-    judge_number(
-        output,
-        expected,
-        f"{name} at {where_q(q)}{extra}",
-        f"wrong {what} at {where_q(q)}{extra}",
-        rel=tol,
-        atol=tol,
-        unit=f" {unit}",
-        digits=8,
-    )
+def _number(tol, unit, what):
+    """A judge of one number within ``tol * max(1, |expected|)`` (in ``unit``) that calls it ``what``."""
 
-
-@check(3, configurations)
-def check_potential_energy(args, output):
-    (q,) = args
-    _scalar(
-        "potential_energy", q, output, float(dynamics_for().potential(q)), ENERGY_TOL, "J", "potential energy"
-    )
-
-
-def _judge_torques(name, q, output, expected, extra=""):
-    tau = as_array(output, (6,), f"{name} at {where_q(q)}{extra}")
-    wrong = np.flatnonzero(np.abs(tau - expected) > TORQUE_TOL)
-    if len(wrong):
-        j = wrong[0]
-        raise Failure(
-            f"wrong torque at joint {j + 1} at {where_q(q)}{extra}: got {fmt(tau)}, "
-            f"expected {fmt(expected)} (N m)"
+    def judge(name, where, output, expected):
+        judge_number(
+            output,
+            expected,
+            f"{name} {where}",
+            f"wrong {what} {where}",
+            rel=tol,
+            atol=tol,
+            unit=f" {unit}",
+            digits=8,
         )
 
-
-@check(2, configurations)
-def check_gravity_torque(args, output):
-    (q,) = args
-    _judge_torques("gravity_torque", q, output, dynamics_for().G(q))
+    return judge
 
 
-@check(2, configurations)
-def check_wrist_inertia(args, output):
-    (q,) = args
-    _scalar(
-        "wrist_inertia",
-        q,
+def _torques(name, where, output, expected):
+    """Judge six joint torques [N m] within ``TORQUE_TOL``, naming the first wrong joint."""
+    judge_array(
         output,
-        float(dynamics_for().H(q)[4, 4]),
-        INERTIA_TOL,
-        "kg m^2",
-        "H[4, 4] (joint 5)",
+        expected,
+        f"{name} {where}",
+        lambda j: f"wrong torque at joint {j + 1} {where}",
+        atol=TORQUE_TOL,
+        unit="N m",
     )
+
+
+def _dynamics_check(name, points, draw, reference, judge, more=lambda *rest: ""):
+    """Register the check of ``name``: ``judge`` holds the output at ``args = (q, *rest)`` against
+    ``reference(*args)``; the verdict says ``at q = ... deg`` and then ``more(*rest)``."""
+
+    def check_dynamics(args, output):
+        judge(name, f"at {where_q(args[0])}{more(*args[1:])}", output, reference(*args))
+
+    return check(points, draw, name=name)(check_dynamics)
 
 
 def _states(rng, n=6):
     """(q, qd): configurations inside the limits [rad] and joint rates [rad/s]."""
     return [(q, rng.normal(0.0, 1.5, 6)) for q in random_q(rng, n)]
-
-
-@check(1, _states)
-def check_kinetic_energy(args, output):
-    q, qd = args
-    _scalar(
-        "kinetic_energy",
-        q,
-        output,
-        float(dynamics_for().kinetic(q, qd)),
-        ENERGY_TOL,
-        "J",
-        "kinetic energy",
-        extra=f", qd = {fmt(qd)} rad/s",
-    )
 
 
 def _payloads(rng, n=6):
@@ -117,13 +89,38 @@ def holding_reference(q, mass):
     return dyn.G(q) + kinematics.jacobian(q)[:3].T @ weight
 
 
-@check(2, _payloads)
-def check_holding_torque(args, output):
-    q, mass = args
-    _judge_torques(
-        "holding_torque",
-        q,
-        output,
-        holding_reference(q, mass),
-        f" with {mass * 1000:.1f} g at the tool point",
-    )
+# The five checks, in the assignment's order: name, points, inputs, reference, judge (and what the
+# verdict says of the inputs after q).
+check_potential_energy = _dynamics_check(
+    "potential_energy",
+    3,
+    configurations,
+    lambda q: float(dynamics_for().potential(q)),
+    _number(ENERGY_TOL, "J", "potential energy"),
+)
+check_gravity_torque = _dynamics_check(
+    "gravity_torque", 2, configurations, lambda q: dynamics_for().G(q), _torques
+)
+check_wrist_inertia = _dynamics_check(
+    "wrist_inertia",
+    2,
+    configurations,
+    lambda q: float(dynamics_for().H(q)[4, 4]),
+    _number(INERTIA_TOL, "kg m^2", "H[4, 4] (joint 5)"),
+)
+check_kinetic_energy = _dynamics_check(
+    "kinetic_energy",
+    1,
+    _states,
+    lambda q, qd: float(dynamics_for().kinetic(q, qd)),
+    _number(ENERGY_TOL, "J", "kinetic energy"),
+    lambda qd: f", qd = {fmt(qd)} rad/s",
+)
+check_holding_torque = _dynamics_check(
+    "holding_torque",
+    2,
+    _payloads,
+    holding_reference,
+    _torques,
+    lambda mass: f" with {mass * 1000:.1f} g at the tool point",
+)
