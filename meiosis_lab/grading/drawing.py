@@ -18,7 +18,7 @@ import functools
 import numpy as np
 
 from ..errors import MeiosisError
-from .core import Failure, Partial, as_array, check, fmt
+from .core import Check, Failure, Partial, as_array, check, fmt
 
 __all__ = [
     "check_square",
@@ -98,7 +98,10 @@ def _cases(rng, size_range):
     return [(sheet.centre[:2] + rng.uniform(-room, room) * [0.6, 0.5], size)]
 
 
-def _judge_shape(name, where, output, target, size, measure_size, what_size, hint_place, hint_size):
+def _judge_shape(name, where, output, target, size, what_size, hint_place, hint_size):
+    """Judge the polyline ``output`` (n, 2) [m] drawn for ``target``: its ink's place, width
+    (``size`` [m] across, called ``what_size``) and shape each earn a point; the hints name the
+    slip behind a wrong place or size."""
     try:
         line = np.asarray(output, dtype=float)
     except (TypeError, ValueError):
@@ -110,7 +113,7 @@ def _judge_shape(name, where, output, target, size, measure_size, what_size, hin
     try:
         result = ink_of(line)
     except MeiosisError as error:  # judged on its points alone
-        size_ok = abs(measure_size(line) - size) * 1e3 <= SIZE_TOL
+        size_ok = abs(_width(line) - size) * 1e3 <= SIZE_TOL
         message = f"the {name} for {where} cannot be drawn: {str(error)[:200].rstrip('.')}"
         if size_ok:
             raise Partial(
@@ -120,7 +123,7 @@ def _judge_shape(name, where, output, target, size, measure_size, what_size, hin
     ink = result.ink[:, :2]
     middle = (ink.min(0) + ink.max(0)) / 2
     off = float(np.linalg.norm(middle - centre)) * 1e3
-    drawn = measure_size(ink)
+    drawn = _width(ink)
     place_ok, size_ok = off <= PLACE_TOL, abs(drawn - size) * 1e3 <= SIZE_TOL
     shape_ok = bool(
         np.quantile(_uncovered(target, ink), 0.95) <= INK_TOL
@@ -172,33 +175,29 @@ def _circles(rng):
     return [(c, s / 2) for c, s in _cases(rng, (0.04, 0.06))]
 
 
-@check(3, _squares, time_limit=120.0)
-def check_square(args, output):
-    centre, side = args
-    _judge_shape(
-        "square",
-        f"centre {fmt(centre * 1e3)} mm, side {side * 1e3:.1f} mm",
-        output,
-        square_reference(centre, side),
-        side,
-        _width,
-        "width",
-        "the corners are centre + (+-side/2, +-side/2)",
-        "each corner is side/2 from the centre along x and y",
-    )
+def _drawing_check(name, draw, reference, size_word, across, words) -> Check:
+    """Register the check of drawing ``name``: ``draw`` gives (centre (2,) [m], size [m]), the
+    size being its ``size_word``; ``reference(centre, size)`` is the true polyline and ``across``
+    times the size its width [m]; ``words`` are what its width is called and the hints for a shape
+    in the wrong place and for one of the wrong size."""
+
+    def check_drawing(args, output):
+        centre, size = args
+        where = f"centre {fmt(centre * 1e3)} mm, {size_word} {size * 1e3:.1f} mm"
+        _judge_shape(name, where, output, reference(centre, size), across * size, *words)
+
+    return check(3, draw, name=name, time_limit=120.0)(check_drawing)
 
 
-@check(3, _circles, time_limit=120.0)
-def check_circle(args, output):
-    centre, radius = args
-    _judge_shape(
-        "circle",
-        f"centre {fmt(centre * 1e3)} mm, radius {radius * 1e3:.1f} mm",
-        output,
-        circle_reference(centre, radius),
-        2 * radius,
-        _width,
-        "diameter",
-        "x = cx + r cos(t), y = cy + r sin(t)",
-        "the diameter is twice the radius; t runs from 0 to 2 pi (radians) to close the circle",
-    )
+_SQUARE_WORDS = (
+    "width",
+    "the corners are centre + (+-side/2, +-side/2)",
+    "each corner is side/2 from the centre along x and y",
+)
+_CIRCLE_WORDS = (
+    "diameter",
+    "x = cx + r cos(t), y = cy + r sin(t)",
+    "the diameter is twice the radius; t runs from 0 to 2 pi (radians) to close the circle",
+)
+check_square = _drawing_check("square", _squares, square_reference, "side", 1, _SQUARE_WORDS)
+check_circle = _drawing_check("circle", _circles, circle_reference, "radius", 2, _CIRCLE_WORDS)
