@@ -11,16 +11,11 @@ which drains those replies (``resync``) before it asks the servo anything else.
 
 from __future__ import annotations
 
-try:  # a POSIX serial port fails with TermiosError; Windows has no termios
-    from termios import error as TermiosError
-except ImportError:  # pragma: no cover - Windows
-    TermiosError = OSError  # type: ignore[misc,assignment]
-
 import time
 
 from .bus_errors import CorruptReplyError, NoReplyError, PortError, ServoError
 from .control_table import ErrorBit
-from .port import flush, late_status
+from .port import TermiosError, flush, late_status
 from .reply_wait import late_wait, wait_for_bytes
 
 __all__ = ["Tally", "attempt", "checked", "lost_adapter", "RETRY_PAUSE"]

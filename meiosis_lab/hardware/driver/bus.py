@@ -23,10 +23,6 @@ dynamixel-sdk is imported when a ``Bus`` opens, never at ``import meiosis_lab``.
 
 from __future__ import annotations
 
-try:  # a POSIX serial port fails with TermiosError; Windows has no termios
-    from termios import error as TermiosError
-except ImportError:  # pragma: no cover - Windows
-    TermiosError = OSError  # type: ignore[misc,assignment]
 import itertools
 import threading
 from collections.abc import Mapping, Sequence
@@ -37,7 +33,7 @@ from .attempts import Tally, attempt
 from .bus_errors import NoReplyError, PortError
 from .control_table import ControlTable, Register
 from .latency import SYSFS_USB_SERIAL, sdk_latency_for, set_sdk_latency
-from .port import open_hint, quiet_port_handler, stray_bytes
+from .port import TermiosError, open_hint, quiet_port_handler, stray_bytes
 from .protocol import BROADCAST_ID, Instruction
 from .reply_wait import stall_aware
 from .resync import resync

@@ -18,7 +18,7 @@ except ImportError:  # pragma: no cover - Windows
     fcntl = None  # type: ignore[assignment]
 import select
 
-try:  # a POSIX serial port fails with TermiosError; Windows has no termios
+try:  # a POSIX serial port fails with TermiosError; Windows has no termios (the driver's one name for it)
     from termios import error as TermiosError
 except ImportError:  # pragma: no cover - Windows
     TermiosError = OSError  # type: ignore[misc,assignment]

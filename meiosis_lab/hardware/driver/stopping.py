@@ -8,16 +8,12 @@ port; it never raises (an unplugged adapter, a refusal, a fault: torque off all 
 
 from __future__ import annotations
 
-try:  # a POSIX serial port fails with TermiosError; Windows has no termios
-    from termios import error as TermiosError
-except ImportError:  # pragma: no cover - Windows
-    TermiosError = OSError  # type: ignore[misc,assignment]
-
 import numpy as np
 
 from ...errors import HardwareError, InputError, MeiosisError
 from .control_table import ControlTable as CT
 from .motion import shortest_duration
+from .port import TermiosError
 from .protocol import BROADCAST_ID
 
 __all__ = ["REST", "PARK_SPEED", "broadcast_torque_off", "park_duration", "close_safely"]
