@@ -157,25 +157,19 @@ def fresh_install(wheel, tmp_path_factory):
     venv = tmp_path_factory.mktemp("venv") / "v"
     subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(venv)], check=True)
     python = venv / "bin" / "python"
+    _pip_install(python, "environment.txt", f"meiosis-lab[lab] @ {wheel.as_uri()}")
+    return python
+
+
+def _pip_install(python, pins: str, requirement: str):
+    """This run's pip installs ``requirement`` into the venv of ``python``, pinned by ``pins``."""
     install = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "pip",
-            "--python",
-            str(python),
-            "install",
-            "--no-compile",
-            "-q",
-            "-c",
-            str(ROOT / "environment.txt"),
-            f"meiosis-lab[lab] @ {wheel.as_uri()}",
-        ],
+        [sys.executable, "-m", "pip", "--python", str(python), "install", "--no-compile", "-q"]
+        + ["-c", str(ROOT / pins), requirement],
         capture_output=True,
         text=True,
     )
     assert install.returncode == 0, install.stderr[-3000:]
-    return python
 
 
 @pytest.mark.timeout(900)
@@ -223,24 +217,7 @@ def test_fresh_pip_install_opens_lab_00_with_no_checkout(fresh_install, tmp_path
 @pytest.fixture(scope="module")
 def grading_install(fresh_install, wheel):
     """The fresh venv after ``pip install "meiosis-lab[grading]"``: what a teacher adds to grade."""
-    install = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "pip",
-            "--python",
-            str(fresh_install),
-            "install",
-            "--no-compile",
-            "-q",
-            "-c",
-            str(ROOT / "environment-dev.txt"),
-            f"meiosis-lab[grading] @ {wheel.as_uri()}",
-        ],
-        capture_output=True,
-        text=True,
-    )
-    assert install.returncode == 0, install.stderr[-3000:]
+    _pip_install(fresh_install, "environment-dev.txt", f"meiosis-lab[grading] @ {wheel.as_uri()}")
     return fresh_install
 
 
