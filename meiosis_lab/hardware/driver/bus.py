@@ -58,7 +58,7 @@ class Bus:
     Args:
         port: serial device, e.g. ``/dev/ttyUSB0`` (Linux), ``COM3`` (Windows),
                 ``/dev/tty.usbserial-*`` (macOS), or an emulated bus's ``/dev/pts/N``.
-        baudrate: bus speed [bit/s]; one dynamixel-sdk accepts (AX-12A default 1 000 000).
+        baudrate: bus speed [bit/s]; one an AX-12A's baud register gives (default 1 000 000).
         retries: attempts per transaction on a missing or corrupt reply (at least 1); a
             missing servo is reported after about 1 s with the default ``RETRIES``.
         latency_ms: dynamixel-sdk's ``LATENCY_TIMER`` [ms]; None chooses from the adapter.
@@ -112,9 +112,9 @@ class Bus:
         """Change the host's bus speed [bit/s] (not the servos')."""
         if self._port.getCFlagBaud(int(baudrate)) <= 0:
             raise InputError(
-                f"dynamixel-sdk does not accept {baudrate} bit/s; it accepts "
-                f"9600, 19200, 38400, 57600, 115200, 230400, 460800, 500000, "
-                f"576000, 921600, 1000000 and faster rates (not 250 k or 400 k)."
+                f"the port does not accept {baudrate} bit/s. An AX-12A's bus runs at "
+                f"2,000,000/(n + 1) bit/s within 3 % for its baud register n from 1 to 254 "
+                f"(the factory n = 1 gives 1,000,000)."
             )
         with self._lock:
             self._owed.clear()  # a reply at the old speed cannot be read at the new one
