@@ -41,6 +41,23 @@ def test_the_file_round_trips_and_is_documented_json(three, tmp_path):
     assert [p.gripper for p in back] == [p.gripper for p in three]
 
 
+def test_a_save_that_fails_halfway_leaves_the_old_file_whole(three, tmp_path, monkeypatch):
+    """The file is written beside itself and renamed over the old one: a reader (the pendant's
+    load, a test, another program) never sees half a file, and a failed save keeps the old one."""
+    path = three.save(tmp_path / "poses.json")
+    before = path.read_bytes()
+    three.delete(0)
+
+    def refuse(*_args):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr("meiosis_lab.atomic.os.replace", refuse)
+    with pytest.raises(ml.InputError, match="No space left on device"):
+        three.save(path)
+    assert path.read_bytes() == before
+    assert [p.name for p in tmp_path.iterdir()] == ["poses.json"]  # no temporary file left
+
+
 def test_bad_files_and_bad_waypoints_say_what_is_wrong(tmp_path):
     (tmp_path / "a.json").write_text('{"format": "something else"}')
     with pytest.raises(ml.InputError, match="not a waypoints file"):

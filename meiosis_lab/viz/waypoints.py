@@ -32,6 +32,7 @@ import pathlib
 
 import numpy as np
 
+from ..atomic import write_atomic
 from ..checks import as_array, as_number, as_path
 from ..errors import InputError
 from ..motion_profile import quintic, shortest_duration
@@ -114,10 +115,11 @@ class Waypoints:
         }
 
     def save(self, path) -> pathlib.Path:
-        """Write the list to ``path`` as the JSON described in the module's docstring."""
+        """Write the list to ``path`` as the JSON described in the module's docstring, atomically:
+        a reader (or a crash mid-save) sees the old file or the new one, whole, never a part."""
         path = as_path("path", path)
         try:
-            path.write_text(json.dumps(self.to_json(), indent=1) + "\n", encoding="utf-8")
+            write_atomic(path, json.dumps(self.to_json(), indent=1) + "\n")
         except OSError as exc:
             raise InputError(
                 f"cannot write waypoints to {str(path)!r}: {exc.strerror or exc}; "

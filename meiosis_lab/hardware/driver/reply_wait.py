@@ -11,10 +11,10 @@ in a millisecond. Two remedies, so that a busy machine costs time, not a failure
   the port longer than ``STALL_GAP`` (the reader was not running: the OS scheduled it late),
   by ``MOST_STALL`` at most, so that a missing servo is still reported;
 - ``late_wait(attempt)``: after the SDK's timeout the reply still owed is waited for, longer at
-  each attempt (``LATE_WAIT x LATE_GROWTH ** (attempt - 1)``, ``LATE_MOST`` at most: 2, 24 and
-  300 ms), before the instruction is sent again; a reply that comes meanwhile is taken
-  (``port.late_status``). A missing servo is reported after about 0.4 s (three attempts),
-  not 0.06 s: the price of not failing a busy machine's slow reply.
+  each attempt (``LATE_WAIT x LATE_GROWTH ** (attempt - 1)``, ``LATE_MOST`` at most: 2, 24,
+  300, 300 and 300 ms), before the instruction is sent again; a reply that comes meanwhile is
+  taken (``port.late_status``). A missing servo is reported after about 1 s (``bus.RETRIES``, 5
+  attempts), not 0.06 s: the price of not failing a busy machine's slow reply.
 """
 
 from __future__ import annotations
