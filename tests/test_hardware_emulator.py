@@ -43,6 +43,14 @@ def test_scan_finds_the_seven_servos(emu):
     assert seen[-1].done == seen[-1].total == 254 and len(seen[-1].found) == 7
 
 
+def test_a_missing_servo_owes_no_reply_to_drain(bus):
+    """A PING that gets no answer leaves nothing owed: its reply carries no data to mistake, and
+    a scan's 247 missing IDs each drained at ``close`` made a scan of 7 servos take 67 s, not 5."""
+    with pytest.raises(NoReplyError):
+        bus.ping(200)
+    assert not bus._owed
+
+
 def test_scan_sweeps_the_baud_rates_the_sdk_accepts(emu, bus):
     rates = scan_baudrates()
     assert 1_000_000 in rates and 57_600 in rates and 250_000 not in rates

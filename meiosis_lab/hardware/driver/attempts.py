@@ -88,7 +88,11 @@ def attempt(bus, call, servo_id, register, action, tolerate, late, tally: Tally)
         tally.owed += comm == COMM_RX_TIMEOUT
         with bus._lock:
             waited = comm == COMM_RX_TIMEOUT and late is not None
-            taken = _late_reply(port, bus._ph, servo_id, late, late_wait(tally.number)) if waited else None
+            taken = (
+                _late_reply(port, bus._ph, servo_id, late, late_wait(tally.number, bus.late_most))
+                if waited
+                else None
+            )
             if taken is not None:
                 tally.owed -= 1
                 tally.answered = True

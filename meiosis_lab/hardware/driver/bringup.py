@@ -22,6 +22,7 @@ from .bus import RETRIES, Bus
 from .bus_errors import CorruptReplyError, NoReplyError
 from .control_table import ControlTable as CT
 from .control_table import baud_register_for
+from .reply_wait import LATE_MOST, LATE_WAIT
 from .servo_map import servo_spans
 from .servo_mounting import SERVOS, ServoMounting, save_calibration
 
@@ -41,6 +42,10 @@ __all__ = [
 
 _SCAN_LATENCY_MS = 2  # [ms] SDK latency while scanning: a missing ID costs 2 x about 6 ms
 _SCAN_PINGS = 2  # attempts per ID: one late reply on a busy host must not hide a servo
+# [s] the longest wait for a late PING reply while scanning: a busy host's stalls are already left
+# out of each timeout (reply_wait.stall_aware); the growing waits a servo that is there gets
+# (reply_wait.late_wait) made every missing ID cost about 40 ms instead of 14
+_SCAN_LATE_MOST = LATE_WAIT
 _SLOWEST_BPS = 7_843  # [bit/s] the AX-12A's slowest speed, baud-rate register 254
 _LONGEST_LATENCY_MS = 255  # [ms] the FTDI latency timer's largest setting
 _MAX_TICK = CT.PRESENT_POSITION.high  # [ticks] the largest position reading
@@ -160,6 +165,7 @@ def scan(
     hits: list[ScanHit] = []
     total, done = len(rates) * len(ids), 0
     with Bus(port, rates[0], retries=_SCAN_PINGS, latency_ms=latency_ms) as bus:
+        bus.late_most = _SCAN_LATE_MOST
         for bps in rates:
             bus.set_baudrate(bps)
             for servo_id in ids:
@@ -171,12 +177,12 @@ def scan(
                     hits.append(ScanHit(bps, servo_id, None, CORRUPT_ID))
                 else:
                     problem = DUPLICATE_ID if bus.stray_bytes() else None
-                    bus.retries = RETRIES  # a servo is there: be patient with it
+                    bus.retries, bus.late_most = RETRIES, LATE_MOST  # a servo is there: be patient
                     try:
                         model = bus.read(servo_id, CT.MODEL_NUMBER, tolerate=0x7F)
                     except HardwareError:
                         model = None  # status return level 0 answers PING only
-                    bus.retries = _SCAN_PINGS
+                    bus.retries, bus.late_most = _SCAN_PINGS, _SCAN_LATE_MOST
                     hits.append(ScanHit(bps, servo_id, model, problem))
                 done += 1
                 if progress is not None:

@@ -35,7 +35,7 @@ from .control_table import ControlTable, Register
 from .latency import SYSFS_USB_SERIAL, sdk_latency_for, set_sdk_latency
 from .port import TermiosError, open_hint, quiet_port_handler, stray_bytes
 from .protocol import BROADCAST_ID, Instruction
-from .reply_wait import stall_aware
+from .reply_wait import LATE_MOST, stall_aware
 from .resync import resync
 
 __all__ = ["Bus", "RETRIES"]
@@ -87,6 +87,7 @@ class Bus:
             raise InputError(f"retries = {retries}; it must be at least 1.")
         self.port_name = port
         self.retries = retries
+        self.late_most = LATE_MOST  # [s] the longest wait for a late reply (reply_wait.late_wait)
         self.status_return_level = ControlTable.STATUS_RETURN_LEVEL.check(status_return_level)
         self.latency_ms = sdk_latency_for(port, latency_ms, sysfs_root)
         self._lock = threading.RLock()
@@ -168,7 +169,7 @@ class Bus:
             return error, comm, error
 
         return self._transact(
-            call, servo_id, None, "pinging", tolerate, late=lambda status: (status[4], status[4])
+            call, servo_id, None, "pinging", tolerate, late=lambda status: (status[4], status[4]), owes=False
         )
 
     def read(self, servo_id: int, register: Register, *, tolerate: int = 0) -> int:
@@ -314,12 +315,14 @@ class Bus:
 
         self._transact(call, servo_id, register, action, late=lambda status: (None, status[4]))
 
-    def _transact(self, call, servo_id, register, action, tolerate: int = 0, late=None):
+    def _transact(self, call, servo_id, register, action, tolerate: int = 0, late=None, owes: bool = True):
         """Run ``call`` (returning ``value, comm result, error byte``) with the retries.
 
         ``late(status packet) -> (value, error byte)`` reads a status packet that arrived just
         after the SDK stopped waiting (the host, or the virtual machine it runs in, stalled):
-        it is taken instead of sending the instruction again.
+        it is taken instead of sending the instruction again. ``owes``: whether a reply that
+        never came is owed (to be drained before the next request and at ``close``); a PING's is
+        not: it carries no data to mistake, and a scan's missing IDs would each cost a drain.
         """
         if not self.is_open:
             raise PortError(f"{self.port_name} is closed; open the Bus again.")
@@ -332,7 +335,7 @@ class Bus:
         try:
             return attempt(self, call, servo_id, register, action, tolerate, late, tally)
         finally:
-            if tally.owed and servo_id != BROADCAST_ID:
+            if owes and tally.owed and servo_id != BROADCAST_ID:
                 self._owed[servo_id] = self._owed.get(servo_id, 0) + tally.owed
                 if tally.answered:  # the servo is there: drain now, while it answers
                     self._resync(servo_id)

@@ -74,9 +74,10 @@ def stall_aware(port):
     return port
 
 
-def late_wait(attempt: int) -> float:
-    """How long [s] to wait for the reply owed after attempt ``attempt`` (1, 2, ...) timed out."""
-    return min(LATE_MOST, LATE_WAIT * LATE_GROWTH ** (attempt - 1))
+def late_wait(attempt: int, most: float = LATE_MOST) -> float:
+    """How long [s] to wait for the reply owed after attempt ``attempt`` (1, 2, ...) timed out,
+    ``most`` [s] at the longest (``Bus.late_most``; a scan keeps it short)."""
+    return min(most, LATE_WAIT * LATE_GROWTH ** (attempt - 1))
 
 
 def wait_for_bytes(port, wait: float) -> bool:
