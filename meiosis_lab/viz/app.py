@@ -90,7 +90,7 @@ def connect(arm_spec: str | None = None, handover: float = HANDOVER):
         bus = EmulatedBus().start()  # stops with this kernel (its stdin closes)
         assert bus.port is not None  # start() has read it, or raised
         pendant = teach(RealArm(bus.port))
-        pendant.emulated_bus = bus  # type: ignore[attr-defined]  # kept alive with it; Teach (teach.py) to declare it
+        pendant.emulated_bus = bus  # kept alive with it
         return pendant
     return teach(open_held(spec, handover))
 

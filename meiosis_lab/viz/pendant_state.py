@@ -34,6 +34,7 @@ class PendantState:
     # the state (one source of truth, ``teach`` module docstring)
     model: ArmModel
     arm: Any  # the live Arm, or None
+    emulated_bus: Any  # the EmulatedBus the app started for ``arm`` (kept alive with the pendant)
     viewer: Viewer
     streamer: Streamer | None  # the worker driving ``arm`` (None without one)
     rate: float  # [1/s] poses recorded when taught by hand
