@@ -43,6 +43,8 @@ from __future__ import annotations
 import abc
 import dataclasses
 import math
+from collections.abc import Callable
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -56,6 +58,8 @@ __all__ = [
     "Arm",
     "check_path",
     "resample_path",
+    "checked_path",
+    "ArmPath",
     "Tracking",
     "MoveRecord",
     "holding_torque",
@@ -296,6 +300,29 @@ def resample_path(t, q, period: float):
     out = np.column_stack([np.interp(times, t - t[0], q[:, j]) for j in range(6)])
     out[-1] = q[-1]
     return times, out
+
+
+class ArmPath(NamedTuple):
+    """A path an arm has checked (``Arm.checked_path``): as given and resampled for its servos."""
+
+    t: np.ndarray  # the path's times [s] (n,), as given
+    q: np.ndarray  # its samples [rad] (n, 6)
+    t_sent: np.ndarray  # times [s] (m,) from 0, one every period of the arm
+    q_sent: np.ndarray  # the path at those times [rad] (m, 6), linear between the samples
+
+
+def checked_path(t, q, bounds, holds: Callable[[list], None], period: float) -> ArmPath:
+    """The timed path ``t`` [s] (n,), ``q`` [rad] (n, 6), checked before anything moves, then
+    resampled every ``period`` [s] (``resample_path``).
+
+    Every sample is checked against ``bounds`` (the joint limits [rad] (6, 2) and speeds
+    [rad/s] (6,), ``check_path``), and 50 poses spread along it and its last against the
+    servos' torque (``holds(q_row)``, ``check_holdable`` with the arm's model and payload).
+    """
+    times, path = check_path(t, q, *bounds)
+    for row in path[:: max(1, len(path) // 50)].tolist() + [path[-1]]:
+        holds(row)
+    return ArmPath(times, path, *resample_path(times, path, period))
 
 
 class Arm(abc.ABC):

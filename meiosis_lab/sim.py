@@ -66,7 +66,7 @@ from .arm import (
     check_holdable,
     check_path,
     check_seconds,
-    resample_path,
+    checked_path,
     tracking_of,
 )
 from .checks import as_array, as_flag, as_instance, as_integer, as_number
@@ -356,12 +356,12 @@ class SimArm(SimArrival, Arm):
 
         settle = check_seconds("settle", settle, allow_none=True)
         lead_in = check_seconds("lead_in", lead_in)
-        times, path = check_path(t, q, *self.path_bounds())
-        for row in path[:: max(1, len(path) // 50)].tolist() + [path[-1]]:
-            check_holdable(row, self.arm, self.payload)
-        duration = float(times[-1] - times[0])  # [s]
         dt = self.mj_model.opt.timestep
-        times, path = resample_path(times, path, dt)
+        given = checked_path(
+            t, q, self.path_bounds(), lambda row: check_holdable(row, self.arm, self.payload), dt
+        )
+        duration = float(given.t[-1] - given.t[0])  # [s]
+        times, path = given.t_sent, given.q_sent
         if len(times) == 1:
             times, path = np.array([0.0, dt]), np.repeat(path, 2, axis=0)
         qd = np.gradient(path, dt, axis=0)

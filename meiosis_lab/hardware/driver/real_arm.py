@@ -45,9 +45,8 @@ from ...arm import (
     MoveRecord,
     Tracking,
     check_holdable,
-    check_path,
     check_seconds,
-    resample_path,
+    checked_path,
     tracking_of,
 )
 from ...checks import as_flag, as_instance, as_integer, as_number
@@ -270,11 +269,16 @@ class RealArm(Arm):
             HardwareError: the emergency stop is (or gets) engaged.
             ArrivalError: the end of the path was missed.
         """
-        times, path_q = check_path(t, q, *self.path_bounds())
-        for row in path_q[:: max(1, len(path_q) // 50)].tolist() + [path_q[-1]]:
-            check_holdable(row, self.model, self.payload, holding.HOLD_FRACTION)
-        _, path = resample_path(times, path_q, STREAM_PERIOD)
-        rows = [[s.ticks(x) for s, x in zip(self.servos, row)] for row in path]
+        hold = holding.HOLD_FRACTION
+        given = checked_path(
+            t,
+            q,
+            self.path_bounds(),
+            lambda row: check_holdable(row, self.model, self.payload, hold),
+            STREAM_PERIOD,
+        )
+        times, path_q = given.t, given.q
+        rows = [[s.ticks(x) for s, x in zip(self.servos, row)] for row in given.q_sent]
         self.move_joints(path_q[0])
         began = time.monotonic()
         self._send_timed(self.ids[:6], rows, STREAM_PERIOD)
