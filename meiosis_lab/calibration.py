@@ -35,7 +35,7 @@ import numpy as np
 from .atomic import write_atomic
 from .calibration_chain import axis_world, tip_chain
 from .chain_table import CHAIN
-from .checks import as_array, as_instance, as_number, as_path
+from .checks import as_array, as_instance, as_number, as_path, check_known
 from .errors import InputError, ModelError
 from .identifiability import describe_null, sparse_basis
 from .kinematics import check_q, kinematics_for
@@ -138,9 +138,7 @@ def calibrate(
             f"(K, 3) [m] and optionally K rotations (K, 3, 3); got q {q.shape}, "
             f"points {points.shape}."
         )
-    unknown = [p for p in params if p not in PARAMETERS]
-    if unknown:
-        raise InputError(f"unknown calibration parameters {unknown}; choose from {PARAMETERS}.")
+    check_known("calibration parameter(s)", params, PARAMETERS)
     idx = [PARAMETERS.index(p) for p in params]
     m = 3 * len(q) + (3 * len(q) if rotations is not None else 0)
     if m < len(idx):

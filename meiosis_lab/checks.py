@@ -43,6 +43,7 @@ __all__ = [
 ]
 
 LARGEST = 1e9  # [any unit] largest magnitude accepted: far past any arm; its square stays finite
+MOST_SAMPLES = 1_000_000  # samples (or steps) one call may compute; a lab's longest takes 10 000
 _TURNS = 2.0  # joint angles beyond this many turns can only be degrees
 _MM_FACTOR = 20.0  # a tool point this many reaches away, that fits as millimetres, is millimetres
 _PACKAGE = str(pathlib.Path(__file__).resolve().parent)
@@ -188,6 +189,21 @@ def as_items(name: str, value, most: int, expects: str = "a list") -> tuple:
     if len(items) > most:
         raise InputError(f"{name} must be {expects} of at most {most} items, got more.")
     return items
+
+
+def check_samples(count: float, what: str, advice: str) -> None:
+    """Refuse a computation of ``count`` samples or steps over ``MOST_SAMPLES``: the message
+    says ``what`` makes them (for example "the strokes sampled every 1e-05 m") and ``advice``."""
+    if count > MOST_SAMPLES:
+        raise InputError(f"{what} make {count:.3g} samples, more than {MOST_SAMPLES}; {advice}.")
+
+
+def check_known(what: str, names, known) -> None:
+    """Refuse any of ``names`` not among ``known``, naming it and every known one
+    ("unknown fault(s) ['lag']; choose from ...")."""
+    unknown = [str(n) for n in names if n not in known]
+    if unknown:
+        raise InputError(f"unknown {what} {unknown}; choose from {', '.join(map(str, known))}.")
 
 
 def as_flag(name: str, value) -> bool:

@@ -13,13 +13,12 @@ import itertools
 
 import numpy as np
 
-from ..checks import as_array, as_instance, as_items, as_number, as_text
+from ..checks import as_array, as_instance, as_items, as_number, as_text, check_samples
 from ..errors import InputError
 from ..rotations import rotation_cs
 
 __all__ = ["hold_marker", "marker_in_tool", "InkRecorder", "distance_to_strokes", "distance_to_ink"]
 
-_MOST_SAMPLES = 10**6  # stroke samples distance_to_ink takes at most
 _CHUNK = 10**6  # sample-to-ink distances computed at once
 
 
@@ -200,11 +199,7 @@ def distance_to_ink(strokes, ink, step: float = 5e-4) -> np.ndarray:
     step = as_number("step", step, "a sample spacing along the strokes [m]", 1e-5, 0.1)
     counts = [np.ceil(np.linalg.norm(np.diff(s, axis=0), axis=1) / step) for s in lines]
     total = sum(float(np.maximum(c, 1).sum()) + 1 for c in counts)
-    if total > _MOST_SAMPLES:
-        raise InputError(
-            f"the strokes sampled every {step:g} m make {total:.3g} samples, more than "
-            f"{_MOST_SAMPLES}; give a larger step."
-        )
+    check_samples(total, f"the strokes sampled every {step:g} m", "give a larger step")
     samples = np.concatenate([_samples(s, c) for s, c in zip(lines, counts)])
     ink, per = ink[:, :2], max(1, _CHUNK // len(ink))
     return np.concatenate(

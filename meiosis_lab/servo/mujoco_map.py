@@ -21,7 +21,7 @@ from __future__ import annotations
 import copy
 import dataclasses
 
-from ..checks import as_instance
+from ..checks import as_instance, check_known
 from ..errors import InputError
 from ..model import JOINTS, ArmModel
 from .motor import ServoParams
@@ -55,9 +55,7 @@ def apply_servos(model, servos, joints=JOINTS):
         raise InputError(
             f"servos must be a ServoParams or a dict joint name -> ServoParams, got {servos!r:.60}."
         )
-    unknown = set(servos) - set(JOINTS)
-    if unknown:
-        raise InputError(f"no joint named {sorted(unknown)}; the arm's joints are {JOINTS}.")
+    check_known("joint(s)", sorted(servos), JOINTS)
     mj = copy.deepcopy(model.mj_model)
     for name, servo in servos.items():
         c = servo.at_joint(float(model.reductions[JOINTS.index(name)]))

@@ -8,7 +8,7 @@ module doc lists; an unknown key is refused with the list of known ones.
 
 from __future__ import annotations
 
-from ...checks import as_choice, as_flag, as_instance, as_integer, as_items, as_number, as_path
+from ...checks import as_choice, as_flag, as_instance, as_integer, as_items, as_number, as_path, check_known
 from ...errors import InputError
 from ..driver.control_table import ControlTable as CT
 from .emu_priority import POLICIES
@@ -44,9 +44,7 @@ def check_config(config) -> dict:
         InputError: not a dict, an unknown key, or a value outside what its key takes.
     """
     config = dict(as_instance("config", config, dict, "a dict of emulator settings", allow_none=True) or {})
-    unknown = sorted(str(k) for k in config if k not in CONFIG_KEYS)
-    if unknown:
-        raise InputError(f"config has unknown key(s) {unknown}; the emulator takes {', '.join(CONFIG_KEYS)}.")
+    check_known("emulator setting(s)", sorted(map(str, config)), CONFIG_KEYS)
     out: dict = {}
     for key in ("model", "calibration", "log", "eeprom"):
         if config.get(key) is not None:

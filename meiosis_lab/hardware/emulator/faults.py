@@ -16,7 +16,7 @@ from __future__ import annotations
 import dataclasses
 import random
 
-from ...checks import as_instance, as_integer, as_items, as_number
+from ...checks import as_instance, as_integer, as_items, as_number, check_known
 from ...errors import InputError
 
 __all__ = ["Faults", "collide"]
@@ -75,9 +75,7 @@ class Faults:
     def update(self, **fields) -> None:
         """Change fields (the run-time injection); unknown names raise ``InputError``."""
         known = {f.name for f in dataclasses.fields(self)}
-        unknown = set(fields) - known
-        if unknown:
-            raise InputError(f"unknown fault(s) {sorted(unknown)}; known: {sorted(known)}.")
+        check_known("fault(s)", sorted(fields), sorted(known))
         new = {f: fields.get(f, getattr(self, f)) for f in known}  # checked before any is set
         for name in _COUNTS:
             new[name] = _counts(name, new[name])
