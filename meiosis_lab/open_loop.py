@@ -25,20 +25,22 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Callable
-from typing import Literal, NamedTuple, get_args
+from typing import NamedTuple
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from .checks import as_array, as_choice, as_flag, as_number
+from .checks import as_array, as_choice, as_flag, as_number, check_samples
 from .dynamics import _finger_qpos, dynamics_for
 from .errors import InputError
+from .keyword_options import keyword_options
 from .kinematics import check_q
 from .model import ArmModel, default_model
 
-__all__ = ["StateHistory", "run_derived", "run_mujoco", "side_by_side", "locked_model"]
+__all__ = ["StateHistory", "OpenLoopOptions", "run_derived", "run_mujoco", "side_by_side", "locked_model"]
 
-DerivedIntegrator = Literal["semi_implicit", "rk4"]  # the derived equations' schemes
-MujocoIntegrator = Literal["implicitfast", "euler", "rk4"]  # MuJoCo's
+_DERIVED = ("semi_implicit", "rk4")  # the derived equations' integrators, the default first
+_MUJOCO = ("implicitfast", "euler", "rk4")  # MuJoCo's
 
 
 @dataclasses.dataclass
@@ -56,23 +58,54 @@ class StateHistory:
 
 
 class _Start(NamedTuple):
-    """A run's checked arguments: the initial state (lists of six floats), its number of steps,
-    the torque of each step (``torque_of(k, t, q, qd)`` [N m]) and the two friction flags."""
+    """A run's checked arguments: the initial state (lists of six floats), its number of steps
+    and their length [s], the torque of each step (``torque_of(k, t, q, qd)`` [N m]), the
+    integrator and the two friction flags."""
 
     q: list
     qd: list
     steps: int
+    dt: float
     torque_of: Callable[[int, float, list, list], list]
+    scheme: str
     damping: bool
     coulomb: bool
 
 
-def _start(q0, qd0, torque, duration, dt, damping, coulomb) -> _Start:
-    """Every argument a run shares, checked (``run_derived``, ``run_mujoco``)."""
-    damping, coulomb = as_flag("damping", damping), as_flag("coulomb", coulomb)
-    q, qd = _state(q0, qd0)
-    n = _steps(duration, dt)
-    return _Start(q, qd, n, _torques(torque, n), damping, coulomb)
+@dataclasses.dataclass(frozen=True)
+class OpenLoopOptions:
+    """The settings of an open-loop run (``run_derived``, ``run_mujoco``, ``side_by_side``).
+
+    Attributes:
+        duration: simulated time [s].
+        dt: the fixed step [s].
+        integrator: the scheme; None: the engine's own (``"semi_implicit"`` for the derived
+            equations, ``"implicitfast"`` for MuJoCo). The derived equations take
+            ``"semi_implicit"`` or ``"rk4"``, MuJoCo ``"implicitfast"``, ``"euler"`` or ``"rk4"``.
+        damping: include the joints' viscous damping B qd.
+        coulomb: include Coulomb friction C sgn(qd); None: the engine's own (yes for the
+            derived equations; no for MuJoCo, whose friction loss is a soft constraint).
+        model: the arm (default the kit's).
+        fingers: the fingers' fixed positions [m] (default the home keyframe's).
+    """
+
+    duration: float = 2.0
+    dt: float = 0.002
+    integrator: str | None = None
+    damping: bool = True
+    coulomb: bool | None = None
+    model: ArmModel | None = None
+    fingers: ArrayLike | None = None
+
+    def start(self, q0, qd0, torque, schemes: tuple[str, ...], coulomb: bool) -> _Start:
+        """Every argument of a run, checked: ``schemes`` are the engine's integrators (its
+        default first) and ``coulomb`` its default friction."""
+        scheme = schemes[0] if self.integrator is None else as_choice("integrator", self.integrator, schemes)
+        damping = as_flag("damping", self.damping)
+        coulomb = coulomb if self.coulomb is None else as_flag("coulomb", self.coulomb)
+        q, qd = _state(q0, qd0)
+        n = _steps(self.duration, self.dt)
+        return _Start(q, qd, n, self.dt, _torques(torque, n), scheme, damping, coulomb)
 
 
 def _state(q0, qd0) -> tuple:
@@ -104,49 +137,29 @@ def _torques(torque, steps: int):
     return lambda k, t, q, qd: rows[k]
 
 
-_MOST_STEPS = 1_000_000  # steps a simulation may take (a lab's longest takes 10 000)
-
-
 def _steps(duration: float, dt: float) -> int:
     """Steps of ``dt`` [s] in ``duration`` [s], both checked."""
     duration = as_number("duration", duration, "a simulated time [s]", 0.0, 3600.0)
     dt = as_number("dt", dt, "a time step [s]", 0.0, 1.0, above=True)
-    n = int(round(duration / dt))
-    if n > _MOST_STEPS:
-        raise InputError(
-            f"duration {duration:g} s at dt = {dt:g} s is {n} steps, over the "
-            f"{_MOST_STEPS} a simulation may take; use a larger dt or a shorter "
-            f"duration."
-        )
-    return n
+    check_samples(
+        duration / dt,
+        f"duration {duration:g} s at dt = {dt:g} s would",
+        "use a larger dt or a shorter duration",
+    )
+    return int(round(duration / dt))
 
 
-def run_derived(
-    q0,
-    qd0,
-    torque=None,
-    duration: float = 2.0,
-    dt: float = 0.002,
-    integrator: DerivedIntegrator = "semi_implicit",
-    damping: bool = True,
-    coulomb: bool = True,
-    model: ArmModel | None = None,
-    fingers=None,
-) -> StateHistory:
+@keyword_options(OpenLoopOptions, "run")
+def run_derived(q0, qd0, torque=None, *, run: OpenLoopOptions) -> StateHistory:
     """Integrate eq. 1 (report 5.5) with a fixed step.
 
     Args:
         q0: initial joint angles [rad], (6,). qd0: initial velocities [rad/s], (6,).
         torque: joint torques [N m]: None (zero), (6,) constant, (n, 6) one row per step,
             or a function ``(t, q, qd) -> (6,)`` evaluated at the start of each step.
-        duration: simulated time [s]. dt: step [s].
-        integrator: ``"semi_implicit"`` (MuJoCo's implicitfast scheme) or ``"rk4"``.
-        damping: include viscous damping B qd. coulomb: include C sgn(qd).
-        model, fingers: the arm and its fixed finger positions [m].
     """
-    scheme = as_choice("integrator", integrator, get_args(DerivedIntegrator))
-    q, qd, n, tau_of, damping, coulomb = _start(q0, qd0, torque, duration, dt, damping, coulomb)
-    dyn = dynamics_for(model, fingers)
+    q, qd, n, dt, tau_of, scheme, damping, coulomb = run.start(q0, qd0, torque, _DERIVED, True)
+    dyn = dynamics_for(run.model, run.fingers)
     mass, bias, solve = dyn.math.mass_matrix, dyn.math.bias, dyn.math.solve
     b = dyn.damping.tolist() if damping else [0.0] * 6
     f = dyn.frictionloss.tolist() if coulomb else [0.0] * 6
@@ -188,7 +201,7 @@ def run_derived(
             Q.append(q)
             QD.append(qd)
     else:
-        raise InputError(f"integrator must be 'semi_implicit' or 'rk4', got {integrator!r}.")
+        raise InputError(f"integrator must be 'semi_implicit' or 'rk4', got {scheme!r}.")
     return StateHistory.of(Q, QD, dt)
 
 
@@ -212,18 +225,8 @@ def locked_model(model: ArmModel | None = None, fingers=None):
     return spec.compile()
 
 
-def run_mujoco(
-    q0,
-    qd0,
-    torque=None,
-    duration: float = 2.0,
-    dt: float = 0.002,
-    integrator: MujocoIntegrator = "implicitfast",
-    damping: bool = True,
-    coulomb: bool = False,
-    model: ArmModel | None = None,
-    fingers=None,
-) -> StateHistory:
+@keyword_options(OpenLoopOptions, "run")
+def run_mujoco(q0, qd0, torque=None, *, run: OpenLoopOptions) -> StateHistory:
     """``mj_step`` on ``locked_model`` with contacts and limits off; arguments as ``run_derived``.
 
     ``integrator`` is MuJoCo's: ``"implicitfast"``, ``"euler"`` or ``"rk4"``. ``coulomb``
@@ -231,9 +234,8 @@ def run_mujoco(
     """
     import mujoco as mj
 
-    scheme = as_choice("integrator", integrator, get_args(MujocoIntegrator))
-    q, qd, n, tau_of, damping, coulomb = _start(q0, qd0, torque, duration, dt, damping, coulomb)
-    m = locked_model(model, fingers)
+    q, qd, n, dt, tau_of, scheme, damping, coulomb = run.start(q0, qd0, torque, _MUJOCO, False)
+    m = locked_model(run.model, run.fingers)
     m.opt.timestep = dt
     m.opt.integrator = {
         "implicitfast": mj.mjtIntegrator.mjINT_IMPLICITFAST,
@@ -256,16 +258,8 @@ def run_mujoco(
     return StateHistory.of(Q, QD, dt)
 
 
-def side_by_side(
-    q0,
-    qd0,
-    torque=None,
-    duration: float = 2.0,
-    dt: float = 0.002,
-    integrator: DerivedIntegrator = "semi_implicit",
-    damping: bool = True,
-    model: ArmModel | None = None,
-):
+@keyword_options(OpenLoopOptions, "run")
+def side_by_side(q0, qd0, torque=None, *, run: OpenLoopOptions) -> tuple[StateHistory, StateHistory]:
     """Both simulators from one state under the same torques, without Coulomb friction.
 
     ``integrator`` names the derived one; MuJoCo runs its matching scheme
@@ -274,12 +268,17 @@ def side_by_side(
     Returns:
         (derived StateHistory, MuJoCo StateHistory).
     """
-    scheme = as_choice("integrator", integrator, get_args(DerivedIntegrator))
-    mj_integrator: MujocoIntegrator = "implicitfast" if scheme == "semi_implicit" else "rk4"
-    common: dict = dict(duration=duration, dt=dt, damping=damping, model=model)
+    scheme = _DERIVED[0] if run.integrator is None else as_choice("integrator", run.integrator, _DERIVED)
+    if run.coulomb is not None and as_flag("coulomb", run.coulomb):
+        raise InputError(
+            "side_by_side compares the two without Coulomb friction (MuJoCo's is a soft "
+            "constraint, not C sgn(qd)); leave coulomb out, or run run_derived and run_mujoco."
+        )
+    mujoco_scheme = "implicitfast" if scheme == "semi_implicit" else "rk4"
+    common = vars(run) | {"coulomb": False}  # the same run (not asdict: it would copy the model)
     return (
-        run_derived(q0, qd0, torque, integrator=integrator, coulomb=False, **common),
-        run_mujoco(q0, qd0, torque, integrator=mj_integrator, coulomb=False, **common),
+        run_derived(q0, qd0, torque, **common | {"integrator": scheme}),
+        run_mujoco(q0, qd0, torque, **common | {"integrator": mujoco_scheme}),
     )
 
 

@@ -22,17 +22,19 @@ import dataclasses
 import math
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.spatial.transform import Rotation
 
 from .arm import check_path
-from .checks import as_array, as_choice, as_instance, as_number
+from .checks import as_array, as_choice, as_instance, as_number, check_samples
 from .errors import InputError, JointLimitError
+from .keyword_options import keyword_options
 from .kinematics import check_q, ik_nearest
 from .model import ArmModel, default_model
 from .motion_profile import SCALINGS
 from .rotations import check_rotation
 
-__all__ = ["Trajectory", "servo_speed", "joint_trajectory", "line", "arc", "check_trajectory"]
+__all__ = ["Trajectory", "PathOptions", "servo_speed", "joint_trajectory", "line", "arc", "check_trajectory"]
 
 _SCALINGS = SCALINGS  # s, s', s'' on tau in [0, 1]; peak s', peak |s''| (motion_profile)
 
@@ -55,6 +57,33 @@ class Trajectory:
     def duration(self) -> float:
         """Length [s]."""
         return float(self.t[-1])
+
+
+@dataclasses.dataclass(frozen=True)
+class PathOptions:
+    """How a trajectory is timed and sampled (``joint_trajectory``, ``line``, ``arc``).
+
+    Attributes:
+        duration: time [s] from start to end; None: the shortest that keeps every joint
+            within ``vmax`` (``max|qd| <= vmax``).
+        kind: the time scaling, "cubic" or "quintic" (``motion_profile``).
+        vmax: joint speed limits [rad/s], one number or six (default the servos',
+            ``servo_speed``).
+        dt: sample time [s] (the simulator's step).
+        model: the arm (default the kit's model).
+    """
+
+    duration: float | None = None
+    kind: str = "quintic"
+    vmax: ArrayLike | None = None
+    dt: float = 0.002
+    model: ArmModel | None = None
+
+    def checked(self) -> tuple[ArmModel, np.ndarray, float | None, float]:
+        """The model, ``vmax`` (6,) [rad/s], ``duration`` [s] and ``dt`` [s], each checked."""
+        model = _model(self.model)
+        dt = as_number("dt", self.dt, "a time step [s]", 0.0, 1.0, above=True)
+        return model, _vmax(self.vmax, model), _duration(self.duration), dt
 
 
 def servo_speed(model: ArmModel | None = None, fraction: float = 1.0) -> np.ndarray:
@@ -95,11 +124,7 @@ def _scaling(kind):
 
 def _times(duration, dt):
     dt = as_number("dt", dt, "a time step [s]", 0.0, 1.0, above=True)
-    if duration / dt > 1e6:
-        raise InputError(
-            f"duration {duration:g} s at dt = {dt:g} s gives "
-            f"{duration / dt:.3g} samples, more than 1e6; take a larger dt."
-        )
+    check_samples(duration / dt, f"duration {duration:g} s at dt = {dt:g} s would", "take a larger dt")
     n = max(2, int(math.ceil(duration / dt)) + 1)
     return np.linspace(0.0, (n - 1) * dt, n), (n - 1) * dt
 
@@ -129,31 +154,21 @@ def check_trajectory(
     return traj
 
 
-def joint_trajectory(
-    q0,
-    q1,
-    duration: float | None = None,
-    kind: str = "quintic",
-    vmax=None,
-    amax=None,
-    dt: float = 0.002,
-    model: ArmModel | None = None,
-) -> Trajectory:
+@keyword_options(PathOptions, "path")
+def joint_trajectory(q0, q1, amax=None, *, path: PathOptions) -> Trajectory:
     """A cubic or quintic from ``q0`` to ``q1`` [rad] (6,), at rest at both ends.
 
     Args:
-        duration: [s]; None: the shortest with ``max|qd| <= vmax`` and ``max|qdd| <= amax``,
+        q0, q1: the two ends [rad], (6,) each.
+        amax: joint acceleration limits [rad/s^2] (default none): with ``duration=None`` the
+            shortest duration keeps ``max|qdd| <= amax`` too,
             ``T = max_j(max(s'_max |dq_j| / vmax_j, sqrt(s''_max |dq_j| / amax_j)))``.
-        kind: "cubic" or "quintic".
-        vmax: joint speed limits [rad/s] (default the servos', ``servo_speed``).
-        amax: joint acceleration limits [rad/s^2] (default none).
-        dt: sample time [s] (the simulator's step).
 
     Raises:
         JointLimitError: an end outside the limits, or a duration too short for vmax or amax.
     """
-    model = _model(model)
-    s, sd, sdd, peak_v, peak_a = _scaling(kind)
+    model, vmax, duration, dt = path.checked()
+    s, sd, sdd, peak_v, peak_a = _scaling(path.kind)
     q0 = check_q(q0, "q0", limits=model.limits).reshape(-1)
     q1 = check_q(q1, "q1", limits=model.limits).reshape(-1)
     if q0.shape != (6,) or q1.shape != (6,):
@@ -161,9 +176,6 @@ def joint_trajectory(
             f"q0 and q1 must be one configuration each, shape (6,); got "
             f"{q0.size // 6} and {q1.size // 6} configurations."
         )
-    vmax = _vmax(vmax, model)
-    duration = _duration(duration)
-    dt = as_number("dt", dt, "a time step [s]", 0.0, 1.0, above=True)
     delta = q1 - q0
     need = peak_v * np.abs(delta) / vmax
     if amax is not None:
@@ -191,11 +203,10 @@ def _slerp(R0, R1):
     return lambda s: R0 @ Rotation.from_rotvec(np.outer(s, w)).as_matrix()
 
 
-def _cartesian(point, R0, R1, q_ref, duration, kind, vmax, dt, model):
-    model = _model(model)
-    s_of, _sd_of, _sdd_of, _, _ = _scaling(kind)
-    vmax = _vmax(vmax, model)
-    duration = _duration(duration)
+def _cartesian(point, R0, R1, q_ref, path: PathOptions) -> Trajectory:
+    """The tool path ``point(s)`` [m] (s in [0, 1]) with the orientation slerped, by IK."""
+    model, vmax, duration, dt = path.checked()
+    s_of, _sd_of, _sdd_of, _, _ = _scaling(path.kind)
     R0, R1 = check_rotation(R0, "R0"), check_rotation(R1, "R1")
     if R0.shape != (3, 3) or R1.shape != (3, 3):
         raise InputError(
@@ -205,7 +216,6 @@ def _cartesian(point, R0, R1, q_ref, duration, kind, vmax, dt, model):
     if q_ref.shape != (6,):
         raise InputError(f"q_ref must be one configuration, shape (6,); got {q_ref.shape}.")
     orient = _slerp(R0, R1)
-    dt = as_number("dt", dt, "a time step [s]", 0.0, 1.0, above=True)
 
     def solve(s):
         q, out = q_ref, []
@@ -237,18 +247,8 @@ def _cartesian(point, R0, R1, q_ref, duration, kind, vmax, dt, model):
     return check_trajectory(Trajectory(t, q, qd, np.gradient(qd, t, axis=0)), vmax, model)
 
 
-def line(
-    p0,
-    R0,
-    p1,
-    R1,
-    q_ref,
-    duration: float | None = None,
-    kind: str = "quintic",
-    vmax=None,
-    dt: float = 0.002,
-    model: ArmModel | None = None,
-) -> Trajectory:
+@keyword_options(PathOptions, "path")
+def line(p0, R0, p1, R1, q_ref, *, path: PathOptions) -> Trajectory:
     """A straight line of the tool point from ``p0`` to ``p1`` [m], orientation slerped
     ``R0 -> R1``, solved by IK from ``q_ref`` [rad] (6,) (the nearest branch, kept).
 
@@ -258,23 +258,11 @@ def line(
     """
     p0 = as_array("p0", p0, (3,), "a tool point [m]")
     p1 = as_array("p1", p1, (3,), "a tool point [m]")
-    return _cartesian(lambda s: p0 + np.outer(s, p1 - p0), R0, R1, q_ref, duration, kind, vmax, dt, model)
+    return _cartesian(lambda s: p0 + np.outer(s, p1 - p0), R0, R1, q_ref, path)
 
 
-def arc(
-    center,
-    axis,
-    p0,
-    angle: float,
-    R0,
-    R1,
-    q_ref,
-    duration: float | None = None,
-    kind: str = "quintic",
-    vmax=None,
-    dt: float = 0.002,
-    model: ArmModel | None = None,
-) -> Trajectory:
+@keyword_options(PathOptions, "path")
+def arc(center, axis, p0, angle: float, R0, R1, q_ref, *, path: PathOptions) -> Trajectory:
     """A circular arc of the tool point: ``p0`` [m] turned by ``s angle`` [rad] about the
     line through ``center`` [m] along ``axis``; orientation slerped ``R0 -> R1``.
 
@@ -287,14 +275,5 @@ def arc(
     if not np.linalg.norm(axis) > 1e-12:
         raise InputError(f"axis must be a non-zero direction; got {axis.tolist()}.")
     axis = axis / np.linalg.norm(axis)
-    return _cartesian(
-        lambda s: c + Rotation.from_rotvec(np.outer(s * angle, axis)).apply(p0 - c),
-        R0,
-        R1,
-        q_ref,
-        duration,
-        kind,
-        vmax,
-        dt,
-        model,
-    )
+    turn = Rotation.from_rotvec
+    return _cartesian(lambda s: c + turn(np.outer(s * angle, axis)).apply(p0 - c), R0, R1, q_ref, path)

@@ -14,10 +14,12 @@ import dataclasses
 import itertools
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..arm import check_path
 from ..checks import as_array, as_instance, as_number, as_text
 from ..errors import InputError, JointLimitError, MeiosisError, UnreachableError
+from ..keyword_options import keyword_options
 from ..kinematics import check_q, ik_nearest, kinematics_for
 from ..model import ArmModel, load_model, model_path
 from ..rotations import rotx, rotz
@@ -26,6 +28,7 @@ __all__ = [
     "Sheet",
     "Stroke",
     "WritingPlan",
+    "PenOptions",
     "text_strokes",
     "plan_writing",
     "plan_drawing",
@@ -133,6 +136,37 @@ class WritingPlan:
     strokes: list
 
 
+@dataclasses.dataclass(frozen=True)
+class PenOptions:
+    """How the pen moves over the sheet (``plan_writing``, ``plan_drawing``).
+
+    Attributes:
+        speed: tip speed along a stroke [m/s].
+        lift: how high the pen lifts between strokes [m].
+        dt: sample time [s].
+        sheet: the paper (default ``Sheet.from_model()``).
+        model: the arm (default the kit's).
+        q_start: joint angles to start from [rad] (default the model's home keyframe).
+        margin: distance to keep from the sheet's edges [m].
+        press: how far below the paper the pen-down tip is aimed [m], so the servos' compliance
+            presses the nib on the sheet (0: the tip aimed at the surface).
+    """
+
+    speed: float = 0.03
+    lift: float = 0.01
+    dt: float = 0.01
+    sheet: Sheet | None = None
+    model: ArmModel | None = None
+    q_start: ArrayLike | None = None
+    margin: float = 0.005
+    press: float = 0.0
+
+    def checked_sheet(self) -> Sheet:
+        """The sheet, checked (default the model's)."""
+        sheet = as_instance("sheet", self.sheet, Sheet, "a Sheet (Sheet.from_model())", allow_none=True)
+        return sheet or Sheet.from_model()
+
+
 def _path(strokes, lift, press, start):
     """Tip waypoints (k, 3), pen flags and owning strokes: down along each stroke (``press``
     [m] below the paper), up ``lift`` [m] between them."""
@@ -145,37 +179,19 @@ def _path(strokes, lift, press, start):
     return np.array(points), np.array(down), owners
 
 
-def plan_writing(
-    text: str,
-    origin=None,
-    height: float = 0.025,
-    speed: float = 0.03,
-    lift: float = 0.01,
-    dt: float = 0.01,
-    sheet: Sheet | None = None,
-    model: ArmModel | None = None,
-    q_start=None,
-    margin: float = 0.005,
-    press: float = 0.0,
-) -> WritingPlan:
+@keyword_options(PenOptions, "pen")
+def plan_writing(text: str, origin=None, height: float = 0.025, *, pen: PenOptions) -> WritingPlan:
     """Plan writing ``text`` on the sheet with the marker tip.
 
     Args:
         text: the words to write.
         origin: start of the baseline on the sheet (2,) [m], base frame; default centred.
-        height: letter height [m]. speed: tip speed [m/s]. lift: pen lift [m]. dt: sample [s].
-        q_start: joint angles to start from [rad]; default the model's home keyframe.
-        margin: distance to keep from the sheet's edges [m].
-        press: how far below the paper the pen-down tip is aimed [m], so the servos' compliance
-            presses the nib on the sheet (0: the tip aimed at the surface).
+        height: letter height [m].
 
     Raises:
         MeiosisError: a letter leaves the sheet or the reach of the arm; says which and how far.
     """
-    sheet = (
-        as_instance("sheet", sheet, Sheet, "a Sheet (Sheet.from_model())", allow_none=True)
-        or Sheet.from_model()
-    )
+    sheet = pen.checked_sheet()
     flat = text_strokes(text, height)
     extent = np.concatenate([p for p, _, _ in flat])
     if origin is None:
@@ -184,33 +200,20 @@ def plan_writing(
     strokes = [
         Stroke(np.column_stack([p + origin, np.full(len(p), sheet.centre[2])]), i, c) for p, i, c in flat
     ]
-    return _plan_strokes(strokes, text, speed, lift, dt, sheet, model, q_start, margin, press)
+    return _plan_strokes(strokes, text, sheet, pen)
 
 
-def plan_drawing(
-    lines,
-    speed: float = 0.03,
-    lift: float = 0.01,
-    dt: float = 0.01,
-    sheet: Sheet | None = None,
-    model: ArmModel | None = None,
-    q_start=None,
-    margin: float = 0.005,
-    press: float = 0.0,
-) -> WritingPlan:
+@keyword_options(PenOptions, "pen")
+def plan_drawing(lines, *, pen: PenOptions) -> WritingPlan:
     """Plan drawing polylines on the sheet with the marker tip, as ``plan_writing`` writes letters.
 
     Args:
         lines: pen-down polylines, each (n, 2) tip points [m] on the sheet (base frame x, y).
-        speed, lift, dt, sheet, model, q_start, margin, press: as in ``plan_writing``.
 
     Raises:
         MeiosisError: a line leaves the sheet or the reach of the arm; says which and how far.
     """
-    sheet = (
-        as_instance("sheet", sheet, Sheet, "a Sheet (Sheet.from_model())", allow_none=True)
-        or Sheet.from_model()
-    )
+    sheet = pen.checked_sheet()
     if isinstance(lines, (str, bytes)) or not hasattr(lines, "__len__") or getattr(lines, "ndim", 1) == 0:
         raise InputError(
             f"lines must be a list of polylines, each (n, 2) tip points [m]; got "
@@ -227,17 +230,17 @@ def plan_drawing(
         strokes.append(Stroke(np.column_stack([xy, np.full(len(xy), sheet.centre[2])]), k, ""))
     if not strokes:
         raise InputError("nothing to draw: give at least one line of (n, 2) points [m].")
-    return _plan_strokes(strokes, "the drawing", speed, lift, dt, sheet, model, q_start, margin, press)
+    return _plan_strokes(strokes, "the drawing", sheet, pen)
 
 
-def _plan_strokes(strokes, text, speed, lift, dt, sheet, model, q_start, margin, press) -> WritingPlan:
+def _plan_strokes(strokes, text, sheet: Sheet, pen: PenOptions) -> WritingPlan:
     """The timed joint path along ``strokes`` (checked on the sheet, in reach, within the servos)."""
-    kin = kinematics_for(model)
-    speed = as_number("speed", speed, "a tip speed [m/s]", 0.0, 1.0, above=True)
-    lift = as_number("lift", lift, "a pen lift [m]", 0.0, 0.1)
-    dt = as_number("dt", dt, "a sample time [s]", 1e-4, 1.0)
-    margin = as_number("margin", margin, "a margin to the sheet's edges [m]", 0.0, 0.1)
-    press = as_number("press", press, "a press depth below the paper [m]", 0.0, 0.02)
+    kin, q_start = kinematics_for(pen.model), pen.q_start
+    speed = as_number("speed", pen.speed, "a tip speed [m/s]", 0.0, 1.0, above=True)
+    lift = as_number("lift", pen.lift, "a pen lift [m]", 0.0, 0.1)
+    dt = as_number("dt", pen.dt, "a sample time [s]", 1e-4, 1.0)
+    margin = as_number("margin", pen.margin, "a margin to the sheet's edges [m]", 0.0, 0.1)
+    press = as_number("press", pen.press, "a press depth below the paper [m]", 0.0, 0.02)
     for s in strokes:
         over = float(
             np.max(
