@@ -88,7 +88,7 @@ def silent_port():
 
 
 def test_scan_gives_hits_or_a_kit_error_and_leaves_no_port_open(emulated_port, silent_port, tmp_path):
-    returned = []
+    returned, formed = [], []  # what scan returned; whether each example was well formed
     ports = [emulated_port, silent_port]
     well_formed = st.fixed_dictionaries(
         {
@@ -112,14 +112,17 @@ def test_scan_gives_hits_or_a_kit_error_and_leaves_no_port_open(emulated_port, s
     @settings(
         max_examples=SCAN_EXAMPLES, deadline=None, database=None, suppress_health_check=list(HealthCheck)
     )
-    @given(st.one_of(well_formed, anything))
-    def run(kwargs):
+    @given(st.one_of(well_formed.map(lambda k: (True, k)), anything.map(lambda k: (False, k))))
+    def run(example):
+        good, kwargs = example
         COUNTS["hardware.scan"] += 1
+        formed.append(good)
         before, threads, kids = open_descriptors(), threading.active_count(), children()
         try:
             out = ml.hardware.scan(**kwargs)
             returned.append(out)
-        except MeiosisError:
+        except MeiosisError as e:
+            assert not good, f"scan({kwargs!r}) refused a well-formed call: {e}"
             out = None
         assert finite(out), f"scan({kwargs!r}) returned {out!r}"
         left = {fd: path for fd, path in open_descriptors().items() if before.get(fd) != path}
@@ -128,7 +131,8 @@ def test_scan_gives_hits_or_a_kit_error_and_leaves_no_port_open(emulated_port, s
 
     run()
     GOT_THROUGH["hardware.scan"] = len(returned)
-    assert len(returned) >= SCAN_EXAMPLES // 4 and any(returned)  # many scanned, some found servos
+    # every well-formed call scanned (above); enough of them were drawn, and some found servos
+    assert sum(formed) >= SCAN_EXAMPLES // 8 and len(returned) >= sum(formed) and any(returned)
 
 
 WORKER = r"""

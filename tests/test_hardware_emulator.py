@@ -118,18 +118,23 @@ def test_present_load_and_speed_come_from_the_simulation(emu, bus):
 
 
 def test_return_delay_and_status_return_level(emu, bus):
-    def quickest_read():  # the fastest of 20 reads: robust against a loaded host
+    def read_times(n):  # [s] each of n reads, request to reply
         times = []
-        for _ in range(20):
+        for _ in range(n):
             start = time.perf_counter()
             bus.read(3, CT.ID)
             times.append(time.perf_counter() - start)
-        return min(times)
+        return times
 
+    delay = 254 * 2e-6  # [s] register 254: 508 us before every reply (2 us a unit)
+    bus.write(3, CT.RETURN_DELAY_TIME, 254)
+    # a reply never comes before its delay: a loaded host can only make it later
+    delayed = min(read_times(20))
+    assert delayed >= delay
     bus.write(3, CT.RETURN_DELAY_TIME, 0)
-    fast = quickest_read()
-    bus.write(3, CT.RETURN_DELAY_TIME, 254)  # 508 us before every reply
-    assert quickest_read() > fast + 400e-6
+    # without it the reply comes sooner: by more than half the delay, in the quickest of 200
+    # reads (a loaded host slows some reads, not all 200)
+    assert min(read_times(200)) < delayed - delay / 2
     bus.write(3, CT.RETURN_DELAY_TIME, 250)
     with Bus(emu.port, status_return_level=1) as quiet:
         bus.write(3, CT.STATUS_RETURN_LEVEL, 1)  # answered at the old level 2
