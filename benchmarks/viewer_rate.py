@@ -1,10 +1,14 @@
 """Full-arm pose updates per second sent to meshcat, with a headless browser connected.
 
 One update is MuJoCo's kinematics at a new ``q`` plus one ``set_transform`` per moving body
-(six links, the gripper and two fingers). Goal: >= 60 updates/s on the course machine.
+(six links, the gripper and two fingers) and the tool frame, sent to the kit's meshcat server
+as one request (``viz/batch.py``). The reference, measured in the same run and interleaved
+with it, is the same update sent one request a command (batching switched off). Goal: >= 60
+updates/s on the course machine.
 Run: ``MUJOCO_GL=egl python benchmarks/viewer_rate.py`` (needs chromium for the browser).
 """
 
+import contextlib
 import os
 import shutil
 import subprocess
@@ -15,9 +19,11 @@ import numpy as np
 import psutil
 
 from meiosis_lab.viz import Viewer
+from meiosis_lab.viz import viewer as viewer_module
 
 GOAL = 60.0  # [updates / s]
 SECONDS = 3.0  # [s] measured per case
+ROUNDS = 3  # interleaved rounds of batched and one-request-a-command updates
 
 
 def browser(url):
@@ -53,8 +59,16 @@ def websockets(server):
     ]
 
 
-def rate(viewer, seconds=SECONDS):
-    """Pose updates per second along a sweep of joint 1 and the wrist."""
+def rate(viewer, seconds=SECONDS, batched=True):
+    """Pose updates per second along a sweep of joint 1 and the wrist (``batched``: as the kit
+    sends them; else one request a command, the reference)."""
+    if not batched:
+        kit = viewer_module.batched
+        viewer_module.batched = lambda viewer: contextlib.nullcontext()
+        try:
+            return rate(viewer, seconds)
+        finally:
+            viewer_module.batched = kit
     lo, hi = viewer.model.limits.T
     n, start = 0, time.perf_counter()
     while time.perf_counter() - start < seconds:
@@ -79,15 +93,18 @@ def main():
                 time.sleep(0.1)
             connected = bool(websockets(viewer._server))
             time.sleep(1.0)  # let the page load the scene
-            watched = rate(viewer)
+            runs = [(rate(viewer), rate(viewer, batched=False)) for _ in range(ROUNDS)]
         finally:
             proc.terminate()
             proc.wait(timeout=10)
             shutil.rmtree(profile, ignore_errors=True)
     bodies = len(viewer._moving)
+    watched, reference = (float(np.median(r)) for r in zip(*runs))
     print(
-        f"viewer_rate: {watched:.0f} full-arm updates/s ({bodies} bodies each) with a headless "
-        f"browser {'connected' if connected else 'NOT connected'}, {alone:.0f}/s with none; "
+        f"viewer_rate: {watched:.0f} full-arm updates/s ({bodies} bodies each, one request an "
+        f"update) with a headless browser {'connected' if connected else 'NOT connected'}, "
+        f"{alone:.0f}/s with none; one request a command in the same run: {reference:.0f}/s "
+        f"(ratio {watched / reference:.2f}, rounds {[f'{a:.0f}/{b:.0f}' for a, b in runs]}); "
         f"goal >= {GOAL:.0f}/s: {'met' if connected and watched >= GOAL else 'NOT met'}"
     )
 

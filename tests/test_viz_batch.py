@@ -7,6 +7,7 @@ answer (not a hang), a viewer on a server that is not the kit's is never batched
 thread's commands are not held back by a block it did not open.
 """
 
+import contextlib
 import itertools
 import threading
 
@@ -18,6 +19,7 @@ pytest.importorskip("websocket")  # websocket-client
 import websocket
 
 from meiosis_lab.viz import Viewer
+from meiosis_lab.viz import viewer as viewer_module
 from meiosis_lab.viz.batch import batched
 from tests.conftest import random_q
 
@@ -54,21 +56,36 @@ def received(viewer, ws) -> list:
         messages.append(data)
 
 
-def test_a_batched_pose_update_sends_the_browser_the_same_messages(viewer, browser, rng):
+def test_a_batched_pose_update_sends_the_browser_the_same_messages(viewer, browser, rng, monkeypatch):
+    """``set_q`` batches its own commands; with batching switched off in ``viewer.py`` (one
+    request a command, as before) the browser gets the same messages."""
     lo, hi = viewer.model.limits.T
     for q in random_q(viewer.model, rng, 5):
         width = float(rng.uniform(5.0, 25.0))
         viewer.set_q(lo, width_mm=width)  # somewhere else first: every body moves
         received(viewer, browser)
-        viewer.set_q(q, width_mm=width)
+        with monkeypatch.context() as unbatched:
+            unbatched.setattr(viewer_module, "batched", lambda viewer: contextlib.nullcontext())
+            viewer.set_q(q, width_mm=width)
         one_by_one = received(viewer, browser)
         viewer.set_q(hi, width_mm=width)
         received(viewer, browser)
-        with batched(viewer):
-            viewer.set_q(q, width_mm=width)
+        viewer.set_q(q, width_mm=width)
         together = received(viewer, browser)
         assert len(one_by_one) >= 10  # a body each and the tool frame
         assert together == one_by_one
+
+
+def test_a_pose_update_and_a_ghost_are_one_request_each(viewer, rng, monkeypatch):
+    viewer.set_ghost(viewer.model.home)  # the ghost's bodies drawn once, before counting
+    sent = []
+    send = viewer.vis.window.send
+    monkeypatch.setattr(viewer.vis.window, "send", lambda command: (sent.append(command), send(command)))
+    for q in random_q(viewer.model, rng, 3):
+        viewer.set_q(q, width_mm=float(rng.uniform(5.0, 25.0)))
+        viewer.set_ghost(q)
+    assert len(sent) == 6 and all(command.lower()["type"] == "batch" for command in sent)
+    assert all(len(command.lower()["commands"]) >= 10 for command in sent)
 
 
 def test_nested_blocks_and_an_empty_block_send_once_or_nothing(viewer, browser, rng):

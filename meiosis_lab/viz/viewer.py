@@ -26,6 +26,7 @@ from ..joint_limits import check_within
 from ..kinematics import check_q, fk
 from ..model import default_model
 from . import camera, inputs
+from .batch import batched
 from .bodies import place_marker, send_bodies, sort_bodies, transform, world_transforms
 from .geometry import VISIBLE_GROUPS, body_shapes, floor_grid, points_material
 from .ghost import GHOST, draw_ghost, ghost_path
@@ -134,11 +135,15 @@ class Viewer(InkDrawing):
 
     def set_q(self, q: ArrayLike, width: float | None = None, *, width_mm: float | None = None) -> None:
         """Pose the arm: joint angles ``q`` [rad] (6,), finger gap ``width_mm`` [mm], as
-        ``Arm.grip`` takes it (None: keep). (``width`` [m] is the old spelling.)"""
+        ``Arm.grip`` takes it (None: keep), in one request to meshcat (``batch``). (``width``
+        [m] is the old spelling.)"""
         width = metres_from_mm(width, width_mm, "Viewer.set_q(width")
-        for path, T in self.body_transforms(q, width).items():
-            self._node(path).set_transform(T)
-        self._node(TOOL_FRAME).set_transform(tool_transform(*fk(q, model=self.model)))
+        transforms = self.body_transforms(q, width)
+        tool = tool_transform(*fk(q, model=self.model))
+        with batched(self):
+            for path, T in transforms.items():
+                self._node(path).set_transform(T)
+            self._node(TOOL_FRAME).set_transform(tool)
         self.q = np.array(q, dtype=float)
         if width is not None:
             self.width = float(width)
@@ -153,10 +158,12 @@ class Viewer(InkDrawing):
         if not self._ghost:
             draw_ghost(self.vis, self._shapes, self._paths, self._moving)
             self._ghost = True
-        for path, T in self.body_transforms(q).items():
-            self._node(ghost_path(path)).set_transform(T)
+        transforms = self.body_transforms(q)
         self.body_transforms(self.q, self.width)  # MuJoCo's data back at the arm's own pose
-        self._node(GHOST).set_property("visible", True)
+        with batched(self):
+            for path, T in transforms.items():
+                self._node(ghost_path(path)).set_transform(T)
+            self._node(GHOST).set_property("visible", True)
 
     def _notify(self) -> None:
         for listener in list(self.listeners):
