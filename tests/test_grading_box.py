@@ -141,9 +141,9 @@ def _snapshot(grader_pid=None):
             for c in psutil.net_connections("inet")
             if c.status == psutil.CONN_LISTEN and c.pid and _uid(c.pid) == box.BOX_UID
         ],
-        "nobody": {
-            p.pid
-            for p in psutil.process_iter(["uids"])
+        "nobody": {  # pid: start time, so that a pid the kernel has handed on is told apart
+            p.pid: p.info["create_time"]
+            for p in psutil.process_iter(["uids", "create_time"])
             if p.info["uids"] and p.info["uids"].real == box.BOX_UID
         },
     }
@@ -315,10 +315,14 @@ def test_nothing_is_left_behind(graded):
     before, after = graded["before"], graded["after"]
     assert after["shm"] <= before["shm"]
     assert after["tmp"] == after["cgroups"] == after["listening"] == []
-    for pid in after["nobody"] - before["nobody"]:  # the boxes of another grading run, if any
+    for pid in after["nobody"].keys() - before["nobody"].keys():  # another grading run's boxes, if any
         try:
+            process = psutil.Process(pid)
+            if process.create_time() != after["nobody"][pid] or process.status() == psutil.STATUS_ZOMBIE:
+                continue  # ended meanwhile: its pid now another process's (a busy machine reuses pids
+                # within minutes), or a zombie, which runs nothing and whose cgroup file reads "/"
             groups = pathlib.Path(f"/proc/{pid}/cgroup").read_text()
-        except OSError:
+        except (OSError, psutil.Error):
             continue  # ended meanwhile
         assert "meiosis-grading-" in groups and f"meiosis-grading-{graded['grader']}-" not in groups, groups
 
