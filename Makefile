@@ -1,7 +1,7 @@
 # MEIOSIS Lab: `make lab` and `make test` set everything up from scratch on a machine with Python 3.11.
 # make lab   the classroom set (environment.txt) and the kit, then JupyterLab on lab 00 in work/
 # make test  adds the development set (environment-dev.txt, the kit editable), then ruff and mypy
-#            (make check), then every test
+#            (make check), then every test: on two workers, then the serial set alone
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
@@ -47,10 +47,16 @@ check: $(VENV)/.dev
 	$(BIN)/ruff format --check $(LINTED)
 	$(BIN)/mypy meiosis_lab
 
-# ruff and mypy before the tests
+# ruff and mypy before the tests; then the tests on two workers, a file's items on one worker in
+# order (a notebook's cells share its kernel), then alone the serial set (tests/conftest.py's SERIAL:
+# browsers, hubs, servers, grading boxes with limits, the clock). Both run even if the first fails;
+# make fails if either does.
 test: check
 test: $(VENV)/.dev
-	MUJOCO_GL=egl $(BIN)/python -m pytest tests notebooks $(wildcard assignments) $(wildcard instructor/answer_keys) --nbval-lax -p no:cacheprovider --durations=30
+	status=0; \
+	MUJOCO_GL=egl $(BIN)/python -m pytest tests notebooks $(wildcard assignments) $(wildcard instructor/answer_keys) --nbval-lax -p no:cacheprovider --durations=30 -n 2 --dist loadfile -m "not serial" || status=1; \
+	MUJOCO_GL=egl $(BIN)/python -m pytest tests notebooks $(wildcard assignments) $(wildcard instructor/answer_keys) --nbval-lax -p no:cacheprovider --durations=30 -m serial || status=1; \
+	exit $$status
 
 lab: $(VENV)/.kit
 	MUJOCO_GL=egl $(BIN)/python -m meiosis_lab lab --folder work
