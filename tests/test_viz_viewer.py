@@ -3,6 +3,7 @@
 import shutil
 import subprocess
 import tempfile
+import time
 
 import numpy as np
 import pytest
@@ -99,17 +100,62 @@ def test_exported_html_shows_the_arm_offline(viewer, shots):
     assert accent_pixels(img).sum() > 200
 
 
+def page_shots(url, path, offline=False):
+    """Screenshots [(h, w, 3) arrays] of ``url`` in a Playwright-driven chromium, one a call of
+    the generator, each after two frames drawn: for waiting on what a page shows, not on a
+    clock (``--screenshot --virtual-time-budget`` hung one CI run on an animated page)."""
+    sync_api = pytest.importorskip("playwright.sync_api")
+    args = ["--no-sandbox", "--disable-gpu", "--use-gl=swiftshader", "--enable-unsafe-swiftshader"]
+    with sync_api.sync_playwright() as play:
+        browser = play.chromium.launch(executable_path=CHROMIUM, args=args + (OFFLINE if offline else []))
+        try:
+            page = browser.new_page(viewport={"width": SIZE[0], "height": SIZE[1]})
+            page.goto(url)
+            page.wait_for_function("() => typeof viewer !== 'undefined' && viewer.scene_tree")
+            while True:
+                page.evaluate(
+                    "() => new Promise(done => requestAnimationFrame(() => requestAnimationFrame(done)))"
+                )
+                page.screenshot(path=str(path))
+                yield np.asarray(Image.open(path).convert("RGB"), dtype=float)
+        finally:
+            browser.close()
+
+
+def settled(shots, timeout=60.0, until=lambda img: True):
+    """The first of ``shots`` equal to the one before and passing ``until`` (within ``timeout``
+    [s]: a busy machine draws slowly); else the last, for the caller's assert to judge."""
+    previous, deadline = None, time.monotonic() + timeout
+    for img in shots:
+        if previous is not None and np.array_equal(img, previous) and until(img):
+            return img
+        if time.monotonic() > deadline:
+            return img
+        previous = img
+        time.sleep(0.2)
+    raise AssertionError("no screenshot")
+
+
 @needs_chromium
 def test_animation_plays_in_the_exported_page(viewer, shots):
     q0 = viewer.model.home
     q1 = q0 + np.radians([70, 0, 0, 0, 0, 0])
-    still = screenshot(viewer.export_html(shots / "still.html").as_uri(), shots / "still.png")
+    still_page = viewer.export_html(shots / "still.html").as_uri()
+    still = settled(
+        page_shots(still_page, shots / "still.png"), until=lambda img: accent_pixels(img).sum() > 200
+    )
     qs = np.linspace(q0, q1, 16)
     anim = viewer.animate(qs, fps=30)
     assert len(anim.clips) == len(viewer._moving) + 1  # the bodies and the tool frame
     path = viewer.export_html(shots / "animated.html")
-    end = screenshot(path.as_uri(), shots / "animated.png", budget_ms=4000, extra=OFFLINE)
-    assert (np.abs(end - still).sum(axis=-1) > 30).sum() > 1000  # it ended elsewhere
+
+    def moved(img):  # pixels the animation changed from the still pose
+        return (np.abs(img - still).sum(axis=-1) > 30).sum()
+
+    end = settled(
+        page_shots(path.as_uri(), shots / "animated.png", offline=True), until=lambda img: moved(img) > 1000
+    )
+    assert moved(end) > 1000  # it ended elsewhere (offline: the page needs no network)
     viewer.set_q(q0)
 
 
