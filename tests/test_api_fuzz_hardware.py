@@ -21,7 +21,7 @@ import sys
 import threading
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 import meiosis_lab as ml
@@ -113,8 +113,10 @@ def test_scan_gives_hits_or_a_kit_error_and_leaves_no_port_open(emulated_port, s
         max_examples=SCAN_EXAMPLES, deadline=None, database=None, suppress_health_check=list(HealthCheck)
     )
     @given(st.one_of(well_formed.map(lambda k: (True, k)), anything.map(lambda k: (False, k))))
-    def run(example):
-        good, kwargs = example
+    @example((True, {"port": emulated_port, "baudrates": [1_000_000], "ids": [1, 2, 3]}))  # finds three
+    @example((True, {"port": silent_port, "baudrates": [1_000_000], "ids": [1]}))  # finds none
+    def run(drawn):
+        good, kwargs = drawn
         COUNTS["hardware.scan"] += 1
         formed.append(good)
         before, threads, kids = open_descriptors(), threading.active_count(), children()
@@ -131,8 +133,9 @@ def test_scan_gives_hits_or_a_kit_error_and_leaves_no_port_open(emulated_port, s
 
     run()
     GOT_THROUGH["hardware.scan"] = len(returned)
-    # every well-formed call scanned (above); enough of them were drawn, and some found servos
-    assert sum(formed) >= SCAN_EXAMPLES // 8 and len(returned) >= sum(formed) and any(returned)
+    # every well-formed call scanned (above: hypothesis draws few of them, so two are given),
+    # and the emulated bus's servos were found
+    assert sum(formed) >= 2 and len(returned) >= sum(formed) and any(len(hits) == 3 for hits in returned)
 
 
 WORKER = r"""
