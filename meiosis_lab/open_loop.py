@@ -185,7 +185,7 @@ def run_derived(q0, qd0, torque=None, *, run: OpenLoopOptions) -> StateHistory:
             q = [q[i] + dt * qd[i] for i in r]
             Q.append(q)
             QD.append(qd)
-    elif scheme == "rk4":
+    else:  # "rk4" (run.start checked the name)
         h2 = dt / 2
         for k in range(n):
             tau = tau_of(k, k * dt, q, qd)
@@ -200,8 +200,6 @@ def run_derived(q0, qd0, torque=None, *, run: OpenLoopOptions) -> StateHistory:
             qd = [qd[i] + dt / 6 * (a1[i] + 2 * a2[i] + 2 * a3[i] + a4[i]) for i in r]
             Q.append(q)
             QD.append(qd)
-    else:
-        raise InputError(f"integrator must be 'semi_implicit' or 'rk4', got {scheme!r}.")
     return StateHistory.of(Q, QD, dt)
 
 
